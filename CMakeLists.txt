@@ -1,0 +1,53 @@
+cmake_minimum_required(VERSION 3.25)
+project(hoil VERSION 0.1.0 DESCRIPTION "Heterogeneously observable imitation learning" LANGUAGES CXX)
+
+include(GNUInstallDirs)
+include(CMakePackageConfigHelpers)
+
+set(HOIL_IS_TOP_LEVEL ${PROJECT_IS_TOP_LEVEL})
+option(HOIL_BUILD_TESTS "Build the test suite" ${HOIL_IS_TOP_LEVEL})
+option(HOIL_BUILD_BENCHMARKS "Build the Google Benchmark targets" ${HOIL_IS_TOP_LEVEL})
+option(HOIL_BUILD_EXAMPLES "Build the examples" ${HOIL_IS_TOP_LEVEL})
+set(HOIL_SANITIZE "" CACHE STRING "Sanitizers for tests and examples, e.g. address,undefined")
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+# Debian's MuJoCo 2.2.2 config names /usr/include/libqhull_r and calls find_dependency(OpenGL):
+# libqhull-dev and libgl-dev must be installed (scripts/install-deps.sh does it).
+find_package(mujoco 2.2 REQUIRED CONFIG)
+
+add_library(hoil INTERFACE)
+add_library(hoil::hoil ALIAS hoil)
+target_compile_features(hoil INTERFACE cxx_std_20)
+target_include_directories(hoil INTERFACE
+  $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_link_libraries(hoil INTERFACE Eigen3::Eigen mujoco::mujoco)
+
+# ---- install and package config: find_package(hoil CONFIG) gives hoil::hoil ----
+install(TARGETS hoil EXPORT hoilTargets)
+install(DIRECTORY include/hoil DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(EXPORT hoilTargets NAMESPACE hoil:: DESTINATION ${CMAKE_INSTALL_DATADIR}/hoil/cmake)
+configure_package_config_file(cmake/hoilConfig.cmake.in
+  ${PROJECT_BINARY_DIR}/hoilConfig.cmake
+  INSTALL_DESTINATION ${CMAKE_INSTALL_DATADIR}/hoil/cmake)
+# Header-only: the package fits any architecture.
+write_basic_package_version_file(${PROJECT_BINARY_DIR}/hoilConfigVersion.cmake
+  COMPATIBILITY SameMinorVersion ARCH_INDEPENDENT)
+install(FILES ${PROJECT_BINARY_DIR}/hoilConfig.cmake ${PROJECT_BINARY_DIR}/hoilConfigVersion.cmake
+  DESTINATION ${CMAKE_INSTALL_DATADIR}/hoil/cmake)
+install(FILES LICENSE DESTINATION ${CMAKE_INSTALL_DATADIR}/doc/hoil)
+
+# ---- our own targets ----
+if(HOIL_BUILD_TESTS OR HOIL_BUILD_BENCHMARKS OR HOIL_BUILD_EXAMPLES)
+  include(cmake/hoilTargets.cmake)
+endif()
+if(HOIL_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(HOIL_BUILD_BENCHMARKS)
+  add_subdirectory(benchmarks)
+endif()
+if(HOIL_BUILD_EXAMPLES)
+  add_subdirectory(examples)
+endif()

@@ -1,0 +1,38 @@
+// Learning-rate schedules, the decay policy of Adam and Sgd: rate(base, step) for the step-th
+// update (0-based). The paper's appendix uses Adam at 3e-4 "with decay" without saying which;
+// LinearDecay to zero over the run is what PPO implementations commonly use.
+#pragma once
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+
+namespace hoil::nn {
+
+struct ConstantRate {
+  static constexpr const char* name = "constant";
+  [[nodiscard]] double rate(double base, std::uint64_t) const noexcept { return base; }
+};
+
+// From base to base * final_fraction, linearly over total_steps updates, then constant.
+struct LinearDecay {
+  static constexpr const char* name = "linear";
+  std::uint64_t total_steps = 1;
+  double final_fraction = 0.0;
+  [[nodiscard]] double rate(double base, std::uint64_t step) const noexcept {
+    const double progress =
+        std::min(1.0, static_cast<double>(step) / static_cast<double>(std::max<std::uint64_t>(1, total_steps)));
+    return base * (1.0 - progress * (1.0 - final_fraction));
+  }
+};
+
+// base * gamma^step.
+struct ExponentialDecay {
+  static constexpr const char* name = "exponential";
+  double gamma = 1.0;
+  [[nodiscard]] double rate(double base, std::uint64_t step) const noexcept {
+    return base * std::pow(gamma, static_cast<double>(step));
+  }
+};
+
+}  // namespace hoil::nn

@@ -1,0 +1,23 @@
+#!/usr/bin/env bash
+# The whole test suite on a fresh Debian 12 machine: installs what is missing, builds everything
+# (release, -O3 -march=native) and runs every test; then builds the tests with AddressSanitizer
+# and UndefinedBehaviorSanitizer and runs them again. Any failure stops it with a non-zero exit.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+jobs=${HOIL_JOBS:-$(nproc)}
+
+bash scripts/install-deps.sh
+
+echo "== release build: tests, benchmarks, examples"
+cmake -S . -B build/release -DCMAKE_BUILD_TYPE=Release -DCMAKE_CXX_FLAGS="-march=native"
+cmake --build build/release -j "$jobs"
+ctest --test-dir build/release -j "$jobs" --output-on-failure --timeout 900
+
+echo "== sanitizer build: tests under AddressSanitizer and UndefinedBehaviorSanitizer"
+cmake -S . -B build/sanitize -DCMAKE_BUILD_TYPE=Debug -DCMAKE_CXX_FLAGS_DEBUG="-g -O1" \
+  -DHOIL_SANITIZE=address,undefined -DHOIL_BUILD_BENCHMARKS=OFF -DHOIL_BUILD_EXAMPLES=OFF
+cmake --build build/sanitize -j "$jobs"
+# Compile-only checks (headers, compile-fail, the installed package) ran in the release tree.
+ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1 \
+  ctest --test-dir build/sanitize -j "$jobs" --output-on-failure --timeout 1800 \
+  -E '^(headers_compile_alone|compile_fail_.*|package_.*)$'

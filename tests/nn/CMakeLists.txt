@@ -1,0 +1,6 @@
+hoil_add_test(test_nn_dense_mlp_gradients dense_mlp_gradient_test.cpp)
+hoil_add_test(test_nn_conv_gradients conv_gradient_test.cpp)
+hoil_add_test(test_nn_heads heads_test.cpp)
+hoil_add_test(test_nn_optimizers optimizer_test.cpp)
+hoil_add_test(test_nn_serialize serialize_test.cpp)
+hoil_add_test(test_nn_learning learning_test.cpp)

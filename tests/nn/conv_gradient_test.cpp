@@ -1,0 +1,99 @@
+// Conv2d against a direct convolution loop (an independent reference for the im2col layout),
+// finite-difference checks of small conv stacks, and the Nature CNN's shapes and gradients.
+#include "check.hpp"
+#include "gradient_check.hpp"
+#include "hoil/nn/conv2d.hpp"
+#include "hoil/nn/dense.hpp"
+#include "hoil/nn/nature_cnn.hpp"
+#include "hoil/nn/sequential.hpp"
+
+namespace {
+
+using namespace hoil;
+using namespace hoil::nn;
+
+// out[(oy*OW + ox)*F + f] = b[f] + sum_{ky,kx,c} W[f, (ky*K + kx)*C + c] * in[((oy*S+ky)*Wd + ox*S+kx)*C + c]
+template <std::size_t H, std::size_t Wd, std::size_t C, std::size_t F, std::size_t K, std::size_t S>
+void conv_matches_direct_loop() {
+  using L = Conv2d<double, H, Wd, C, F, K, S, Identity>;
+  Sequential<RealInput, L> net(11);
+  Rng rng(12);
+  const Matrix<double> x = test::random_matrix(L::input_size, 2, rng);
+  const Matrix<double>& y = net.forward(x);
+  const double* w = net.parameters().data();
+  const double* bias = w + F * K * K * C;
+  double worst = 0;
+  for (Eigen::Index b = 0; b < x.cols(); ++b) {
+    for (std::size_t oy = 0; oy < L::output_height; ++oy) {
+      for (std::size_t ox = 0; ox < L::output_width; ++ox) {
+        for (std::size_t f = 0; f < F; ++f) {
+          double sum = bias[f];
+          for (std::size_t ky = 0; ky < K; ++ky)
+            for (std::size_t kx = 0; kx < K; ++kx)
+              for (std::size_t c = 0; c < C; ++c)
+                sum += w[((ky * K + kx) * C + c) * F + f] * x(Eigen::Index(((oy * S + ky) * Wd + ox * S + kx) * C + c), b);
+          worst = std::max(worst, std::abs(sum - y(Eigen::Index((oy * L::output_width + ox) * F + f), b)));
+        }
+      }
+    }
+  }
+  HOIL_CHECK_MSG(worst < 1e-12, "Conv2d differs from the direct loop by " + std::to_string(worst));
+}
+
+void conv_stack_gradients() {
+  // Two convolutions (with an uneven stride remainder: (9 - 3) / 2 + 1 = 4) and a dense head.
+  using Net = Sequential<RealInput, Conv2d<double, 9, 8, 3, 4, 3, 2, Relu>, Conv2d<double, 4, 3, 4, 5, 2, 1, Tanh>,
+                         Dense<double, 3 * 2 * 5, 2, Identity>>;
+  Net net(21);
+  Rng rng(22);
+  for (const Eigen::Index batch : {Eigen::Index(2), Eigen::Index(3)}) {
+    const Matrix<double> x = test::random_matrix(Net::input_size, batch, rng);
+    test::check_parameter_gradients("conv stack parameters", net, x, rng);
+    test::check_input_gradients("conv stack inputs", net, x, rng);
+  }
+}
+
+void nature_cnn() {
+  using Cnn = NatureCnn<double, 3>;
+  static_assert(Cnn::input_size == 84 * 84 * 4);
+  // conv1 32*(8*8*4)+32, conv2 64*(4*4*32)+64, conv3 64*(3*3*64)+64, fc 512*3136+512, out 3*512+3
+  static_assert(Cnn::parameter_count == 8224 + 32832 + 36928 + 1606144 + 1539);
+  Cnn cnn(31);
+  Rng rng(32);
+  Matrix<std::uint8_t> frames(Cnn::input_size, 2);
+  for (Eigen::Index i = 0; i < frames.size(); ++i) frames.data()[i] = static_cast<std::uint8_t>(rng.below(256));
+  const Matrix<double>& out = cnn.forward(frames);
+  HOIL_CHECK(out.rows() == 3 && out.cols() == 2);
+  HOIL_CHECK(out.allFinite());
+  // A sample of parameters from every layer (the net has 1.7M): FD through all five layers.
+  test::check_parameter_gradients("NatureCnn parameters", cnn, frames, rng,
+                                  {.step = 1e-5, .relative_tolerance = 1e-4, .absolute_tolerance = 1e-7,
+                                   .max_parameters = 40});
+  // The first conv's weights and biases specifically (they see the byte scaling).
+  const Matrix<double> projection = test::random_matrix(3, 2, rng);
+  cnn.zero_gradients();
+  cnn.forward(frames);
+  cnn.backward(projection);
+  for (const std::size_t i : {std::size_t(0), std::size_t(1000), std::size_t(8200)}) {
+    auto p = cnn.parameters();
+    const double saved = p[i];
+    p[i] = saved + 1e-5;
+    const double plus = (cnn.forward(frames).array() * projection.array()).sum();
+    p[i] = saved - 1e-5;
+    const double minus = (cnn.forward(frames).array() * projection.array()).sum();
+    p[i] = saved;
+    HOIL_CHECK_CLOSE(cnn.gradients()[i], (plus - minus) / 2e-5, 1e-4, 1e-7);
+  }
+}
+
+}  // namespace
+
+int main() {
+  return hoil::test::run("conv_gradient_test", [] {
+    conv_matches_direct_loop<6, 5, 2, 3, 3, 1>();
+    conv_matches_direct_loop<9, 9, 3, 2, 4, 2>();
+    conv_matches_direct_loop<12, 10, 1, 4, 5, 3>();
+    conv_stack_gradients();
+    nature_cnn();
+  });
+}

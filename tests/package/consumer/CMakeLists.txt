@@ -1,0 +1,6 @@
+# A separate project that uses an installed hoil the way a user would.
+cmake_minimum_required(VERSION 3.25)
+project(hoil_consumer LANGUAGES CXX)
+find_package(hoil 0.1 CONFIG REQUIRED)
+add_executable(consumer main.cpp)
+target_link_libraries(consumer PRIVATE hoil::hoil)
