@@ -14,6 +14,7 @@ find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 # Debian's MuJoCo 2.2.2 config names /usr/include/libqhull_r and calls find_dependency(OpenGL):
 # libqhull-dev and libgl-dev must be installed (scripts/install-deps.sh does it).
 find_package(mujoco 2.2 REQUIRED CONFIG)
+find_package(Threads REQUIRED)
 
 add_library(hoil INTERFACE)
 add_library(hoil::hoil ALIAS hoil)
@@ -21,7 +22,7 @@ target_compile_features(hoil INTERFACE cxx_std_20)
 target_include_directories(hoil INTERFACE
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-target_link_libraries(hoil INTERFACE Eigen3::Eigen mujoco::mujoco)
+target_link_libraries(hoil INTERFACE Eigen3::Eigen mujoco::mujoco Threads::Threads)
 
 # ---- install and package config: find_package(hoil CONFIG) gives hoil::hoil ----
 install(TARGETS hoil EXPORT hoilTargets)

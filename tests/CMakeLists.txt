@@ -3,7 +3,7 @@
 # hoil_add_test(NAME SOURCE [LABELS ...]): builds SOURCE (relative to the calling folder) and registers it with CTest.
 function(hoil_add_test name source)
   cmake_parse_arguments(ARG "" "" "LABELS" ${ARGN})
-  hoil_executable(${name} ${CMAKE_CURRENT_SOURCE_DIR}/${source})
+  hoil_executable(${name} ${source})
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_FUNCTION_LIST_DIR})
   add_test(NAME ${name} COMMAND ${name})
   if(ARG_LABELS)
@@ -14,6 +14,7 @@ endfunction()
 add_subdirectory(core)
 add_subdirectory(nn)
 add_subdirectory(loss)
+add_subdirectory(env)
 add_subdirectory(compile_fail)
 add_subdirectory(package)
 

@@ -117,32 +117,43 @@ public:
     std::filesystem::path temporary = path;
     temporary += ".tmp";
     const int fd = ::open(temporary.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
-    if (fd < 0) fail(path, "cannot create temporary file " + temporary.string());
+    if (fd < 0) fail(path, "cannot create temporary file " + temporary.string(), errno);
     std::size_t written = 0;
     while (written < file.size()) {
       const ssize_t n = ::write(fd, file.data() + written, file.size() - written);
       if (n < 0 && errno == EINTR) continue;
       if (n <= 0) {
+        const int cause = errno;
         ::close(fd);
         std::filesystem::remove(temporary);
-        fail(path, "write failed");
+        fail(path, "write failed", cause);
       }
       written += static_cast<std::size_t>(n);
     }
-    if (::fsync(fd) != 0 || ::close(fd) != 0) {
+    const bool synced = ::fsync(fd) == 0;
+    const int sync_cause = errno;
+    if (::close(fd) != 0 || !synced) {
+      const int cause = synced ? errno : sync_cause;
       std::filesystem::remove(temporary);
-      fail(path, "sync failed");
+      fail(path, "sync failed", cause);
     }
     if (::rename(temporary.c_str(), path.c_str()) != 0) {
+      const int cause = errno;
       std::filesystem::remove(temporary);
-      fail(path, "rename of the temporary file failed");
+      fail(path, "rename of the temporary file failed", cause);
+    }
+    // Make the rename itself durable.
+    const std::filesystem::path folder = path.has_parent_path() ? path.parent_path() : ".";
+    if (const int dir = ::open(folder.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC); dir >= 0) {
+      ::fsync(dir);
+      ::close(dir);
     }
   }
 
 private:
-  [[noreturn]] static void fail(const std::filesystem::path& path, const std::string& what) {
+  [[noreturn]] static void fail(const std::filesystem::path& path, const std::string& what, int cause) {
     throw file_error(detail::concat("cannot write '", path.string(), "': ", what, " (",
-                                    std::strerror(errno), ")"));
+                                    std::strerror(cause), ")"));
   }
 
   void append_entry(std::string_view name, DType type, std::size_t count,

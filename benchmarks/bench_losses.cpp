@@ -1,0 +1,259 @@
+// The loss kernels: the expression objects against a hand-written loop with the same maths
+// (Fused) and against plain Eigen with a temporary array per term (Naive).
+//   IwreLoss: the D2/g2 objective, eqs. 9 + 17 (weighted BCE on the initial data, BCE on pi_2's
+//             samples, rejection loss over both with the coverage of eq. 18).
+//   GailLoss: GAIL's discriminator, eq. 1 (unweighted BCE, positives vs negatives).
+// n is the batch size, half positives, half negatives. Bytes count each input read once and each
+// gradient written once: IWRE 20 B per positive (z1, z2, s in; dz2, ds out) and 16 B per
+// negative; GAIL 8 B per sample.
+#include <benchmark/benchmark.h>
+
+#include <Eigen/Core>
+#include <algorithm>
+#include <cmath>
+#include <cstddef>
+#include <cstdint>
+#include <limits>
+#include <vector>
+
+#include "hoil/core/random.hpp"
+#include "hoil/loss.hpp"
+
+namespace {
+
+namespace hl = hoil::loss;
+using acc_t = double;
+
+struct Batch {
+  explicit Batch(std::size_t n) : np(n / 2), nn(n - n / 2) {
+    hoil::Rng rng(42);
+    const auto fill = [&](std::vector<float>& v, std::size_t size, double scale) {
+      v.resize(size);
+      for (auto& x : v) x = static_cast<float>(scale * rng.normal());
+    };
+    fill(z1, np, 2.0);
+    fill(zp, np, 1.5);
+    fill(sp, np, 1.0);
+    fill(zn, nn, 1.5);
+    fill(sn, nn, 1.0);
+    dzp.resize(np);
+    dsp.resize(np);
+    dzn.resize(nn);
+    dsn.resize(nn);
+  }
+  std::size_t np, nn;
+  std::vector<float> z1, zp, sp, zn, sn, dzp, dsp, dzn, dsn;
+};
+
+void report(benchmark::State& state, std::size_t bytes) {
+  state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations()) * state.range(0));
+  state.SetBytesProcessed(static_cast<std::int64_t>(state.iterations()) * static_cast<std::int64_t>(bytes));
+}
+
+void clobber(Batch& b) {
+  benchmark::DoNotOptimize(b.dzp.data());
+  benchmark::DoNotOptimize(b.dsp.data());
+  benchmark::DoNotOptimize(b.dzn.data());
+  benchmark::DoNotOptimize(b.dsn.data());
+  benchmark::ClobberMemory();
+}
+
+std::size_t iwre_bytes(const Batch& b) { return 20 * b.np + 16 * b.nn; }
+
+// ---- IWRE D2/g2 ----
+
+void BM_IwreLoss_Expr(benchmark::State& state) {
+  Batch b(static_cast<std::size_t>(state.range(0)));
+  for (auto _ : state) {
+    const auto loss = hl::iwre_d2_g2_objective(hl::logits<0>(b.zp, b.dzp), hl::logits<1>(b.zn, b.dzn),
+                                               hl::logits<2>(b.sp, b.dsp), hl::logits<3>(b.sn, b.dsn), b.z1);
+    float value = loss.evaluate();
+    benchmark::DoNotOptimize(value);
+    clobber(b);
+  }
+  report(state, iwre_bytes(b));
+}
+
+// The same maths as the expression (weights with a running-maximum shift, a reduction pass for
+// the coverage, one gradient pass per segment, the rescaled path when everything is rejected),
+// written as plain loops.
+float iwre_fused(Batch& b) {
+  const float log_bound = static_cast<float>(std::log(hl::default_weight_bound));
+  const float c = 0.8f, lambda = 1.f;
+  float shift = -std::numeric_limits<float>::infinity();
+  acc_t wsum = 0;
+  for (std::size_t i = 0; i < b.np; ++i) {
+    const float a = std::min(b.z1[i], log_bound);
+    if (a > shift) {
+      wsum = wsum * std::exp(static_cast<acc_t>(shift - a)) + 1;
+      shift = a;
+    } else {
+      wsum += std::exp(a - shift);
+    }
+  }
+  const float scale = static_cast<float>(static_cast<acc_t>(b.np) / wsum);
+  const auto weight = [&](std::size_t i) { return std::exp(std::min(b.z1[i], log_bound) - shift) * scale; };
+
+  acc_t G = 0, Q = 0;
+  for (std::size_t i = 0; i < b.np; ++i) {
+    const float g = hl::detail::logistic(b.sp[i]).value;
+    G += g;
+    Q += weight(i) * hl::detail::bce_value(b.zp[i], 1.f) * g;
+  }
+  for (std::size_t i = 0; i < b.nn; ++i) {
+    const float g = hl::detail::logistic(b.sn[i]).value;
+    G += g;
+    Q += hl::detail::bce_value(b.zn[i], 0.f) * g;
+  }
+  const acc_t m = static_cast<acc_t>(b.np + b.nn);
+  const acc_t short_by = c - G / m;
+  const acc_t h = short_by > 0 ? short_by : 0;
+  if (G < m * std::sqrt(static_cast<acc_t>(std::numeric_limits<float>::min()))) {
+    return std::numeric_limits<float>::quiet_NaN();  // the benchmark's batches never take the rescaled path
+  }
+  const float a = static_cast<float>(1 / G), offset = static_cast<float>(Q / G);
+  const float bb = static_cast<float>(2 * lambda * h / m);
+  const float up_p = 1.f / static_cast<float>(b.np), up_n = 1.f / static_cast<float>(b.nn);
+  acc_t sum_p = 0, sum_n = 0;
+  for (std::size_t i = 0; i < b.np; ++i) {
+    const float w = weight(i);
+    const auto [l0, slope] = hl::detail::bce(b.zp[i], 1.f);
+    const auto [g, gslope] = hl::detail::logistic(b.sp[i]);
+    const float l = w * l0;
+    b.dzp[i] = (up_p + g * a) * w * slope;
+    b.dsp[i] = ((l - offset) * a - bb) * gslope;
+    sum_p += l;
+  }
+  for (std::size_t i = 0; i < b.nn; ++i) {
+    const auto [l, slope] = hl::detail::bce(b.zn[i], 0.f);
+    const auto [g, gslope] = hl::detail::logistic(b.sn[i]);
+    b.dzn[i] = (up_n + g * a) * slope;
+    b.dsn[i] = ((l - offset) * a - bb) * gslope;
+    sum_n += l;
+  }
+  return static_cast<float>(sum_p / static_cast<acc_t>(b.np) + sum_n / static_cast<acc_t>(b.nn) + Q / G + lambda * h * h);
+}
+
+void BM_IwreLoss_Fused(benchmark::State& state) {
+  Batch b(static_cast<std::size_t>(state.range(0)));
+  for (auto _ : state) {
+    float value = iwre_fused(b);
+    benchmark::DoNotOptimize(value);
+    clobber(b);
+  }
+  report(state, iwre_bytes(b));
+}
+
+using Array = Eigen::ArrayXf;
+using Map = Eigen::Map<const Array>;
+using MapOut = Eigen::Map<Array>;
+
+Map view(const std::vector<float>& v) { return Map(v.data(), static_cast<Eigen::Index>(v.size())); }
+MapOut view_out(std::vector<float>& v) { return MapOut(v.data(), static_cast<Eigen::Index>(v.size())); }
+
+// Plain Eigen, one named temporary per term, the way one would first write it.
+float iwre_naive(Batch& b) {
+  const float log_bound = static_cast<float>(std::log(hl::default_weight_bound));
+  const float c = 0.8f, lambda = 1.f;
+  const Map z1 = view(b.z1), zp = view(b.zp), sp = view(b.sp), zn = view(b.zn), sn = view(b.sn);
+  const Array alpha = z1.min(log_bound).exp();
+  const Array w = alpha / alpha.mean();
+  const Array softplus_neg_zp = (-zp).max(0.f) + (-zp.abs()).exp().log1p();
+  const Array lp = w * softplus_neg_zp;
+  const Array ln = zn.max(0.f) + (-zn.abs()).exp().log1p();
+  const Array gp = 1.f / (1.f + (-sp).exp());
+  const Array gn = 1.f / (1.f + (-sn).exp());
+  const Array sig_zp = 1.f / (1.f + (-zp).exp());
+  const Array sig_zn = 1.f / (1.f + (-zn).exp());
+  const float G = gp.sum() + gn.sum();
+  const float Q = (lp * gp).sum() + (ln * gn).sum();
+  const float m = static_cast<float>(b.np + b.nn);
+  const float h = std::max(0.f, c - G / m);
+  const float a = 1 / G, offset = Q / G, bb = 2 * lambda * h / m;
+  view_out(b.dzp) = (1.f / static_cast<float>(b.np) + gp * a) * w * (sig_zp - 1.f);
+  view_out(b.dzn) = (1.f / static_cast<float>(b.nn) + gn * a) * sig_zn;
+  view_out(b.dsp) = ((lp - offset) * a - bb) * gp * (1.f - gp);
+  view_out(b.dsn) = ((ln - offset) * a - bb) * gn * (1.f - gn);
+  return lp.mean() + ln.mean() + offset + lambda * h * h;
+}
+
+void BM_IwreLoss_Naive(benchmark::State& state) {
+  Batch b(static_cast<std::size_t>(state.range(0)));
+  for (auto _ : state) {
+    float value = iwre_naive(b);
+    benchmark::DoNotOptimize(value);
+    clobber(b);
+  }
+  report(state, iwre_bytes(b));
+}
+
+// ---- GAIL discriminator ----
+
+std::size_t gail_bytes(const Batch& b) { return 8 * (b.np + b.nn); }
+
+void BM_GailLoss_Expr(benchmark::State& state) {
+  Batch b(static_cast<std::size_t>(state.range(0)));
+  for (auto _ : state) {
+    const auto loss = hl::gail_discriminator_objective(hl::logits<0>(b.zp, b.dzp), hl::logits<1>(b.zn, b.dzn));
+    float value = loss.evaluate();
+    benchmark::DoNotOptimize(value);
+    clobber(b);
+  }
+  report(state, gail_bytes(b));
+}
+
+float gail_fused(Batch& b) {
+  const float up_p = 1.f / static_cast<float>(b.np), up_n = 1.f / static_cast<float>(b.nn);
+  acc_t sum_p = 0, sum_n = 0;
+  for (std::size_t i = 0; i < b.np; ++i) {
+    const auto [l, slope] = hl::detail::bce(b.zp[i], 1.f);
+    b.dzp[i] = up_p * slope;
+    sum_p += l;
+  }
+  for (std::size_t i = 0; i < b.nn; ++i) {
+    const auto [l, slope] = hl::detail::bce(b.zn[i], 0.f);
+    b.dzn[i] = up_n * slope;
+    sum_n += l;
+  }
+  return static_cast<float>(sum_p / static_cast<acc_t>(b.np) + sum_n / static_cast<acc_t>(b.nn));
+}
+
+void BM_GailLoss_Fused(benchmark::State& state) {
+  Batch b(static_cast<std::size_t>(state.range(0)));
+  for (auto _ : state) {
+    float value = gail_fused(b);
+    benchmark::DoNotOptimize(value);
+    clobber(b);
+  }
+  report(state, gail_bytes(b));
+}
+
+float gail_naive(Batch& b) {
+  const Map zp = view(b.zp), zn = view(b.zn);
+  const Array lp = (-zp).max(0.f) + (-zp.abs()).exp().log1p();
+  const Array ln = zn.max(0.f) + (-zn.abs()).exp().log1p();
+  const Array sig_zp = 1.f / (1.f + (-zp).exp());
+  const Array sig_zn = 1.f / (1.f + (-zn).exp());
+  view_out(b.dzp) = (sig_zp - 1.f) / static_cast<float>(b.np);
+  view_out(b.dzn) = sig_zn / static_cast<float>(b.nn);
+  return lp.mean() + ln.mean();
+}
+
+void BM_GailLoss_Naive(benchmark::State& state) {
+  Batch b(static_cast<std::size_t>(state.range(0)));
+  for (auto _ : state) {
+    float value = gail_naive(b);
+    benchmark::DoNotOptimize(value);
+    clobber(b);
+  }
+  report(state, gail_bytes(b));
+}
+
+}  // namespace
+
+BENCHMARK(BM_IwreLoss_Expr)->Arg(256)->Arg(4096)->Arg(1 << 20);
+BENCHMARK(BM_IwreLoss_Fused)->Arg(256)->Arg(4096)->Arg(1 << 20);
+BENCHMARK(BM_IwreLoss_Naive)->Arg(256)->Arg(4096)->Arg(1 << 20);
+BENCHMARK(BM_GailLoss_Expr)->Arg(256)->Arg(4096)->Arg(1 << 20);
+BENCHMARK(BM_GailLoss_Fused)->Arg(256)->Arg(4096)->Arg(1 << 20);
+BENCHMARK(BM_GailLoss_Naive)->Arg(256)->Arg(4096)->Arg(1 << 20);

@@ -1,0 +1,75 @@
+// Binary cross-entropy on logits, l_i = -y_i log sigmoid(z_i) - (1 - y_i) log(1 - sigmoid(z_i)).
+//
+// Sign convention (DESIGN.md): sigmoid(z) is the probability that a sample is expert-like, the
+// positive class. The paper maximises eqs. 1, 5 and 9 with the classes named the other way round;
+// minimising bce(z, positive) on one set and bce(z, negative) on the other is the same problem
+// with our labels: positives are D1's demonstrations and D2's (weighted) initial data.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <type_traits>
+
+#include "hoil/core/error.hpp"
+#include "hoil/loss/leaves.hpp"
+#include "hoil/loss/scalar.hpp"
+
+namespace hoil::loss {
+
+enum class class_label { negative, positive };
+
+// One label for the whole batch, owned by value.
+template <std::floating_point T>
+struct scalar_label {
+  T y;
+  [[nodiscard]] T value(std::size_t) const noexcept { return y; }
+};
+
+template <leaf Z, typename Y>
+struct bce_node : elementwise_base {
+  using scalar = typename Z::scalar;
+  static constexpr std::uint64_t slots = Z::slots;
+
+  Z z;
+  Y y;  // scalar_label or constant_leaf (soft or per-sample labels); never differentiated
+
+  [[nodiscard]] std::size_t size() const noexcept { return z.size(); }
+  [[nodiscard]] scalar value(std::size_t i) const noexcept { return detail::bce_value(z.value(i), y.value(i)); }
+  template <typename Acc>
+  scalar value_backprop(std::size_t i, scalar upstream, Acc& acc) const noexcept {
+    const auto [l, slope] = detail::bce(z.value(i), y.value(i));
+    z.backprop(i, upstream * slope, acc);
+    return l;
+  }
+  void prepare(evaluation_context<scalar>&) noexcept {}
+  template <typename F>
+  void for_each_leaf(F&& f) const {
+    z.for_each_leaf(f);
+    if constexpr (leaf<Y>) y.for_each_leaf(f);
+  }
+};
+
+template <leaf Z>
+auto bce(const Z& z, class_label label) {
+  using T = typename Z::scalar;
+  return bce_node<Z, scalar_label<T>>{{}, z, {label == class_label::positive ? T(1) : T(0)}};
+}
+
+// A soft label y in [0, 1] for the whole batch.
+template <leaf Z>
+auto bce(const Z& z, std::type_identity_t<typename Z::scalar> y) {
+  if (!(y >= 0 && y <= 1)) {
+    throw invalid_argument(detail::concat("hoil::loss: bce label of ", z.name, " must lie in [0, 1], got ", y));
+  }
+  return bce_node<Z, scalar_label<typename Z::scalar>>{{}, z, {y}};
+}
+
+// Per-sample labels in [0, 1] (e.g. the three-way labels of queried samples turned into targets).
+template <leaf Z, std::floating_point T>
+auto bce(const Z& z, const constant_leaf<T>& labels) {
+  static_assert(std::is_same_v<T, typename Z::scalar>, "hoil::loss: labels and logits must share a scalar type");
+  detail::require_same_length(z.size(), z.name, labels.size(), labels.name);
+  return bce_node<Z, constant_leaf<T>>{{}, z, labels};
+}
+
+}  // namespace hoil::loss

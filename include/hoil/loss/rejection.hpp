@@ -1,0 +1,278 @@
+// Learning with rejection (paper eqs. 17-19, after Geifman & El-Yaniv's SelectiveNet).
+// g_i = sigmoid(s_i) from the rejection model's logit s_i, read as "covered" when > 0.5. Over a
+// batch of m samples, possibly in several segments (D2's initial data and pi_2's samples):
+//   coverage (eq. 18)        phi = (1/m) sum_i g_i
+//   covered risk (eq. 19)    r   = [(1/m) sum_i l_i g_i] / phi = sum_i l_i g_i / sum_i g_i
+//   rejection loss (eq. 17)  L   = r + lambda max(0, c - phi)^2,   c = 0.8, lambda = 1 (appendix)
+// SelectiveNet's published code instead uses (1/m) sum_i l_i g_i, without the division, and
+// lambda = 32; that variant is rejection_form::selectivenet.
+//
+// Gradients flow through the coverage: with G = sum g, Q = sum l g, h = max(0, c - G/m),
+//   paper:        dL/dl_i = g_i / G,  dL/dg_i = (l_i - Q/G) / G - 2 lambda h / m
+//   selectivenet: dL/dl_i = g_i / m,  dL/dg_i = l_i / m       - 2 lambda h / m
+// and dL/ds_i = dL/dg_i * g_i (1 - g_i). So the term needs G and Q first: one reduction pass over
+// its segments, then its contributions join the gradient loop with every other term.
+#pragma once
+
+#include <array>
+#include <cmath>
+#include <cstddef>
+#include <cstdint>
+#include <limits>
+#include <tuple>
+#include <type_traits>
+
+#include "hoil/core/error.hpp"
+#include "hoil/loss/expression.hpp"
+#include "hoil/loss/leaves.hpp"
+#include "hoil/loss/scalar.hpp"
+
+namespace hoil::loss {
+
+enum class rejection_form {
+  paper,         // eq. 17 with eq. 19's division by the coverage
+  selectivenet,  // mean(l g) + lambda max(0, c - phi)^2, as in SelectiveNet's code
+};
+
+template <std::floating_point T>
+struct rejection_options {
+  T coverage = T(0.8);  // c, the target coverage
+  T lambda = T(1);      // weight of the coverage penalty
+  rejection_form form = rejection_form::paper;
+};
+
+template <std::floating_point T>
+constexpr rejection_options<T> selectivenet_options() {
+  return {T(0.8), T(32), rejection_form::selectivenet};
+}
+
+// One segment: per-sample losses l and the rejection model's logits s on the same samples.
+template <elementwise E, leaf S>
+struct covered_segment {
+  E loss;
+  S logits;
+};
+
+template <elementwise E, leaf S>
+covered_segment<E, S> covered(const E& loss, const S& rejection_logits) {
+  static_assert(std::is_same_v<typename E::scalar, typename S::scalar>,
+                "hoil::loss: losses and rejection logits must share a scalar type");
+  detail::require_same_length(loss.size(), detail::describe(loss), rejection_logits.size(), rejection_logits.name);
+  return {loss, rejection_logits};
+}
+
+// The loss of a segment that only feeds the coverage penalty.
+template <std::floating_point T>
+struct zero_loss : elementwise_base {
+  using scalar = T;
+  static constexpr std::uint64_t slots = 0;
+  std::size_t n;
+  [[nodiscard]] std::size_t size() const noexcept { return n; }
+  [[nodiscard]] T value(std::size_t) const noexcept { return 0; }
+  template <typename Acc>
+  T value_backprop(std::size_t, T, Acc&) const noexcept {
+    return 0;
+  }
+  void prepare(evaluation_context<T>&) noexcept {}
+  template <typename F>
+  void for_each_leaf(F&&) const {}
+};
+
+template <typename... Segments>
+struct rejection_term {
+  using first = std::tuple_element_t<0, std::tuple<Segments...>>;
+  using scalar = typename decltype(first::loss)::scalar;
+  static constexpr std::size_t segment_count = sizeof...(Segments);
+  static constexpr std::array<std::uint64_t, segment_count> segment_slots{
+      (decltype(Segments::loss)::slots | decltype(Segments::logits)::slots)...};
+
+  std::tuple<Segments...> segments;
+  rejection_options<scalar> options;
+  bool risk = true;     // eq. 19's covered risk
+  bool penalty = true;  // eq. 17's coverage penalty
+  // Adds mean_weight * mean(l) over each segment: the plain expectations of eqs. 1, 5 and 9 over
+  // the same per-sample losses, so that each l_i is computed once per pass, not once per term.
+  scalar mean_weight = 0;
+  scalar scale = 1;
+  // Evaluation state: dL/dl_i = g_i a, dL/dg_i = (l_i - offset) a - b, all times scale.
+  // When nearly everything is rejected (mean g below sqrt of the smallest normal number: every
+  // s_i below about -40 in float), 1/G overflows and g_i underflows; then g_i / G is computed
+  // as exp(s_i - shift) a with shift = max s (sigmoid(s) = e^s to working precision there).
+  scalar a = 0;
+  scalar offset = 0;
+  scalar b = 0;
+  scalar shift = 0;
+  bool rescaled = false;
+  scalar result = 0;
+  std::array<scalar, segment_count> mean_upstream{};
+  std::array<detail::accumulator_t<scalar>, segment_count> mean_sums{};
+
+  void prepare(evaluation_context<scalar>& context) {
+    std::apply([&](auto&... s) { (s.loss.prepare(context), ...); }, segments);
+  }
+
+  void reduce() noexcept {
+    using acc_t = detail::accumulator_t<scalar>;
+    acc_t g_sum = 0;
+    acc_t lg_sum = 0;
+    std::size_t m = 0;
+    std::apply(
+        [&](const auto&... s) {
+          (
+              [&] {
+                const std::size_t n = s.logits.size();
+                m += n;
+                for (std::size_t i = 0; i < n; ++i) {
+                  const scalar g = detail::logistic(s.logits.value(i)).value;
+                  g_sum += g;
+                  if (risk) lg_sum += s.loss.value(i) * g;
+                }
+              }(),
+              ...);
+        },
+        segments);
+    const acc_t mm = static_cast<acc_t>(m);
+    const acc_t short_by = static_cast<acc_t>(options.coverage) - g_sum / mm;
+    // Not std::max: a NaN coverage must stay NaN so that the bad input is reported.
+    const acc_t h = short_by > 0 || std::isnan(short_by) ? short_by : 0;
+    const acc_t lambda = static_cast<acc_t>(options.lambda);
+    acc_t value = penalty ? lambda * h * h : 0;
+    rescaled = risk && options.form == rejection_form::paper &&
+               g_sum < mm * std::sqrt(static_cast<acc_t>(std::numeric_limits<scalar>::min()));
+    if (rescaled) {
+      rescaled_sums(g_sum, lg_sum);
+      a = static_cast<scalar>(scale / g_sum);
+      offset = static_cast<scalar>(lg_sum / g_sum);
+      value += lg_sum / g_sum;
+    } else if (risk) {
+      const acc_t denominator = options.form == rejection_form::paper ? g_sum : mm;
+      a = static_cast<scalar>(scale / denominator);
+      offset = options.form == rejection_form::paper ? static_cast<scalar>(lg_sum / g_sum) : scalar(0);
+      value += lg_sum / denominator;
+    } else {
+      a = 0;
+      offset = 0;
+    }
+    b = penalty ? static_cast<scalar>(scale * 2 * lambda * h / mm) : scalar(0);
+    result = static_cast<scalar>(scale * value);
+    std::size_t k = 0;
+    std::apply([&](const auto&... s) { ((mean_upstream[k++] = scale * mean_weight / static_cast<scalar>(s.logits.size())), ...); },
+               segments);
+    mean_sums.fill(0);
+  }
+
+  template <std::size_t S>
+  [[nodiscard]] std::size_t segment_size() const noexcept {
+    return std::get<S>(segments).logits.size();
+  }
+
+  template <std::size_t S, typename Acc>
+  void step(std::size_t i, Acc& acc) noexcept {
+    const auto& s = std::get<S>(segments);
+    const scalar logit = s.logits.value(i);
+    const auto [g, slope] = detail::logistic(logit);
+    if (!rescaled) {
+      const scalar l = s.loss.value_backprop(i, g * a + mean_upstream[S], acc);
+      s.logits.backprop(i, ((l - offset) * a - b) * slope, acc);
+      mean_sums[S] += l;
+    } else {
+      const scalar share = std::exp(logit - shift) * a;  // g_i / G
+      const scalar l = s.loss.value_backprop(i, share + mean_upstream[S], acc);
+      s.logits.backprop(i, (l - offset) * share * (scalar(1) - g) - b * slope, acc);
+      mean_sums[S] += l;
+    }
+  }
+
+  [[nodiscard]] scalar value() const noexcept {
+    if (mean_weight == 0) return result;
+    detail::accumulator_t<scalar> means = 0;
+    std::size_t k = 0;
+    std::apply([&](const auto&... s) { ((means += mean_sums[k++] / static_cast<detail::accumulator_t<scalar>>(s.logits.size())), ...); },
+               segments);
+    return static_cast<scalar>(result + scale * mean_weight * means);
+  }
+
+  // sum exp(s - shift) and sum l exp(s - shift) with a running maximum as the shift.
+  void rescaled_sums(detail::accumulator_t<scalar>& g_sum, detail::accumulator_t<scalar>& lg_sum) noexcept {
+    using acc_t = detail::accumulator_t<scalar>;
+    shift = -std::numeric_limits<scalar>::infinity();
+    g_sum = 0;
+    lg_sum = 0;
+    std::apply(
+        [&](const auto&... s) {
+          (
+              [&] {
+                for (std::size_t i = 0; i < s.logits.size(); ++i) {
+                  const scalar logit = s.logits.value(i);
+                  if (logit > shift) {
+                    const acc_t f = std::exp(static_cast<acc_t>(shift) - static_cast<acc_t>(logit));
+                    g_sum *= f;
+                    lg_sum *= f;
+                    shift = logit;
+                  }
+                  const acc_t e = std::exp(static_cast<acc_t>(logit - shift));
+                  g_sum += e;
+                  lg_sum += e * s.loss.value(i);
+                }
+              }(),
+              ...);
+        },
+        segments);
+  }
+
+  template <typename F>
+  void for_each_leaf(F&& f) const {
+    std::apply([&](const auto&... s) { ((s.loss.for_each_leaf(f), s.logits.for_each_leaf(f)), ...); }, segments);
+  }
+};
+
+namespace detail {
+
+template <typename T>
+void require_valid(const rejection_options<T>& o) {
+  if (!(o.coverage > 0 && o.coverage <= 1)) {
+    throw invalid_argument(concat("hoil::loss: target coverage c must lie in (0, 1], got ", o.coverage));
+  }
+  if (!(o.lambda >= 0) || !std::isfinite(o.lambda)) {
+    throw invalid_argument(concat("hoil::loss: coverage penalty lambda must be finite and >= 0, got ", o.lambda));
+  }
+}
+
+template <typename... Segments, typename T>
+auto make_rejection(const rejection_options<T>& options, bool risk, bool penalty, T mean_weight, const Segments&... segments) {
+  static_assert(sizeof...(Segments) > 0, "hoil::loss: a rejection term needs at least one segment");
+  require_valid(options);
+  using term = rejection_term<Segments...>;
+  static_assert(std::is_same_v<typename term::scalar, T>, "hoil::loss: options and batches must share a scalar type");
+  return expression<term>(std::tuple<term>{term{{segments...}, options, risk, penalty, mean_weight}});
+}
+
+}  // namespace detail
+
+// Eq. 17: covered risk (eq. 19, or SelectiveNet's form) plus the coverage penalty, over segments.
+template <std::floating_point T, typename... Segments>
+auto rejection_loss(const rejection_options<T>& options, const Segments&... segments) {
+  return detail::make_rejection(options, true, true, T(0), segments...);
+}
+
+// sum_k mean_k(l) + eq. 17 as one term: equal to mean(l_1) + ... + rejection_loss(...), with each
+// per-sample loss evaluated once per pass instead of once per term.
+template <std::floating_point T, typename... Segments>
+auto means_plus_rejection_loss(const rejection_options<T>& options, const Segments&... segments) {
+  return detail::make_rejection(options, true, true, T(1), segments...);
+}
+
+// Eq. 19 alone: sum l g / sum g over the segments.
+template <typename... Segments>
+auto covered_risk(const Segments&... segments) {
+  using T = typename decltype(std::tuple_element_t<0, std::tuple<Segments...>>::loss)::scalar;
+  return detail::make_rejection(rejection_options<T>{}, true, false, T(0), segments...);
+}
+
+// Eq. 17's penalty alone, lambda max(0, c - phi)^2 with phi (eq. 18) over the given logits.
+template <std::floating_point T, leaf... S>
+auto coverage_penalty(const rejection_options<T>& options, const S&... rejection_logits) {
+  return detail::make_rejection(options, false, true, T(0), covered_segment<zero_loss<T>, S>{{{}, rejection_logits.size()}, rejection_logits}...);
+}
+
+}  // namespace hoil::loss
