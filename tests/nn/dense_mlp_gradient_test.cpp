@@ -71,6 +71,21 @@ void same_seed_same_network() {
   HOIL_CHECK(std::ranges::all_of(a.parameters().subspan(17 * 64, 64), [](float w) { return w == 0.0f; }));
 }
 
+// Layer slices start on 64-byte boundaries; the gaps stay zero through training.
+void slices_are_aligned() {
+  using Net = Mlp<double, Tanh, 3, 5, 2>;  // Dense(3->5) has 20 parameters: the next slice starts at 24
+  static_assert(Net::offsets[1] == 24 && Net::parameter_count == 24 + 12);
+  Net net(1);
+  HOIL_CHECK(reinterpret_cast<std::uintptr_t>(net.parameters().data()) % 64 == 0);
+  HOIL_CHECK(reinterpret_cast<std::uintptr_t>(net.gradients().data()) % 64 == 0);
+  Rng rng(2);
+  const Matrix<double> x = test::random_matrix(3, 4, rng);
+  net.zero_gradients();
+  net.forward(x);
+  net.backward(test::random_matrix(2, 4, rng));
+  for (std::size_t i = 20; i < 24; ++i) HOIL_CHECK(net.parameters()[i] == 0.0 && net.gradients()[i] == 0.0);
+}
+
 }  // namespace
 
 int main() {
@@ -84,5 +99,6 @@ int main() {
     backward_accumulates();
     wrong_sizes_are_refused();
     same_seed_same_network();
+    slices_are_aligned();
   });
 }

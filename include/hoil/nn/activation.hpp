@@ -1,5 +1,7 @@
-// Activation policies for Dense and Conv2d. Each is applied in place to a layer's output and
-// differentiated from that output alone, so a layer keeps one buffer per batch, not two.
+// Activation policies for Dense and Conv2d. of(u) is the activation as an Eigen array expression,
+// evaluated in place over a layer's output; backward differentiates from that output alone, so a
+// layer keeps one buffer per batch, not two. (Fusing the bias broadcast into the same expression
+// was measured 2x slower: Eigen then evaluates tanh without packets.)
 #pragma once
 
 #include <cmath>
@@ -11,8 +13,10 @@ namespace hoil::nn {
 
 struct Identity {
   static constexpr const char* name = "identity";
-  template <typename Output>
-  static void apply(Output&) noexcept {}
+  template <typename Preactivation>
+  static auto of(const Preactivation& u) {
+    return u;
+  }
   // gradient (dLoss/dOutput on entry, dLoss/dPreactivation on exit), output
   template <typename Gradient, typename Output>
   static void backward(Gradient&, const Output&) noexcept {}
@@ -24,9 +28,9 @@ struct Identity {
 
 struct Tanh {
   static constexpr const char* name = "tanh";
-  template <typename Output>
-  static void apply(Output& y) {
-    y.array() = y.array().tanh();
+  template <typename Preactivation>
+  static auto of(const Preactivation& u) {
+    return u.tanh();
   }
   // d tanh(u)/du = 1 - tanh(u)^2
   template <typename Gradient, typename Output>
@@ -40,9 +44,9 @@ struct Tanh {
 
 struct Relu {
   static constexpr const char* name = "relu";
-  template <typename Output>
-  static void apply(Output& y) {
-    y.array() = y.array().max(typename Output::Scalar(0));
+  template <typename Preactivation>
+  static auto of(const Preactivation& u) {
+    return u.max(typename Preactivation::Scalar(0));
   }
   template <typename Gradient, typename Output>
   static void backward(Gradient& g, const Output& y) {

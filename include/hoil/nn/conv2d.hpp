@@ -54,7 +54,7 @@ public:
     auto maps = Eigen::Map<Matrix<T>>(output.data(), F, positions * batch);
     maps.noalias() = weights(parameters) * columns_;
     maps.colwise() += bias(parameters);
-    Activation::apply(maps);
+    maps.array() = Activation::of(maps.array());
   }
 
   // Uses the columns kept by the forward pass of the same batch.

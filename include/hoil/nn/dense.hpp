@@ -37,7 +37,7 @@ public:
     output.resize(Out, input.cols());
     output.noalias() = weights(parameters) * input;
     output.colwise() += bias(parameters);
-    Activation::apply(output);
+    output.array() = Activation::of(output.array());
   }
 
   void backward(const T* parameters, T* gradients, const Matrix<T>& input, const Matrix<T>& output,
