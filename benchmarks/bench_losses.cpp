@@ -74,37 +74,58 @@ void BM_IwreLoss_Expr(benchmark::State& state) {
   report(state, iwre_bytes(b));
 }
 
-// The same maths as the expression (weights with a running-maximum shift, a reduction pass for
-// the coverage, one gradient pass per segment, the rescaled path when everything is rejected),
-// written as plain loops.
+using Array = Eigen::ArrayXf;
+using Map = Eigen::Map<const Array>;
+using MapOut = Eigen::Map<Array>;
+using Block = hl::block_array<float>;
+
+Map view(const std::vector<float>& v) { return Map(v.data(), static_cast<Eigen::Index>(v.size())); }
+MapOut view_out(std::vector<float>& v) { return MapOut(v.data(), static_cast<Eigen::Index>(v.size())); }
+Map view(const std::vector<float>& v, std::size_t begin, Eigen::Index size) { return Map(v.data() + begin, size); }
+MapOut view_out(std::vector<float>& v, std::size_t begin, Eigen::Index size) { return MapOut(v.data() + begin, size); }
+
+// Calls f(begin, size) for blocks of hl::block_size samples of [0, n).
+template <typename F>
+void blocks(std::size_t n, F f) {
+  for (std::size_t begin = 0; begin < n; begin += hl::block_size) {
+    f(begin, static_cast<Eigen::Index>(std::min(hl::block_size, n - begin)));
+  }
+}
+
+// The same maths as the expression, written by hand the fast way: the passes that the
+// reductions need (weight normalisation with a running-maximum shift; coverage G and covered
+// loss Q; then gradients), each over blocks with Eigen's vectorised exp/log1p, labels folded in
+// (softplus(-z) for positives, softplus(z) for negatives), block sums in float and double across.
 float iwre_fused(Batch& b) {
   const float log_bound = static_cast<float>(std::log(hl::default_weight_bound));
   const float c = 0.8f, lambda = 1.f;
   float shift = -std::numeric_limits<float>::infinity();
   acc_t wsum = 0;
-  for (std::size_t i = 0; i < b.np; ++i) {
-    const float a = std::min(b.z1[i], log_bound);
-    if (a > shift) {
-      wsum = wsum * std::exp(static_cast<acc_t>(shift - a)) + 1;
-      shift = a;
-    } else {
-      wsum += std::exp(a - shift);
-    }
-  }
+  blocks(b.np, [&](std::size_t i, Eigen::Index k) {
+    const Block a = view(b.z1, i, k).min(log_bound);
+    const float grown = std::max(shift, a.maxCoeff());
+    if (grown > shift) wsum *= std::exp(static_cast<acc_t>(shift) - static_cast<acc_t>(grown));
+    shift = grown;
+    wsum += (a - shift).exp().sum();
+  });
   const float scale = static_cast<float>(static_cast<acc_t>(b.np) / wsum);
-  const auto weight = [&](std::size_t i) { return std::exp(std::min(b.z1[i], log_bound) - shift) * scale; };
+  const auto weights = [&](std::size_t i, Eigen::Index k) -> Block {
+    return (view(b.z1, i, k).min(log_bound) - shift).exp() * scale;
+  };
 
   acc_t G = 0, Q = 0;
-  for (std::size_t i = 0; i < b.np; ++i) {
-    const float g = hl::detail::logistic(b.sp[i]).value;
-    G += g;
-    Q += weight(i) * hl::detail::bce_value(b.zp[i], 1.f) * g;
-  }
-  for (std::size_t i = 0; i < b.nn; ++i) {
-    const float g = hl::detail::logistic(b.sn[i]).value;
-    G += g;
-    Q += hl::detail::bce_value(b.zn[i], 0.f) * g;
-  }
+  blocks(b.np, [&](std::size_t i, Eigen::Index k) {
+    const Map z = view(b.zp, i, k), s = view(b.sp, i, k);
+    const Block w = weights(i, k), ez = (-z.abs()).exp(), es = (-s.abs()).exp(), g = hl::detail::logistic(s, es);
+    G += g.sum();
+    Q += (w * ((-z).max(0.f) + ez.log1p()) * g).sum();
+  });
+  blocks(b.nn, [&](std::size_t i, Eigen::Index k) {
+    const Map z = view(b.zn, i, k), s = view(b.sn, i, k);
+    const Block ez = (-z.abs()).exp(), es = (-s.abs()).exp(), g = hl::detail::logistic(s, es);
+    G += g.sum();
+    Q += ((z.max(0.f) + ez.log1p()) * g).sum();
+  });
   const acc_t m = static_cast<acc_t>(b.np + b.nn);
   const acc_t short_by = c - G / m;
   const acc_t h = short_by > 0 ? short_by : 0;
@@ -115,22 +136,22 @@ float iwre_fused(Batch& b) {
   const float bb = static_cast<float>(2 * lambda * h / m);
   const float up_p = 1.f / static_cast<float>(b.np), up_n = 1.f / static_cast<float>(b.nn);
   acc_t sum_p = 0, sum_n = 0;
-  for (std::size_t i = 0; i < b.np; ++i) {
-    const float w = weight(i);
-    const auto [l0, slope] = hl::detail::bce(b.zp[i], 1.f);
-    const auto [g, gslope] = hl::detail::logistic(b.sp[i]);
-    const float l = w * l0;
-    b.dzp[i] = (up_p + g * a) * w * slope;
-    b.dsp[i] = ((l - offset) * a - bb) * gslope;
-    sum_p += l;
-  }
-  for (std::size_t i = 0; i < b.nn; ++i) {
-    const auto [l, slope] = hl::detail::bce(b.zn[i], 0.f);
-    const auto [g, gslope] = hl::detail::logistic(b.sn[i]);
-    b.dzn[i] = (up_n + g * a) * slope;
-    b.dsn[i] = ((l - offset) * a - bb) * gslope;
-    sum_n += l;
-  }
+  blocks(b.np, [&](std::size_t i, Eigen::Index k) {
+    const Map z = view(b.zp, i, k), s = view(b.sp, i, k);
+    const Block w = weights(i, k), ez = (-z.abs()).exp(), l = w * ((-z).max(0.f) + ez.log1p());
+    const Block es = (-s.abs()).exp(), inv = (es + 1.f).inverse(), g = s.binaryExpr(es, hl::detail::exp_negative_part_op<float>{}) * inv;
+    view_out(b.dzp, i, k) = (up_p + g * a) * w * (hl::detail::logistic(z, ez) - 1.f);
+    view_out(b.dsp, i, k) = ((l - offset) * a - bb) * es * inv * inv;
+    sum_p += l.sum();
+  });
+  blocks(b.nn, [&](std::size_t i, Eigen::Index k) {
+    const Map z = view(b.zn, i, k), s = view(b.sn, i, k);
+    const Block ez = (-z.abs()).exp(), l = z.max(0.f) + ez.log1p();
+    const Block es = (-s.abs()).exp(), inv = (es + 1.f).inverse(), g = s.binaryExpr(es, hl::detail::exp_negative_part_op<float>{}) * inv;
+    view_out(b.dzn, i, k) = (up_n + g * a) * hl::detail::logistic(z, ez);
+    view_out(b.dsn, i, k) = ((l - offset) * a - bb) * es * inv * inv;
+    sum_n += l.sum();
+  });
   return static_cast<float>(sum_p / static_cast<acc_t>(b.np) + sum_n / static_cast<acc_t>(b.nn) + Q / G + lambda * h * h);
 }
 
@@ -143,13 +164,6 @@ void BM_IwreLoss_Fused(benchmark::State& state) {
   }
   report(state, iwre_bytes(b));
 }
-
-using Array = Eigen::ArrayXf;
-using Map = Eigen::Map<const Array>;
-using MapOut = Eigen::Map<Array>;
-
-Map view(const std::vector<float>& v) { return Map(v.data(), static_cast<Eigen::Index>(v.size())); }
-MapOut view_out(std::vector<float>& v) { return MapOut(v.data(), static_cast<Eigen::Index>(v.size())); }
 
 // Plain Eigen, one named temporary per term, the way one would first write it.
 float iwre_naive(Batch& b) {
@@ -202,19 +216,22 @@ void BM_GailLoss_Expr(benchmark::State& state) {
   report(state, gail_bytes(b));
 }
 
+// By hand over blocks, as iwre_fused: one pass per class.
 float gail_fused(Batch& b) {
   const float up_p = 1.f / static_cast<float>(b.np), up_n = 1.f / static_cast<float>(b.nn);
   acc_t sum_p = 0, sum_n = 0;
-  for (std::size_t i = 0; i < b.np; ++i) {
-    const auto [l, slope] = hl::detail::bce(b.zp[i], 1.f);
-    b.dzp[i] = up_p * slope;
-    sum_p += l;
-  }
-  for (std::size_t i = 0; i < b.nn; ++i) {
-    const auto [l, slope] = hl::detail::bce(b.zn[i], 0.f);
-    b.dzn[i] = up_n * slope;
-    sum_n += l;
-  }
+  blocks(b.np, [&](std::size_t i, Eigen::Index k) {
+    const Map z = view(b.zp, i, k);
+    const Block e = (-z.abs()).exp();
+    view_out(b.dzp, i, k) = up_p * (hl::detail::logistic(z, e) - 1.f);
+    sum_p += ((-z).max(0.f) + e.log1p()).sum();
+  });
+  blocks(b.nn, [&](std::size_t i, Eigen::Index k) {
+    const Map z = view(b.zn, i, k);
+    const Block e = (-z.abs()).exp();
+    view_out(b.dzn, i, k) = up_n * hl::detail::logistic(z, e);
+    sum_n += (z.max(0.f) + e.log1p()).sum();
+  });
   return static_cast<float>(sum_p / static_cast<acc_t>(b.np) + sum_n / static_cast<acc_t>(b.nn));
 }
 

@@ -1,7 +1,8 @@
 # Settings shared by the project's own executables (tests, benchmarks, examples); none of this
 # reaches users of the installed package.
-# GCC 12 reports false maybe-uninitialized warnings inside its own AVX-512 intrinsics (Eigen).
-set(HOIL_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion -Wno-maybe-uninitialized)
+# GCC 12 reports false (maybe-)uninitialized warnings inside its own AVX-512 intrinsics, inlined
+# from Eigen's vectorised functions; they point into the compiler's headers, never ours.
+set(HOIL_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion -Wno-maybe-uninitialized -Wno-uninitialized)
 
 if(HOIL_SANITIZE)
   set(HOIL_SANITIZER_FLAGS -fsanitize=${HOIL_SANITIZE} -fno-omit-frame-pointer -fno-sanitize-recover=all)

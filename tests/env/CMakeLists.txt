@@ -1,0 +1,5 @@
+hoil_add_test(test_env_mujoco_model model_test.cpp)
+hoil_add_test(test_env_mujoco_views views_test.cpp)
+hoil_add_test(test_env_mujoco_dynamics dynamics_test.cpp)
+hoil_add_test(test_env_mujoco_errors errors_test.cpp)
+hoil_add_test(test_env_mujoco_vector vector_test.cpp)

@@ -49,6 +49,21 @@ concept HeterogeneousEnvironment =
     ObservationSpace<typename E::learner_space> && detail::has_reset_and_step<E> &&
     detail::has_state<E> && detail::has_views<E>;
 
+// A single-view environment, what reinforcement learning needs: PPO trains on one observation
+// space. After a step that terminated or truncated, observation() is the episode's final
+// observation (truncation bootstraps from it); the caller then resets.
+template <typename E>
+concept Environment = requires {
+  typename E::observation_space;
+  typename E::action_space;
+  typename E::action_space::value_type;
+} && ObservationSpace<typename E::observation_space> &&
+    requires(E& env, const E& cenv, const typename E::action_space::value_type& action, std::uint64_t seed) {
+      { env.reset(seed) };
+      { env.step(action) } -> std::convertible_to<StepResult>;
+      { cenv.observation() } -> std::convertible_to<typename E::observation_space::value_type>;
+    };
+
 template <typename E>
 consteval bool check_heterogeneous_environment() {
   static_assert(detail::has_environment_types<E>,

@@ -9,6 +9,8 @@
 #include <mujoco/mujoco.h>
 
 #include "hoil/core/random.hpp"
+#include "hoil/core/environment.hpp"
+#include "hoil/env/mujoco/environment.hpp"
 #include "hoil/env/mujoco/task.hpp"
 
 namespace hoil::mujoco {
@@ -111,5 +113,8 @@ struct HopperTask {
     detail::put_clipped(next, data.qvel, nv, velocity_clip);
   }
 };
+
+using Hopper = Environment<HopperTask>;
+static_assert(check_heterogeneous_environment<Hopper>());
 
 }  // namespace hoil::mujoco

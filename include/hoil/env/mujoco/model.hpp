@@ -14,6 +14,7 @@
 
 namespace hoil::mujoco {
 
+// mj_deleteModel takes a mutable pointer; the shared handle below hands out only const ones.
 struct ModelDeleter {
   void operator()(const mjModel* model) const noexcept { mj_deleteModel(const_cast<mjModel*>(model)); }
 };
@@ -61,18 +62,18 @@ struct VfsDeleter {
   mj_defaultVFS(vfs.get());
   const int size = static_cast<int>(mjcf.size());
   if (mj_makeEmptyFileVFS(vfs.get(), file_name.c_str(), size) != 0) {
-    throw error(detail::concat("MuJoCo: cannot create '", file_name, "' in the virtual file system"));
+    throw error(hoil::detail::concat("MuJoCo: cannot create '", file_name, "' in the virtual file system"));
   }
   const int index = mj_findFileVFS(vfs.get(), file_name.c_str());
   if (index < 0) {
-    throw error(detail::concat("MuJoCo: '", file_name, "' is missing from the virtual file system"));
+    throw error(hoil::detail::concat("MuJoCo: '", file_name, "' is missing from the virtual file system"));
   }
   std::memcpy(vfs->filedata[index], mjcf.data(), mjcf.size());
 
   char message[1000] = "";
   mjModel* model = mj_loadXML(file_name.c_str(), vfs.get(), message, sizeof message);
   if (!model) {
-    throw error(detail::concat("MuJoCo: the model '", file_name, "' does not compile: ", message));
+    throw error(hoil::detail::concat("MuJoCo: the model '", file_name, "' does not compile: ", message));
   }
   return SharedModel(model, ModelDeleter{});
 }

@@ -11,6 +11,8 @@
 #include <mujoco/mujoco.h>
 
 #include "hoil/core/random.hpp"
+#include "hoil/core/environment.hpp"
+#include "hoil/env/mujoco/environment.hpp"
 #include "hoil/env/mujoco/task.hpp"
 
 namespace hoil::mujoco {
@@ -133,5 +135,8 @@ struct ReacherTask {
     }
   }
 };
+
+using Reacher = Environment<ReacherTask>;
+static_assert(check_heterogeneous_environment<Reacher>());
 
 }  // namespace hoil::mujoco

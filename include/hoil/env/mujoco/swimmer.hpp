@@ -9,6 +9,8 @@
 #include <mujoco/mujoco.h>
 
 #include "hoil/core/random.hpp"
+#include "hoil/core/environment.hpp"
+#include "hoil/env/mujoco/environment.hpp"
 #include "hoil/env/mujoco/task.hpp"
 
 namespace hoil::mujoco {
@@ -87,5 +89,8 @@ struct SwimmerTask {
     detail::put(next, data.qvel, nv);
   }
 };
+
+using Swimmer = Environment<SwimmerTask>;
+static_assert(check_heterogeneous_environment<Swimmer>());
 
 }  // namespace hoil::mujoco

@@ -9,6 +9,8 @@
 #include <mujoco/mujoco.h>
 
 #include "hoil/core/random.hpp"
+#include "hoil/core/environment.hpp"
+#include "hoil/env/mujoco/environment.hpp"
 #include "hoil/env/mujoco/task.hpp"
 
 namespace hoil::mujoco {
@@ -117,5 +119,8 @@ struct Walker2dTask {
     detail::put_clipped(next, data.qvel, nv, velocity_clip);
   }
 };
+
+using Walker2d = Environment<Walker2dTask>;
+static_assert(check_heterogeneous_environment<Walker2d>());
 
 }  // namespace hoil::mujoco
