@@ -15,6 +15,7 @@ add_subdirectory(core)
 add_subdirectory(nn)
 add_subdirectory(loss)
 add_subdirectory(env)
+add_subdirectory(rl)
 add_subdirectory(compile_fail)
 add_subdirectory(package)
 

@@ -1,0 +1,407 @@
+// Proximal policy optimisation (Schulman et al. 2017) on any single-view Environment and any
+// networks that model hoil::Network, with a Gaussian or categorical action head.
+//
+// One iteration collects `rollout_steps` steps from each of the N environment copies, lets an
+// optional reward model replace the environment's rewards (adversarial imitation plugs in here),
+// computes GAE(lambda) advantages, and makes `epochs` passes of minibatch updates of the loss
+//   clipped surrogate + c_v * value error - c_H * entropy        (hoil::loss::ppo_objective)
+// with advantages normalised per minibatch, the global gradient norm clipped, and Adam's learning
+// rate decayed linearly to zero over the run. Observations in floating point are standardised
+// by a running normaliser (updated while collecting); byte observations go to the network as
+// they are (ByteInput scales them).
+#pragma once
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <concepts>
+#include <cstddef>
+#include <cstdint>
+#include <filesystem>
+#include <numeric>
+#include <optional>
+#include <span>
+#include <type_traits>
+#include <vector>
+
+#include "hoil/core/archive.hpp"
+#include "hoil/core/environment.hpp"
+#include "hoil/core/error.hpp"
+#include "hoil/core/matrix.hpp"
+#include "hoil/core/network.hpp"
+#include "hoil/core/random.hpp"
+#include "hoil/loss/objectives.hpp"
+#include "hoil/nn/adam.hpp"
+#include "hoil/nn/learning_rate.hpp"
+#include "hoil/nn/serialize.hpp"
+#include "hoil/rl/gae.hpp"
+#include "hoil/rl/gradient_clipping.hpp"
+#include "hoil/rl/policy_head.hpp"
+#include "hoil/rl/running_normalizer.hpp"
+
+namespace hoil::rl {
+
+struct PpoSettings {
+  std::size_t rollout_steps = 2048;  // per environment copy (SB3's n_steps)
+  std::size_t minibatch_size = 64;
+  std::size_t epochs = 10;
+  double gamma = 0.99;
+  double gae_lambda = 0.95;
+  double clip = 0.2;
+  double value_coefficient = 0.5;
+  double entropy_coefficient = 0.0;
+  double learning_rate = 3e-4;
+  bool decay_learning_rate = true;  // linearly to zero over the run
+  double max_gradient_norm = 0.5;
+  bool normalize_advantages = true;
+  bool normalize_observations = true;  // floating-point observations only
+  double action_clip = 1.0;            // Gaussian actions are clipped to [-clip, clip] when stepping
+  double initial_log_std = 0.0;
+};
+
+// What one iteration did, for progress output and metrics files.
+struct PpoIteration {
+  std::uint64_t iteration = 0;
+  std::uint64_t env_steps = 0;
+  double wall_seconds = 0;
+  std::size_t episodes_finished = 0;  // in this iteration
+  double episode_return_mean = std::nan("");  // environment reward, over the episodes finished
+  double mean_reward = 0;  // of the rewards PPO trained on (after any reward model)
+  double policy_loss = 0;  // the whole PPO loss, averaged over minibatches
+  double gradient_norm = 0;  // before clipping, averaged
+  double learning_rate = 0;
+};
+
+// The rollout as a reward model sees it: observations (raw, one column per step, time-major
+// t * N + n), actions, and the environment's rewards, which it may overwrite.
+template <typename Obs, typename T>
+struct RolloutView {
+  const Matrix<Obs>& observations;
+  const Matrix<T>& actions;
+  std::span<T> rewards;
+};
+
+// The default reward model: the environment's own reward.
+struct EnvironmentReward {
+  template <typename View>
+  void operator()(const View&) const noexcept {}
+};
+
+template <typename Env, typename PolicyNet, typename ValueNet, typename Head>
+class Ppo {
+  static_assert(check_network<PolicyNet>() && check_network<ValueNet>());
+  static_assert(Environment<Env>,
+                "hoil::rl::Ppo: Env must model hoil::Environment (observation_space, action_space, "
+                "reset(seed), step(action) -> StepResult, observation() const)");
+  using Space = typename Env::observation_space;
+  using Element = typename Space::element_type;
+
+public:
+  using T = typename PolicyNet::scalar_type;
+  using Input = typename PolicyNet::input_scalar;
+  static_assert(std::is_same_v<typename ValueNet::scalar_type, T> && std::is_same_v<typename Head::scalar_type, T>,
+                "hoil::rl::Ppo: policy, value network and head must use one scalar type");
+  static_assert(std::is_same_v<typename ValueNet::input_scalar, Input> && std::is_same_v<Element, Input>,
+                "hoil::rl::Ppo: the networks' input scalar must be the observation's element type");
+  static_assert(PolicyNet::input_size == Space{}.flat_size() && ValueNet::input_size == Space{}.flat_size(),
+                "hoil::rl::Ppo: the networks' input size must be the observation size");
+  static_assert(PolicyNet::output_size == Head::output_size,
+                "hoil::rl::Ppo: the policy network's output size must be the head's (actions or logits)");
+  static_assert(ValueNet::output_size == 1, "hoil::rl::Ppo: the value network has one output");
+  static_assert(std::is_same_v<typename Env::action_space, typename Head::action_space>,
+                "hoil::rl::Ppo: the head's action space must be the environment's");
+  static constexpr bool normalizable = std::is_floating_point_v<Element>;
+  static constexpr std::size_t features = Space{}.flat_size();
+
+  // `total_env_steps` sizes the learning-rate schedule. Every copy of `environments` is reset
+  // with a seed derived from (seed, copy).
+  Ppo(std::vector<Env> environments, PpoSettings settings, std::uint64_t seed, std::uint64_t total_env_steps)
+      : settings_(validated(settings, environments.size())),
+        environments_(std::move(environments)),
+        policy_(Rng::derive(seed, 1).next()),
+        value_(Rng::derive(seed, 2).next()),
+        head_(make_head(settings_)),
+        normalizer_(features),
+        rng_(Rng::derive(seed, 3)),
+        policy_optimizer_(PolicyNet::parameter_count, {.learning_rate = settings_.learning_rate}, schedule(total_env_steps)),
+        head_optimizer_(std::max<std::size_t>(1, head_.parameters().size()), {.learning_rate = settings_.learning_rate},
+                        schedule(total_env_steps)),
+        value_optimizer_(ValueNet::parameter_count, {.learning_rate = settings_.learning_rate}, schedule(total_env_steps)),
+        episode_returns_(environments_.size(), 0.0) {
+    for (std::size_t n = 0; n < environments_.size(); ++n) environments_[n].reset(Rng::derive(seed, 100 + n).next());
+    const auto total = Eigen::Index(settings_.rollout_steps * environments_.size());
+    raw_observations_.resize(Eigen::Index(features), total);
+    actions_.resize(Eigen::Index(Head::action_rows), total);
+    for (auto* v : {&rewards_, &values_, &log_probs_, &truncation_values_, &advantages_, &returns_}) {
+      v->assign(std::size_t(total), T(0));
+    }
+    terminated_.assign(std::size_t(total), 0);
+    truncated_.assign(std::size_t(total), 0);
+  }
+
+  // One iteration: collect a rollout, then update. `reward_model(RolloutView&)` may replace rewards.
+  template <typename RewardModel = EnvironmentReward>
+  PpoIteration iterate(RewardModel&& reward_model = {}) {
+    const auto start = std::chrono::steady_clock::now();
+    PpoIteration report;
+    collect(report);
+    RolloutView<Element, T> view{raw_observations_, actions_, rewards_};
+    reward_model(view);
+    for (const T r : rewards_) {
+      if (!std::isfinite(static_cast<double>(r))) {
+        throw error("hoil::rl::Ppo: the reward model produced a non-finite reward");
+      }
+    }
+    report.mean_reward = std::accumulate(rewards_.begin(), rewards_.end(), 0.0) / double(rewards_.size());
+    advantages_and_returns();
+    update(report);
+    env_steps_ += rewards_.size();
+    wall_seconds_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    report.iteration = ++iterations_;
+    report.env_steps = env_steps_;
+    report.wall_seconds = wall_seconds_;
+    report.learning_rate = policy_optimizer_.current_learning_rate();
+    return report;
+  }
+
+  // The deterministic policy (the Gaussian's mean, the most probable action) on `episodes`
+  // episodes of `env`, seeded from `seed`: each episode's environment return.
+  std::vector<double> evaluate(Env env, std::size_t episodes, std::uint64_t seed, std::size_t max_steps = 100000) {
+    std::vector<double> returns;
+    Matrix<Input> raw(static_cast<Eigen::Index>(features), 1);
+    Matrix<T> action;
+    for (std::size_t e = 0; e < episodes; ++e) {
+      env.reset(Rng::derive(seed, e).next());
+      double total = 0;
+      for (std::size_t t = 0; t < max_steps; ++t) {
+        write_observation(env, raw, 0);
+        head_.mode(policy_.forward(network_input(raw)), action);
+        const StepResult r = env.step(head_.to_action(action, 0, settings_.action_clip));
+        total += r.reward;
+        if (r.terminated || r.truncated) break;
+      }
+      returns.push_back(total);
+    }
+    return returns;
+  }
+
+  // The policy network, head and observation normaliser: what acting needs.
+  void save_policy(const std::filesystem::path& path) const {
+    ArchiveWriter writer;
+    nn::write_parameters(writer, "policy/", policy_);
+    nn::write_parameters(writer, "head/", head_);
+    normalizer_.save_state(writer, "normalizer/");
+    writer.write(path);
+  }
+  void load_policy(const std::filesystem::path& path) {
+    const ArchiveReader reader(path);
+    auto policy = nn::read_parameters(reader, "policy/", policy_);
+    auto head = nn::read_parameters(reader, "head/", head_);
+    RunningNormalizer<T> normalizer(features);
+    normalizer.load_state(reader, "normalizer/");
+    nn::commit_parameters(policy_, policy);
+    nn::commit_parameters(head_, head);
+    normalizer_ = normalizer;
+  }
+
+  [[nodiscard]] PolicyNet& policy() noexcept { return policy_; }
+  [[nodiscard]] ValueNet& value() noexcept { return value_; }
+  [[nodiscard]] Head& head() noexcept { return head_; }
+  [[nodiscard]] const RunningNormalizer<T>& normalizer() const noexcept { return normalizer_; }
+  [[nodiscard]] std::uint64_t env_steps() const noexcept { return env_steps_; }
+  [[nodiscard]] const PpoSettings& settings() const noexcept { return settings_; }
+
+private:
+  using Schedule = nn::LinearDecay;
+
+  static PpoSettings validated(const PpoSettings& s, std::size_t copies) {
+    const auto bad = [](const char* what) {
+      throw invalid_argument(hoil::detail::concat("hoil::rl::Ppo: ", what));
+    };
+    if (copies == 0) bad("needs at least one environment copy");
+    if (s.rollout_steps == 0 || s.minibatch_size == 0 || s.epochs == 0) bad("rollout_steps, minibatch_size and epochs must be positive");
+    if (s.minibatch_size > s.rollout_steps * copies) bad("minibatch_size is larger than a rollout (rollout_steps x copies)");
+    if (!(s.gamma > 0 && s.gamma <= 1) || !(s.gae_lambda >= 0 && s.gae_lambda <= 1)) bad("gamma must be in (0, 1] and gae_lambda in [0, 1]");
+    if (!(s.clip > 0) || !(s.learning_rate > 0) || !(s.max_gradient_norm > 0) || !(s.action_clip > 0)) {
+      bad("clip, learning_rate, max_gradient_norm and action_clip must be positive");
+    }
+    return s;
+  }
+
+  Schedule schedule(std::uint64_t total_env_steps) const {
+    const std::uint64_t rollout = settings_.rollout_steps * environments_.size();
+    const std::uint64_t iterations = std::max<std::uint64_t>(1, (total_env_steps + rollout - 1) / rollout);
+    const std::uint64_t minibatches = std::max<std::uint64_t>(1, rollout / settings_.minibatch_size);
+    return {.total_steps = iterations * settings_.epochs * minibatches,
+            .final_fraction = settings_.decay_learning_rate ? 0.0 : 1.0};
+  }
+
+  static Head make_head(const PpoSettings& s) {
+    if constexpr (std::is_constructible_v<Head, double>) return Head(s.initial_log_std);
+    else return Head();
+  }
+
+  void write_observation(const Env& env, Matrix<Input>& raw, Eigen::Index column) const {
+    const auto observation = env.observation();
+    require_size("hoil::rl::Ppo: observation size", std::ranges::size(observation), features);
+    std::ranges::copy(observation, raw.col(column).data());
+  }
+
+  // The network's input for raw observations (standardised when floating point and enabled).
+  const Matrix<Input>& network_input(const Matrix<Input>& raw) {
+    if constexpr (normalizable) {
+      if (settings_.normalize_observations) {
+        normalizer_.normalize(raw, normalized_);
+        return normalized_;
+      }
+    }
+    return raw;
+  }
+
+  void collect(PpoIteration& report) {
+    const std::size_t copies = environments_.size();
+    Matrix<Input> step_observations(static_cast<Eigen::Index>(features), static_cast<Eigen::Index>(copies));
+    Matrix<Input> final_observation(static_cast<Eigen::Index>(features), 1);
+    Matrix<T> step_actions, logp;
+    double finished_return_sum = 0;
+    for (std::size_t t = 0; t < settings_.rollout_steps; ++t) {
+      for (std::size_t n = 0; n < copies; ++n) write_observation(environments_[n], step_observations, Eigen::Index(n));
+      if constexpr (normalizable) {
+        if (settings_.normalize_observations) normalizer_.update(step_observations);
+      }
+      const Matrix<Input>& input = network_input(step_observations);
+      const Matrix<T>& out = policy_.forward(input);
+      head_.sample(out, rng_, step_actions);
+      head_.log_prob(out, step_actions, logp);
+      const Matrix<T>& v = value_.forward(input);
+      const auto first = Eigen::Index(t * copies);
+      raw_observations_.middleCols(first, Eigen::Index(copies)) = step_observations;
+      actions_.middleCols(first, Eigen::Index(copies)) = step_actions;
+      for (std::size_t n = 0; n < copies; ++n) {
+        const std::size_t i = t * copies + n;
+        values_[i] = v(0, Eigen::Index(n));
+        log_probs_[i] = logp(0, Eigen::Index(n));
+        const StepResult r = environments_[n].step(head_.to_action(step_actions, Eigen::Index(n), settings_.action_clip));
+        if (!std::isfinite(r.reward)) {
+          throw error(hoil::detail::concat("hoil::rl::Ppo: environment copy ", n, " returned a non-finite reward"));
+        }
+        rewards_[i] = T(r.reward);
+        terminated_[i] = r.terminated;
+        truncated_[i] = r.truncated;
+        episode_returns_[n] += r.reward;
+        if (r.truncated && !r.terminated) {
+          write_observation(environments_[n], final_observation, 0);
+          truncation_values_[i] = value_.forward(network_input(final_observation))(0, 0);
+        }
+        if (r.terminated || r.truncated) {
+          finished_return_sum += episode_returns_[n];
+          ++report.episodes_finished;
+          episode_returns_[n] = 0;
+          environments_[n].reset(rng_.next());
+        }
+      }
+    }
+    for (std::size_t n = 0; n < copies; ++n) write_observation(environments_[n], step_observations, Eigen::Index(n));
+    const Matrix<T>& last = value_.forward(network_input(step_observations));
+    last_values_.assign(last.data(), last.data() + last.size());
+    if (report.episodes_finished > 0) report.episode_return_mean = finished_return_sum / double(report.episodes_finished);
+  }
+
+  void advantages_and_returns() {
+    const GaeInputs<T> in{.steps = settings_.rollout_steps,
+                          .copies = environments_.size(),
+                          .rewards = rewards_,
+                          .values = values_,
+                          .terminated = terminated_,
+                          .truncated = truncated_,
+                          .truncation_values = truncation_values_,
+                          .last_values = last_values_};
+    compute_gae<T>(in, {.gamma = settings_.gamma, .lambda = settings_.gae_lambda}, advantages_, returns_);
+  }
+
+  void update(PpoIteration& report) {
+    namespace hl = hoil::loss;
+    const std::size_t total = rewards_.size();
+    const std::size_t m = settings_.minibatch_size;
+    std::vector<std::size_t> order(total);
+    std::iota(order.begin(), order.end(), std::size_t(0));
+    Matrix<Input> raw(static_cast<Eigen::Index>(features), static_cast<Eigen::Index>(m));
+    Matrix<T> actions(static_cast<Eigen::Index>(Head::action_rows), static_cast<Eigen::Index>(m));
+    Matrix<T> logp, entropies, dout;
+    std::vector<T> old_logp(m), advantages(m), returns(m), dlogp(m), dvalue(m), dentropy(m);
+    const hl::ppo_options<T> options{.clip = settings_.clip,
+                                     .value_coefficient = settings_.value_coefficient,
+                                     .entropy_coefficient = settings_.entropy_coefficient};
+    std::size_t minibatches = 0;
+    double loss_sum = 0, norm_sum = 0;
+    for (std::size_t epoch = 0; epoch < settings_.epochs; ++epoch) {
+      for (std::size_t i = total; i > 1; --i) std::swap(order[i - 1], order[rng_.below(i)]);
+      for (std::size_t start = 0; start + m <= total; start += m) {
+        for (std::size_t k = 0; k < m; ++k) {
+          const std::size_t j = order[start + k];
+          raw.col(Eigen::Index(k)) = raw_observations_.col(Eigen::Index(j));
+          actions.col(Eigen::Index(k)) = actions_.col(Eigen::Index(j));
+          old_logp[k] = log_probs_[j];
+          advantages[k] = advantages_[j];
+          returns[k] = returns_[j];
+        }
+        if (settings_.normalize_advantages) standardize(advantages);
+        policy_.zero_gradients();
+        value_.zero_gradients();
+        head_.zero_gradients();
+        const Matrix<Input>& input = network_input(raw);
+        const Matrix<T>& out = policy_.forward(input);
+        head_.log_prob(out, actions, logp);
+        head_.entropy(out, entropies);
+        const Matrix<T>& v = value_.forward(input);
+        const T loss = hl::ppo_objective(hl::logits<0>(logp, dlogp, "new log-probabilities"),
+                                         old_logp, advantages, hl::logits<1>(v, dvalue, "values"), returns,
+                                         hl::logits<2>(entropies, dentropy, "entropies"), options)
+                           .evaluate();
+        value_.backward(Eigen::Map<const Matrix<T>>(dvalue.data(), 1, Eigen::Index(m)));
+        head_.backward(out, actions, Eigen::Map<const Matrix<T>>(dlogp.data(), 1, Eigen::Index(m)),
+                       Eigen::Map<const Matrix<T>>(dentropy.data(), 1, Eigen::Index(m)), dout);
+        policy_.backward(dout);
+        norm_sum += clip_gradient_norm<T>({policy_.gradients(), head_.gradients(), value_.gradients()},
+                                          settings_.max_gradient_norm);
+        policy_optimizer_.step(policy_.parameters(), policy_.gradients());
+        if (!head_.parameters().empty()) head_optimizer_.step(head_.parameters(), head_.gradients());
+        value_optimizer_.step(value_.parameters(), value_.gradients());
+        loss_sum += double(loss);
+        ++minibatches;
+      }
+    }
+    report.policy_loss = loss_sum / double(minibatches);
+    report.gradient_norm = norm_sum / double(minibatches);
+  }
+
+  static void standardize(std::vector<T>& x) {
+    double mean = 0, squares = 0;
+    for (const T v : x) mean += double(v);
+    mean /= double(x.size());
+    for (const T v : x) squares += (double(v) - mean) * (double(v) - mean);
+    const double scale = 1.0 / (std::sqrt(squares / double(x.size())) + 1e-8);
+    for (T& v : x) v = T((double(v) - mean) * scale);
+  }
+
+  PpoSettings settings_;
+  std::vector<Env> environments_;
+  PolicyNet policy_;
+  ValueNet value_;
+  Head head_;
+  RunningNormalizer<T> normalizer_;
+  Rng rng_;
+  nn::Adam<T, Schedule> policy_optimizer_, head_optimizer_, value_optimizer_;
+  std::vector<double> episode_returns_;
+
+  Matrix<Input> raw_observations_;
+  Matrix<Input> normalized_;
+  Matrix<T> actions_;
+  std::vector<T> rewards_, values_, log_probs_, truncation_values_, advantages_, returns_, last_values_;
+  std::vector<std::uint8_t> terminated_, truncated_;
+  std::uint64_t env_steps_ = 0;
+  std::uint64_t iterations_ = 0;
+  double wall_seconds_ = 0;
+};
+
+}  // namespace hoil::rl

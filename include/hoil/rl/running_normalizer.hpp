@@ -1,0 +1,97 @@
+// RunningNormalizer: per-feature running mean and variance of observations (Chan et al.'s
+// parallel update of Welford's algorithm, so a batch, or another process's statistics, merges in
+// one step), used to standardise a policy's inputs: clip((x - mean) / sqrt(var + eps), +-clip).
+// This is what PPO implementations call observation normalisation (SB3's VecNormalize).
+#pragma once
+
+#include <algorithm>
+#include <cmath>
+#include <cstddef>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "hoil/core/archive.hpp"
+#include "hoil/core/error.hpp"
+#include "hoil/core/matrix.hpp"
+
+namespace hoil::rl {
+
+template <typename T>
+class RunningNormalizer {
+public:
+  struct Settings {
+    double clip = 10.0;      // SB3's default clip_obs
+    double epsilon = 1e-8;   // keeps constant features finite
+  };
+
+  explicit RunningNormalizer(std::size_t features, Settings settings = {})
+      : settings_(settings), mean_(features, 0.0), m2_(features, 0.0) {}
+
+  [[nodiscard]] std::size_t features() const noexcept { return mean_.size(); }
+  [[nodiscard]] double count() const noexcept { return count_; }
+  [[nodiscard]] double mean(std::size_t i) const { return mean_.at(i); }
+  [[nodiscard]] double variance(std::size_t i) const { return count_ > 0 ? m2_.at(i) / count_ : 1.0; }
+
+  // Adds the columns of `batch` (features x B) to the statistics.
+  void update(const MatrixRef<T>& batch) {
+    require_size("RunningNormalizer::update feature count", static_cast<std::size_t>(batch.rows()), features());
+    const auto n = static_cast<double>(batch.cols());
+    if (n == 0) return;
+    for (std::size_t i = 0; i < features(); ++i) {
+      const auto row = batch.row(Eigen::Index(i)).template cast<double>();
+      const double batch_mean = row.mean();
+      const double batch_m2 = (row.array() - batch_mean).square().sum();
+      merge(i, n, batch_mean, batch_m2);
+    }
+    count_ += n;
+  }
+
+  // out = clip((batch - mean) / sqrt(var + eps)), column by column.
+  void normalize(const MatrixRef<T>& batch, Matrix<T>& out) const {
+    require_size("RunningNormalizer::normalize feature count", static_cast<std::size_t>(batch.rows()), features());
+    out.resize(batch.rows(), batch.cols());
+    const T clip = T(settings_.clip);
+    for (std::size_t i = 0; i < features(); ++i) {
+      const T shift = T(mean_[i]);
+      const T scale = T(1.0 / std::sqrt(variance(i) + settings_.epsilon));
+      out.row(Eigen::Index(i)) =
+          ((batch.row(Eigen::Index(i)).array() - shift) * scale).max(-clip).min(clip).matrix();
+    }
+  }
+
+  void save_state(ArchiveWriter& writer, std::string_view prefix) const {
+    const std::string p(prefix);
+    writer.add_scalar<double>(p + "count", count_);
+    writer.add<double>(p + "mean", mean_);
+    writer.add<double>(p + "m2", m2_);
+  }
+
+  void load_state(const ArchiveReader& reader, std::string_view prefix) {
+    const std::string p(prefix);
+    const double count = reader.scalar<double>(p + "count");
+    auto mean = reader.values<double>(p + "mean", features());
+    auto m2 = reader.values<double>(p + "m2", features());
+    if (!(count >= 0) || !std::ranges::all_of(m2, [](double v) { return v >= 0; })) {
+      reader.fail_field(p + "m2", "holds a negative count or variance");
+    }
+    count_ = count;
+    mean_ = std::move(mean);
+    m2_ = std::move(m2);
+  }
+
+private:
+  void merge(std::size_t i, double n, double batch_mean, double batch_m2) {
+    const double total = count_ + n;
+    const double delta = batch_mean - mean_[i];
+    mean_[i] += delta * n / total;
+    m2_[i] += batch_m2 + delta * delta * count_ * n / total;
+  }
+
+  Settings settings_;
+  std::vector<double> mean_;
+  std::vector<double> m2_;
+  double count_ = 0.0;
+};
+
+}  // namespace hoil::rl

@@ -1,0 +1,3 @@
+hoil_add_test(test_rl_gae gae_test.cpp)
+hoil_add_test(test_rl_normalizer normalizer_test.cpp)
+hoil_add_test(test_rl_ppo_learning ppo_learning_test.cpp)

@@ -1,0 +1,32 @@
+// The running normaliser merges batches exactly as one batch of all the data would give, and
+// standardises and clips.
+#include "check.hpp"
+#include "gradient_check.hpp"
+#include "hoil/rl/running_normalizer.hpp"
+
+int main() {
+  return hoil::test::run("normalizer_test", [] {
+    hoil::Rng rng(1);
+    hoil::Matrix<double> all = hoil::test::random_matrix(3, 50, rng, 2.0);
+    all.row(1).array() += 5.0;
+    hoil::rl::RunningNormalizer<double> normalizer(3);
+    normalizer.update(all.leftCols(7));
+    normalizer.update(all.middleCols(7, 30));
+    normalizer.update(all.rightCols(13));
+    HOIL_CHECK(normalizer.count() == 50);
+    for (int i = 0; i < 3; ++i) {
+      const double mean = all.row(i).mean();
+      const double variance = (all.row(i).array() - mean).square().mean();
+      HOIL_CHECK_CLOSE(normalizer.mean(std::size_t(i)), mean, 1e-12, 1e-12);
+      HOIL_CHECK_CLOSE(normalizer.variance(std::size_t(i)), variance, 1e-12, 1e-12);
+    }
+    hoil::Matrix<double> out;
+    normalizer.normalize(all, out);
+    HOIL_CHECK_CLOSE(out.row(1).mean(), 0.0, 0, 1e-9);
+    HOIL_CHECK_CLOSE((out.row(1).array().square()).mean(), 1.0, 1e-6, 0);
+    hoil::Matrix<double> far = hoil::Matrix<double>::Constant(3, 1, 1e6);
+    normalizer.normalize(far, out);
+    HOIL_CHECK(out.maxCoeff() == 10.0);  // clipped
+    HOIL_CHECK_THROWS(hoil::invalid_argument, normalizer.update(hoil::Matrix<double>::Zero(2, 1)), "feature count");
+  });
+}

@@ -1,0 +1,97 @@
+// PPO clearly beats a random policy within seconds: a continuous reaching task (Gaussian head)
+// and a discrete corridor (categorical head); the saved policy acts the same after a reload;
+// same seed, same training.
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <numeric>
+
+#include "check.hpp"
+#include "hoil/nn/mlp.hpp"
+#include "hoil/rl/ppo.hpp"
+#include "toy_environments.hpp"
+
+namespace {
+
+using namespace hoil;
+using Net = nn::Mlp<float, nn::Tanh, 2, 32, 32, 1>;
+
+template <typename Env, typename Policy>
+double random_policy_return(std::size_t episodes, Policy&& act) {
+  Env env;
+  Rng rng(99);
+  double total = 0;
+  for (std::size_t e = 0; e < episodes; ++e) {
+    env.reset(rng.next());
+    for (;;) {
+      const StepResult r = env.step(act(rng));
+      total += r.reward;
+      if (r.terminated || r.truncated) break;
+    }
+  }
+  return total / double(episodes);
+}
+
+double mean(const std::vector<double>& v) { return std::accumulate(v.begin(), v.end(), 0.0) / double(v.size()); }
+
+const rl::PpoSettings small{.rollout_steps = 128, .minibatch_size = 64, .epochs = 4, .gamma = 0.95,
+                            .learning_rate = 3e-3, .max_gradient_norm = 0.5};
+
+template <typename Agent>
+double train(Agent& agent, int iterations) {
+  for (int i = 0; i < iterations; ++i) agent.iterate();
+  return 0;
+}
+
+void reach_goal() {
+  using Agent = rl::Ppo<test::ReachGoal, nn::Mlp<float, nn::Tanh, 2, 32, 32, 1>, Net, rl::GaussianHead<float, 1>>;
+  const auto start = std::chrono::steady_clock::now();
+  Agent agent(std::vector<test::ReachGoal>(4), small, 1, 40 * 512);
+  train(agent, 40);
+  const double trained = mean(agent.evaluate(test::ReachGoal{}, 20, 7));
+  const double random = random_policy_return<test::ReachGoal>(
+      200, [](Rng& rng) { return Box<1>::value_type{float(rng.uniform(-1, 1))}; });
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  std::printf("reach goal: random %.2f, PPO %.2f after %llu steps (%.1f s)\n", random, trained,
+              static_cast<unsigned long long>(agent.env_steps()), seconds);
+  HOIL_CHECK_MSG(trained > random / 3, "PPO on ReachGoal: " + std::to_string(trained) + " vs random " + std::to_string(random));
+
+  // Save, reload into another agent, act identically.
+  const auto file = std::filesystem::temp_directory_path() / "hoil_ppo_test_policy.hoil";
+  agent.save_policy(file);
+  Agent other(std::vector<test::ReachGoal>(1), small, 2, 512);
+  other.load_policy(file);
+  HOIL_CHECK(other.evaluate(test::ReachGoal{}, 5, 11) == agent.evaluate(test::ReachGoal{}, 5, 11));
+  std::filesystem::remove(file);
+
+  // Same seed, same training.
+  Agent a(std::vector<test::ReachGoal>(2), small, 5, 1024), b(std::vector<test::ReachGoal>(2), small, 5, 1024);
+  for (int i = 0; i < 2; ++i) {
+    a.iterate();
+    b.iterate();
+  }
+  HOIL_CHECK(std::ranges::equal(a.policy().parameters(), b.policy().parameters()));
+}
+
+void corridor() {
+  using Agent = rl::Ppo<test::Corridor, nn::Mlp<float, nn::Tanh, 2, 32, 32, 2>, Net, rl::CategoricalHead<float, 2>>;
+  Agent agent(std::vector<test::Corridor>(4), {.rollout_steps = 128, .minibatch_size = 64, .epochs = 4, .gamma = 0.95,
+                                               .entropy_coefficient = 0.01, .learning_rate = 3e-3},
+              3, 30 * 512);
+  train(agent, 30);
+  const double trained = mean(agent.evaluate(test::Corridor{}, 5, 7));
+  const double random = random_policy_return<test::Corridor>(
+      500, [](Rng& rng) { return Discrete<2>::value_type(rng.below(2)); });
+  std::printf("corridor: random %.3f, PPO %.3f after %llu steps\n", random, trained,
+              static_cast<unsigned long long>(agent.env_steps()));
+  HOIL_CHECK_MSG(trained == 1.0 && random < 0.5, "PPO on Corridor: " + std::to_string(trained) + " vs random " + std::to_string(random));
+}
+
+}  // namespace
+
+int main() {
+  return hoil::test::run("ppo_learning_test", [] {
+    reach_goal();
+    corridor();
+  });
+}
