@@ -10,6 +10,7 @@ packages=(
   libqhull-dev libgl-dev    # named by Debian's MuJoCo CMake config (include dir, OpenGL)
   libbenchmark-dev          # Google Benchmark, for benchmarks/
   libcli11-dev              # command lines of the examples
+  nlohmann-json3-dev        # the examples' summary.json
 )
 
 missing=()

@@ -16,6 +16,7 @@ add_subdirectory(nn)
 add_subdirectory(loss)
 add_subdirectory(env)
 add_subdirectory(rl)
+add_subdirectory(data)
 add_subdirectory(compile_fail)
 add_subdirectory(package)
 

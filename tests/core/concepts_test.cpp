@@ -10,6 +10,7 @@
 #include "hoil/core/network.hpp"
 #include "hoil/core/optimizer.hpp"
 #include "hoil/core/query_strategy.hpp"
+#include "hoil/core/single_view.hpp"
 #include "hoil/core/spaces/box.hpp"
 #include "hoil/core/spaces/discrete.hpp"
 #include "hoil/nn/adam.hpp"
@@ -59,6 +60,27 @@ static_assert(check_network<nn::Mlp<double, nn::Relu, 3, 1>>());
 static_assert(Optimizer<nn::Adam<float>> && Optimizer<nn::Sgd<double>> && check_optimizer<nn::Adam<double>>());
 static_assert(!HeterogeneousEnvironment<Box<3>> && !Network<Box<3>> && !Optimizer<Box<3>> && !QueryStrategy<Box<3>>);
 
+// A single view of a heterogeneous environment is an Environment on that view's space; the
+// learner's view offers no way back to the expert's.
+static_assert(Environment<ExpertView<LineWalk>> && Environment<LearnerView<LineWalk>>);
+static_assert(std::is_same_v<LearnerView<LineWalk>::observation_space, LineWalk::learner_space>);
+template <typename V>
+concept reaches_state = requires(const V& v) { v.state(); };
+template <typename V>
+concept reaches_expert_view = requires(const V& v, const LineWalk::state_type& s) { v.expert_view(s); };
+static_assert(!reaches_state<LearnerView<LineWalk>> && !reaches_expert_view<LearnerView<LineWalk>>);
+static_assert(reaches_state<LineWalk> && reaches_expert_view<LineWalk>);  // the probes can succeed
+
+void views_observe_their_side() {
+  ExpertView<LineWalk> expert;
+  LearnerView<LineWalk> learner;
+  expert.reset(3);
+  learner.reset(3);
+  expert.step(1);
+  learner.step(1);
+  HOIL_CHECK(expert.observation()[0] + learner.observation()[0] == 10.0f);
+}
+
 void toy_models_work() {
   LineWalk env;
   env.reset(3);
@@ -77,4 +99,9 @@ void toy_models_work() {
 
 }  // namespace
 
-int main() { return hoil::test::run("concepts_test", toy_models_work); }
+int main() {
+  return hoil::test::run("concepts_test", [] {
+    toy_models_work();
+    views_observe_their_side();
+  });
+}

@@ -1,0 +1,26 @@
+// PPO settings for training experts on the MuJoCo tasks' full observation. The common values are
+// those of the PPO paper's MuJoCo benchmark (Schulman et al. 2017, table 3: 2048 steps per
+// rollout, 10 epochs, minibatch 64, Adam 3e-4, gamma 0.99, lambda 0.95, clip 0.2, 64-64 tanh
+// networks, learning rate annealed to zero), which Stable-Baselines3 also uses as its defaults.
+// Per-task changes say where they come from.
+#pragma once
+
+#include <string_view>
+
+#include <hoil/rl/ppo.hpp>
+
+namespace hoil::examples {
+
+inline rl::PpoSettings ppo_defaults(std::string_view task) {
+  rl::PpoSettings s{.rollout_steps = 2048, .minibatch_size = 64, .epochs = 10, .gamma = 0.99, .gae_lambda = 0.95,
+                    .clip = 0.2, .value_coefficient = 0.5, .entropy_coefficient = 0.0, .learning_rate = 3e-4,
+                    .decay_learning_rate = true, .max_gradient_norm = 0.5, .normalize_advantages = true,
+                    .normalize_observations = true, .action_clip = 1.0, .initial_log_std = 0.0};
+  // Swimmer rewards long horizons: rl-baselines3-zoo's tuned PPO for Swimmer uses gamma 0.9999.
+  if (task == "Swimmer") s.gamma = 0.9999;
+  // Humanoid's actions are gear-scaled torques in [-0.4, 0.4] (its control range).
+  if (task == "Humanoid") s.action_clip = 0.4;
+  return s;
+}
+
+}  // namespace hoil::examples
