@@ -3,11 +3,11 @@
 #pragma once
 
 #include "hoil/loss/bce.hpp"
+#include "hoil/loss/block.hpp"
 #include "hoil/loss/expression.hpp"
 #include "hoil/loss/importance_weights.hpp"
 #include "hoil/loss/leaves.hpp"
 #include "hoil/loss/objectives.hpp"
 #include "hoil/loss/ppo_terms.hpp"
 #include "hoil/loss/rejection.hpp"
-#include "hoil/loss/scalar.hpp"
 #include "hoil/loss/weighting.hpp"

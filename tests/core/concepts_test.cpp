@@ -62,7 +62,7 @@ static_assert(!HeterogeneousEnvironment<Box<3>> && !Network<Box<3>> && !Optimize
 
 // A single view of a heterogeneous environment is an Environment on that view's space; the
 // learner's view offers no way back to the expert's.
-static_assert(Environment<ExpertView<LineWalk>> && Environment<LearnerView<LineWalk>>);
+static_assert(SingleViewEnvironment<ExpertView<LineWalk>> && SingleViewEnvironment<LearnerView<LineWalk>>);
 static_assert(std::is_same_v<LearnerView<LineWalk>::observation_space, LineWalk::learner_space>);
 template <typename V>
 concept reaches_state = requires(const V& v) { v.state(); };

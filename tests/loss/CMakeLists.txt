@@ -1,20 +1,10 @@
 # Loss expressions: values and gradients against closed forms and finite differences, saturation,
-# composition, errors; and every public loss header compiled on its own.
+# composition, block boundaries, errors. That each public header compiles on its own is checked
+# for the whole library by headers_compile_alone (tests/CMakeLists.txt).
 hoil_add_test(test_loss_bce bce_test.cpp LABELS loss)
 hoil_add_test(test_loss_importance_weights importance_weights_test.cpp LABELS loss)
 hoil_add_test(test_loss_rejection rejection_test.cpp LABELS loss)
 hoil_add_test(test_loss_ppo_terms ppo_terms_test.cpp LABELS loss)
 hoil_add_test(test_loss_objectives objectives_test.cpp LABELS loss)
 hoil_add_test(test_loss_errors errors_test.cpp LABELS loss)
-
-set(hoil_loss_headers loss bce expression importance_weights leaves objectives ppo_terms rejection scalar weighting)
-foreach(header IN LISTS hoil_loss_headers)
-  if(header STREQUAL "loss")
-    set(include_line "#include <hoil/loss.hpp>")
-  else()
-    set(include_line "#include <hoil/loss/${header}.hpp>")
-  endif()
-  set(source ${CMAKE_CURRENT_BINARY_DIR}/standalone_${header}.cpp)
-  file(CONFIGURE OUTPUT ${source} CONTENT "${include_line}\nint main() { return 0; }\n")
-  hoil_add_test(test_loss_header_${header} ${source} LABELS loss)
-endforeach()
+hoil_add_test(test_loss_block_boundaries block_boundaries_test.cpp LABELS loss)

@@ -62,6 +62,6 @@ private:
   int steps_ = 0;
 };
 
-static_assert(Environment<ReachGoal> && Environment<Corridor>);
+static_assert(SingleViewEnvironment<ReachGoal> && SingleViewEnvironment<Corridor>);
 
 }  // namespace hoil::test

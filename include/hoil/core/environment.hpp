@@ -53,7 +53,7 @@ concept HeterogeneousEnvironment =
 // space. After a step that terminated or truncated, observation() is the episode's final
 // observation (truncation bootstraps from it); the caller then resets.
 template <typename E>
-concept Environment = requires {
+concept SingleViewEnvironment = requires {
   typename E::observation_space;
   typename E::action_space;
   typename E::action_space::value_type;

@@ -1,5 +1,5 @@
 // One view of a HeterogeneousEnvironment as a single-view Environment, for reinforcement
-// learning on that view: ExpertView<E> (O_E; the auxiliary policy pi_1 and the baselines that
+// learning on that view (a SingleViewEnvironment): ExpertView<E> (O_E; the auxiliary policy pi_1 and the baselines that
 // act on O_E), LearnerView<E> (O_L; pi_2 and PPO on the true reward), FullView<E> (the task's
 // full observation, for training experts). A LearnerView gives no access to the environment it
 // wraps, so code that holds one cannot reach O_E through it.

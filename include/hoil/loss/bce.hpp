@@ -11,8 +11,8 @@
 #include <type_traits>
 
 #include "hoil/core/error.hpp"
+#include "hoil/loss/block.hpp"
 #include "hoil/loss/leaves.hpp"
-#include "hoil/loss/scalar.hpp"
 
 namespace hoil::loss {
 
@@ -22,7 +22,9 @@ enum class class_label { negative, positive };
 template <std::floating_point T>
 struct scalar_label {
   T y;
-  [[nodiscard]] T value(std::size_t) const noexcept { return y; }
+  Eigen::Index size = 0;
+  void load(const block_range& r) noexcept { size = r.size; }
+  [[nodiscard]] auto values() const noexcept { return block_array<T>::Constant(size, y); }
 };
 
 template <leaf Z, typename Y>
@@ -34,12 +36,17 @@ struct bce_node : elementwise_base {
   Y y;  // scalar_label or constant_leaf (soft or per-sample labels); never differentiated
 
   [[nodiscard]] std::size_t size() const noexcept { return z.size(); }
-  [[nodiscard]] scalar value(std::size_t i) const noexcept { return detail::bce_value(z.value(i), y.value(i)); }
-  template <typename Acc>
-  scalar value_backprop(std::size_t i, scalar upstream, Acc& acc) const noexcept {
-    const auto [l, slope] = detail::bce(z.value(i), y.value(i));
-    z.backprop(i, upstream * slope, acc);
-    return l;
+  block_array<scalar> e;  // exp(-|z|) of the current block
+
+  void load(const block_range& r) {
+    z.load(r);
+    y.load(r);
+    e = (-z.values().abs()).exp();
+  }
+  [[nodiscard]] auto values() const { return detail::bce_values(z.values(), e, y.values()); }
+  template <typename Up, typename Sink>
+  void backprop(const Eigen::ArrayBase<Up>& upstream, Sink& sink) const {
+    z.backprop(upstream * (detail::logistic(z.values(), e) - y.values()), sink);
   }
   void prepare(evaluation_context<scalar>&) noexcept {}
   template <typename F>
@@ -52,7 +59,7 @@ struct bce_node : elementwise_base {
 template <leaf Z>
 auto bce(const Z& z, class_label label) {
   using T = typename Z::scalar;
-  return bce_node<Z, scalar_label<T>>{{}, z, {label == class_label::positive ? T(1) : T(0)}};
+  return bce_node<Z, scalar_label<T>>{{}, z, {label == class_label::positive ? T(1) : T(0)}, {}};
 }
 
 // A soft label y in [0, 1] for the whole batch.
@@ -61,7 +68,7 @@ auto bce(const Z& z, std::type_identity_t<typename Z::scalar> y) {
   if (!(y >= 0 && y <= 1)) {
     throw invalid_argument(detail::concat("hoil::loss: bce label of ", z.name, " must lie in [0, 1], got ", y));
   }
-  return bce_node<Z, scalar_label<typename Z::scalar>>{{}, z, {y}};
+  return bce_node<Z, scalar_label<typename Z::scalar>>{{}, z, {y}, {}};
 }
 
 // Per-sample labels in [0, 1] (e.g. the three-way labels of queried samples turned into targets).
@@ -69,7 +76,7 @@ template <leaf Z, std::floating_point T>
 auto bce(const Z& z, const constant_leaf<T>& labels) {
   static_assert(std::is_same_v<T, typename Z::scalar>, "hoil::loss: labels and logits must share a scalar type");
   detail::require_same_length(z.size(), z.name, labels.size(), labels.name);
-  return bce_node<Z, constant_leaf<T>>{{}, z, labels};
+  return bce_node<Z, constant_leaf<T>>{{}, z, labels, {}};
 }
 
 }  // namespace hoil::loss

@@ -3,11 +3,12 @@
 //
 // Every scalar term is made of segments: a per-sample expression over one batch (a mean has one
 // segment; a rejection loss over positives and negatives has two). Segments that share an input
-// slot are evaluated in the same loop, so each gradient buffer is written exactly once per
-// element, with the contributions of all terms summed in registers. Before that loop, a term
-// that needs a batch reduction (the coverage mean(g) of eq. 18, the weight normalisation) makes
-// its own pass; a mean needs none. No heap allocation, no virtual calls: the whole structure is
-// in the types, and evaluation copies the (small) tree of views and scalars into a local.
+// slot are evaluated in the same loop over blocks of samples (block.hpp), so each gradient
+// element is written once per evaluation, with the contributions of all terms summed while the
+// block is in L1. Before that loop, a term that needs a batch reduction (the coverage mean(g) of
+// eq. 18, the weight normalisation) makes its own pass; a mean needs none. No heap allocation
+// (block buffers live on the stack), no virtual calls: the whole structure is in the types, and
+// evaluation copies the (small) tree of views and scalars into a local.
 //
 // Lifetime: terms hold views of batch data and own their scalars by value, so
 // `auto loss = 0.5 * mean(bce(z, positive)) + ...;` never dangles as long as the batches live;
@@ -25,9 +26,9 @@
 #include <utility>
 
 #include "hoil/core/error.hpp"
+#include "hoil/loss/block.hpp"
 #include "hoil/loss/importance_weights.hpp"
 #include "hoil/loss/leaves.hpp"
-#include "hoil/loss/scalar.hpp"
 #include "hoil/loss/weighting.hpp"
 
 namespace hoil::loss {
@@ -42,7 +43,7 @@ struct mean_term {
   E term;
   scalar scale = 1;
   // Evaluation state.
-  detail::accumulator_t<scalar> sum = 0;
+  detail::accumulator_t sum = 0;
   scalar upstream = 0;
 
   void prepare(evaluation_context<scalar>& context) { term.prepare(context); }
@@ -54,12 +55,14 @@ struct mean_term {
   [[nodiscard]] std::size_t segment_size() const noexcept {
     return term.size();
   }
-  template <std::size_t S, typename Acc>
-  void step(std::size_t i, Acc& acc) noexcept {
-    sum += term.value_backprop(i, upstream, acc);
+  template <std::size_t S, typename Sink>
+  void step(const block_range& r, Sink& sink) {
+    term.load(r);
+    sum += term.values().sum();
+    term.backprop(block_array<scalar>::Constant(r.size, upstream), sink);
   }
   [[nodiscard]] scalar value() const noexcept {
-    return static_cast<scalar>(scale * sum / static_cast<detail::accumulator_t<scalar>>(term.size()));
+    return static_cast<scalar>(scale * sum / static_cast<detail::accumulator_t>(term.size()));
   }
   template <typename F>
   void for_each_leaf(F&& f) const {
@@ -115,14 +118,6 @@ struct layout {
     }
     return rep;
   }();
-
-  static constexpr std::uint64_t component_mask(std::size_t c) {
-    std::uint64_t m = 0;
-    for (std::size_t g = 0; g < count; ++g) {
-      if (component[g] == c) m |= masks[g];
-    }
-    return m;
-  }
 
   static constexpr std::uint64_t all_slots = [] {
     std::uint64_t m = 0;
@@ -247,28 +242,19 @@ private:
   static void run_component(std::tuple<Terms...>& work, const std::array<scalar*, detail::layout<Terms...>::slot_count>& gradients) {
     using L = detail::layout<Terms...>;
     if constexpr (L::component[C] == C) {
-      constexpr std::uint64_t mask = L::component_mask(C);
-      constexpr std::size_t slot_count = L::slot_count;
       const std::size_t n = std::get<L::term_of[C]>(work).template segment_size<L::segment_of[C]>();
-      for (std::size_t i = 0; i < n; ++i) {
-        std::array<scalar, slot_count> acc{};
+      detail::for_each_block(n, [&](const block_range& r) {
+        detail::gradient_sink<scalar, L::slot_count> sink{gradients, r};
         [&]<std::size_t... G>(std::index_sequence<G...>) {
           (
               [&] {
                 if constexpr (L::component[G] == C) {
-                  std::get<L::term_of[G]>(work).template step<L::segment_of[G]>(i, acc);
+                  std::get<L::term_of[G]>(work).template step<L::segment_of[G]>(r, sink);
                 }
               }(),
               ...);
         }(std::make_index_sequence<L::count>{});
-        [&]<std::size_t... K>(std::index_sequence<K...>) {
-          (
-              [&] {
-                if constexpr (((mask >> K) & 1U) != 0) gradients[K][i] = acc[K];
-              }(),
-              ...);
-        }(std::make_index_sequence<slot_count>{});
-      }
+      });
     }
   }
 

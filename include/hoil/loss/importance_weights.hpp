@@ -9,6 +9,7 @@
 // reduction over the batch, computed in one pass before the passes that read the weights.
 #pragma once
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstddef>
@@ -17,8 +18,8 @@
 #include <span>
 
 #include "hoil/core/error.hpp"
+#include "hoil/loss/block.hpp"
 #include "hoil/loss/leaves.hpp"
-#include "hoil/loss/scalar.hpp"
 
 namespace hoil::loss {
 
@@ -57,15 +58,14 @@ struct importance_weights_node : elementwise_base {
   T scale = 0;
 
   [[nodiscard]] std::size_t size() const noexcept { return d1_logits.size(); }
-  [[nodiscard]] T value(std::size_t i) const noexcept {
-    return std::exp(std::min(d1_logits.value(i), log_bound) - shift) * scale;
-  }
-  template <typename Acc>
-  T value_backprop(std::size_t i, T, Acc&) const noexcept {
-    return value(i);
-  }
+  block_array<T> w;  // the current block's weights
 
-  void prepare(evaluation_context<T>& context) noexcept {
+  void load(const block_range& r) { w = (d1_logits.block(r).min(log_bound) - shift).exp() * scale; }
+  [[nodiscard]] const block_array<T>& values() const noexcept { return w; }
+  template <typename Up, typename Sink>
+  void backprop(const Eigen::ArrayBase<Up>&, Sink&) const noexcept {}
+
+  void prepare(evaluation_context<T>& context) {
     const std::span<const T> z = d1_logits.input;
     for (std::size_t k = 0; k < context.cached; ++k) {
       const auto& c = context.cache[k];
@@ -77,20 +77,19 @@ struct importance_weights_node : elementwise_base {
     }
     // One pass with a running maximum as the shift (as in a streaming softmax): the largest
     // clipped alpha contributes exp(0) = 1, so the sum cannot underflow even when every z1 is
-    // very negative, and no exponential overflows.
+    // very negative, and no exponential overflows. Each block is shifted by the maximum so far,
+    // including its own, and the earlier blocks' sum is rescaled when the maximum grows.
     T m = -std::numeric_limits<T>::infinity();
-    detail::accumulator_t<T> sum = 0;
-    for (std::size_t i = 0; i < z.size(); ++i) {
-      const T a = std::min(z[i], log_bound);
-      if (a > m) {
-        sum = sum * std::exp(static_cast<detail::accumulator_t<T>>(m - a)) + 1;
-        m = a;
-      } else {
-        sum += std::exp(a - m);
-      }
-    }
+    detail::accumulator_t sum = 0;
+    detail::for_each_block(z.size(), [&](const block_range& r) {
+      const block_array<T> a = d1_logits.block(r).min(log_bound);
+      const T grown = std::max(m, a.maxCoeff());
+      if (grown > m) sum *= std::exp(static_cast<detail::accumulator_t>(m) - static_cast<detail::accumulator_t>(grown));
+      m = grown;
+      sum += (a - m).exp().sum();
+    });
     shift = m;
-    scale = static_cast<T>(static_cast<detail::accumulator_t<T>>(z.size()) / sum);
+    scale = static_cast<T>(static_cast<detail::accumulator_t>(z.size()) / sum);
     if (context.cached < context.cache.size()) context.cache[context.cached++] = {z.data(), z.size(), log_bound, shift, scale};
   }
 
@@ -109,7 +108,7 @@ auto importance_weights(const In& d1_logits, double bound = default_weight_bound
   }
   auto z = constant(d1_logits, name);
   using T = typename decltype(z)::scalar;
-  return importance_weights_node<T>{{}, z, static_cast<T>(std::log(bound))};
+  return importance_weights_node<T>{{}, z, static_cast<T>(std::log(bound)), 0, 0, {}};
 }
 
 }  // namespace hoil::loss

@@ -4,9 +4,15 @@
 // fills with dLoss/dLogit, ready to be mapped to 1 x B and passed to the network's backward.
 //
 // A differentiable leaf carries a compile-time slot number. Two leaves with the same slot are the
-// same input (their gradients are summed in registers and written once); evaluation checks that
+// same input (their gradients are summed per block and written once); evaluation checks that
 // they view the same data and the same gradient buffer. Leaves own no data: the batch must
 // outlive the expression, as with any view.
+//
+// Every per-sample node is evaluated a block at a time (block.hpp): load(r) computes what the
+// node needs for the samples of block r (exponentials into its own block buffers), values() is
+// then an Eigen expression of its per-sample values, and backprop(upstream, sink) sends
+// upstream * dvalue/dinput down to the leaves. Evaluation works on a copy of the expression, so
+// these per-block members never change the user's object.
 #pragma once
 
 #include <concepts>
@@ -16,6 +22,7 @@
 #include <type_traits>
 
 #include "hoil/core/error.hpp"
+#include "hoil/loss/block.hpp"
 
 namespace hoil::loss {
 
@@ -87,16 +94,15 @@ struct logits_leaf : elementwise_base {
   std::span<T> gradient;
   const char* name;
 
+  block_range current{};  // the block being evaluated
+
   [[nodiscard]] std::size_t size() const noexcept { return input.size(); }
-  [[nodiscard]] T value(std::size_t i) const noexcept { return input[i]; }
-  template <typename Acc>
-  void backprop(std::size_t, T upstream, Acc& acc) const noexcept {
-    acc[Slot] += upstream;
-  }
-  template <typename Acc>
-  T value_backprop(std::size_t i, T upstream, Acc& acc) const noexcept {
-    backprop(i, upstream, acc);
-    return value(i);
+  [[nodiscard]] batch_view<T> block(const block_range& r) const noexcept { return {input.data() + r.begin, r.size}; }
+  void load(const block_range& r) noexcept { current = r; }
+  [[nodiscard]] batch_view<T> values() const noexcept { return block(current); }
+  template <typename Up, typename Sink>
+  void backprop(const Eigen::ArrayBase<Up>& upstream, Sink& sink) const {
+    sink.template add<Slot>(upstream);
   }
   void prepare(evaluation_context<T>&) noexcept {}
   template <typename F>
@@ -115,14 +121,14 @@ struct constant_leaf : elementwise_base {
   std::span<const T> input;
   const char* name;
 
+  block_range current{};
+
   [[nodiscard]] std::size_t size() const noexcept { return input.size(); }
-  [[nodiscard]] T value(std::size_t i) const noexcept { return input[i]; }
-  template <typename Acc>
-  void backprop(std::size_t, T, Acc&) const noexcept {}
-  template <typename Acc>
-  T value_backprop(std::size_t i, T, Acc&) const noexcept {
-    return value(i);
-  }
+  [[nodiscard]] batch_view<T> block(const block_range& r) const noexcept { return {input.data() + r.begin, r.size}; }
+  void load(const block_range& r) noexcept { current = r; }
+  [[nodiscard]] batch_view<T> values() const noexcept { return block(current); }
+  template <typename Up, typename Sink>
+  void backprop(const Eigen::ArrayBase<Up>&, Sink&) const noexcept {}
   void prepare(evaluation_context<T>&) noexcept {}
   template <typename F>
   void for_each_leaf(F&& f) const {
@@ -161,21 +167,21 @@ auto logits(const In& values, Out& gradient, const char* name = "logits") {
   if (grad.size() != in.size()) {
     require_size(detail::concat("hoil::loss: gradient buffer of ", name), grad.size(), in.size());
   }
-  return logits_leaf<std::remove_const_t<T>, Slot>{{}, in, grad, name};
+  return logits_leaf<std::remove_const_t<T>, Slot>{{}, in, grad, name, {}};
 }
 
 template <typename In>
 auto constant(const In& values, const char* name = "constant batch") {
   const auto in = as_batch(values);
   detail::require_nonempty(in, name);
-  return constant_leaf<std::remove_const_t<typename decltype(in)::element_type>>{{}, in, name};
+  return constant_leaf<std::remove_const_t<typename decltype(in)::element_type>>{{}, in, name, {}};
 }
 
 // The same batch with its gradient stopped: read by a term whose gradient must not reach it
 // (g1's rejection loss reads D1's cross-entropy, but D1 is trained by eq. 5 alone).
 template <std::floating_point T, std::size_t Slot>
 constant_leaf<T> detach(const logits_leaf<T, Slot>& l) {
-  return {{}, l.input, l.name};
+  return {{}, l.input, l.name, {}};
 }
 
 }  // namespace hoil::loss

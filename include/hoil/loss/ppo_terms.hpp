@@ -6,8 +6,10 @@
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
+#include <type_traits>
 
 #include "hoil/core/error.hpp"
+#include "hoil/loss/block.hpp"
 #include "hoil/loss/leaves.hpp"
 
 namespace hoil::loss {
@@ -27,16 +29,34 @@ struct ppo_surrogate_node : elementwise_base {
   scalar epsilon;
 
   [[nodiscard]] std::size_t size() const noexcept { return new_logp.size(); }
-  [[nodiscard]] scalar value(std::size_t i) const noexcept {
-    scalar unused = 0;
-    return parts(i, unused);
+  block_array<scalar> loss;   // the current block's values
+  block_array<scalar> slope;  // and dvalue/dlogp
+
+  void load(const block_range& r) {
+    new_logp.load(r);
+    old_logp.load(r);
+    advantages.load(r);
+    const block_array<scalar> ratio = (new_logp.values() - old_logp.values()).exp();
+    const auto a = advantages.values();
+    loss.resize(r.size);
+    slope.resize(r.size);
+    const scalar lo = scalar(1) - epsilon;
+    const scalar hi = scalar(1) + epsilon;
+    // A plain loop rather than Eigen's min/max, whose vectorised forms may drop a NaN ratio: it
+    // must stay NaN so that the bad input is reported. The exponentials above are vectorised.
+    for (Eigen::Index i = 0; i < r.size; ++i) {
+      const scalar q = ratio[i];
+      const scalar clipped = (q < lo ? lo : (q > hi ? hi : q)) * a[i];
+      const scalar unclipped = q * a[i];
+      const bool unclipped_is_min = unclipped <= clipped;
+      loss[i] = unclipped_is_min ? -unclipped : -clipped;
+      slope[i] = unclipped_is_min ? -unclipped : scalar(0);
+    }
   }
-  template <typename Acc>
-  scalar value_backprop(std::size_t i, scalar upstream, Acc& acc) const noexcept {
-    scalar slope = 0;
-    const scalar l = parts(i, slope);
-    new_logp.backprop(i, upstream * slope, acc);
-    return l;
+  [[nodiscard]] const block_array<scalar>& values() const noexcept { return loss; }
+  template <typename Up, typename Sink>
+  void backprop(const Eigen::ArrayBase<Up>& upstream, Sink& sink) const {
+    new_logp.backprop(upstream * slope, sink);
   }
   void prepare(evaluation_context<scalar>&) noexcept {}
   template <typename F>
@@ -46,22 +66,6 @@ struct ppo_surrogate_node : elementwise_base {
     advantages.for_each_leaf(f);
   }
 
-private:
-  scalar parts(std::size_t i, scalar& slope) const noexcept {
-    const scalar r = std::exp(new_logp.value(i) - old_logp.value(i));
-    const scalar a = advantages.value(i);
-    const scalar lo = scalar(1) - epsilon;
-    const scalar hi = scalar(1) + epsilon;
-    // Written without std::clamp so that a NaN ratio stays NaN (and is then reported).
-    const scalar clipped = (r < lo ? lo : (r > hi ? hi : r)) * a;
-    const scalar unclipped = r * a;
-    if (unclipped <= clipped) {
-      slope = -unclipped;
-      return -unclipped;
-    }
-    slope = 0;
-    return -clipped;
-  }
 };
 
 template <leaf LogP, typename Old, typename Adv>
@@ -74,7 +78,7 @@ auto ppo_surrogate(const LogP& new_logp, const Old& old_logp, const Adv& advanta
   detail::require_same_length(new_logp.size(), new_logp.name, old.size(), old.name);
   detail::require_same_length(new_logp.size(), new_logp.name, adv.size(), adv.name);
   using T = typename LogP::scalar;
-  return ppo_surrogate_node<LogP, decltype(old), decltype(adv)>{{}, new_logp, old, adv, static_cast<T>(epsilon)};
+  return ppo_surrogate_node<LogP, std::remove_cv_t<decltype(old)>, std::remove_cv_t<decltype(adv)>>{{}, new_logp, old, adv, static_cast<T>(epsilon), {}, {}};
 }
 
 // Value regression, l_i = (v_i - R_i)^2 / 2; dl/dv_i = v_i - R_i.
@@ -84,24 +88,23 @@ struct value_error_node : elementwise_base {
   static constexpr std::uint64_t slots = V::slots;
   static_assert(R::slots == 0, "hoil::loss: returns are regression targets, not inputs");
 
-  V values;
+  V predictions;
   R returns;
 
-  [[nodiscard]] std::size_t size() const noexcept { return values.size(); }
-  [[nodiscard]] scalar value(std::size_t i) const noexcept {
-    const scalar d = values.value(i) - returns.value(i);
-    return scalar(0.5) * d * d;
+  [[nodiscard]] std::size_t size() const noexcept { return predictions.size(); }
+  void load(const block_range& r) {
+    predictions.load(r);
+    returns.load(r);
   }
-  template <typename Acc>
-  scalar value_backprop(std::size_t i, scalar upstream, Acc& acc) const noexcept {
-    const scalar d = values.value(i) - returns.value(i);
-    values.backprop(i, upstream * d, acc);
-    return scalar(0.5) * d * d;
+  [[nodiscard]] auto values() const { return scalar(0.5) * (predictions.values() - returns.values()).square(); }
+  template <typename Up, typename Sink>
+  void backprop(const Eigen::ArrayBase<Up>& upstream, Sink& sink) const {
+    predictions.backprop(upstream * (predictions.values() - returns.values()), sink);
   }
   void prepare(evaluation_context<scalar>&) noexcept {}
   template <typename F>
   void for_each_leaf(F&& f) const {
-    values.for_each_leaf(f);
+    predictions.for_each_leaf(f);
     returns.for_each_leaf(f);
   }
 };
@@ -110,7 +113,7 @@ template <leaf V, typename R>
 auto value_error(const V& values, const R& returns) {
   const auto ret = constant(returns, "returns");
   detail::require_same_length(values.size(), values.name, ret.size(), ret.name);
-  return value_error_node<V, decltype(ret)>{{}, values, ret};
+  return value_error_node<V, std::remove_cv_t<decltype(ret)>>{{}, values, ret};
 }
 
 // Entropy bonus as a loss, l_i = -H_i: minimising it raises the policy's entropy; dl/dH_i = -1.
@@ -122,11 +125,11 @@ struct entropy_loss_node : elementwise_base {
   H entropies;
 
   [[nodiscard]] std::size_t size() const noexcept { return entropies.size(); }
-  [[nodiscard]] scalar value(std::size_t i) const noexcept { return -entropies.value(i); }
-  template <typename Acc>
-  scalar value_backprop(std::size_t i, scalar upstream, Acc& acc) const noexcept {
-    entropies.backprop(i, -upstream, acc);
-    return -entropies.value(i);
+  void load(const block_range& r) { entropies.load(r); }
+  [[nodiscard]] auto values() const { return -entropies.values(); }
+  template <typename Up, typename Sink>
+  void backprop(const Eigen::ArrayBase<Up>& upstream, Sink& sink) const {
+    entropies.backprop(-upstream, sink);
   }
   void prepare(evaluation_context<scalar>&) noexcept {}
   template <typename F>

@@ -14,6 +14,7 @@
 // its segments, then its contributions join the gradient loop with every other term.
 #pragma once
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstddef>
@@ -23,9 +24,9 @@
 #include <type_traits>
 
 #include "hoil/core/error.hpp"
+#include "hoil/loss/block.hpp"
 #include "hoil/loss/expression.hpp"
 #include "hoil/loss/leaves.hpp"
-#include "hoil/loss/scalar.hpp"
 
 namespace hoil::loss {
 
@@ -68,11 +69,11 @@ struct zero_loss : elementwise_base {
   static constexpr std::uint64_t slots = 0;
   std::size_t n;
   [[nodiscard]] std::size_t size() const noexcept { return n; }
-  [[nodiscard]] T value(std::size_t) const noexcept { return 0; }
-  template <typename Acc>
-  T value_backprop(std::size_t, T, Acc&) const noexcept {
-    return 0;
-  }
+  Eigen::Index current = 0;
+  void load(const block_range& r) noexcept { current = r.size; }
+  [[nodiscard]] auto values() const noexcept { return block_array<T>::Zero(current); }
+  template <typename Up, typename Sink>
+  void backprop(const Eigen::ArrayBase<Up>&, Sink&) const noexcept {}
   void prepare(evaluation_context<T>&) noexcept {}
   template <typename F>
   void for_each_leaf(F&&) const {}
@@ -105,28 +106,32 @@ struct rejection_term {
   bool rescaled = false;
   scalar result = 0;
   std::array<scalar, segment_count> mean_upstream{};
-  std::array<detail::accumulator_t<scalar>, segment_count> mean_sums{};
+  std::array<detail::accumulator_t, segment_count> mean_sums{};
 
   void prepare(evaluation_context<scalar>& context) {
     std::apply([&](auto&... s) { (s.loss.prepare(context), ...); }, segments);
   }
 
-  void reduce() noexcept {
-    using acc_t = detail::accumulator_t<scalar>;
+  void reduce() {
+    using acc_t = detail::accumulator_t;
     acc_t g_sum = 0;
     acc_t lg_sum = 0;
     std::size_t m = 0;
     std::apply(
-        [&](const auto&... s) {
+        [&](auto&... s) {
           (
               [&] {
-                const std::size_t n = s.logits.size();
-                m += n;
-                for (std::size_t i = 0; i < n; ++i) {
-                  const scalar g = detail::logistic(s.logits.value(i)).value;
-                  g_sum += g;
-                  if (risk) lg_sum += s.loss.value(i) * g;
-                }
+                m += s.logits.size();
+                detail::for_each_block(s.logits.size(), [&](const block_range& r) {
+                  const auto logits = s.logits.block(r);
+                  const block_array<scalar> e = (-logits.abs()).exp();
+                  const block_array<scalar> g = detail::logistic(logits, e);
+                  g_sum += g.sum();
+                  if (risk) {
+                    s.loss.load(r);
+                    lg_sum += (s.loss.values() * g).sum();
+                  }
+                });
               }(),
               ...);
         },
@@ -166,56 +171,59 @@ struct rejection_term {
     return std::get<S>(segments).logits.size();
   }
 
-  template <std::size_t S, typename Acc>
-  void step(std::size_t i, Acc& acc) noexcept {
-    const auto& s = std::get<S>(segments);
-    const scalar logit = s.logits.value(i);
-    const auto [g, slope] = detail::logistic(logit);
+  template <std::size_t S, typename Sink>
+  void step(const block_range& r, Sink& sink) {
+    auto& s = std::get<S>(segments);
+    s.loss.load(r);
+    s.logits.load(r);
+    const auto logits = s.logits.values();
+    const detail::logistic_block<scalar> g(logits);
+    const block_array<scalar> l = s.loss.values();
     if (!rescaled) {
-      const scalar l = s.loss.value_backprop(i, g * a + mean_upstream[S], acc);
-      s.logits.backprop(i, ((l - offset) * a - b) * slope, acc);
-      mean_sums[S] += l;
+      s.loss.backprop(g.g * a + mean_upstream[S], sink);
+      s.logits.backprop(((l - offset) * a - b) * g.slope(), sink);
     } else {
-      const scalar share = std::exp(logit - shift) * a;  // g_i / G
-      const scalar l = s.loss.value_backprop(i, share + mean_upstream[S], acc);
-      s.logits.backprop(i, (l - offset) * share * (scalar(1) - g) - b * slope, acc);
-      mean_sums[S] += l;
+      const block_array<scalar> share = (logits - shift).exp() * a;  // g_i / G
+      s.loss.backprop(share + mean_upstream[S], sink);
+      s.logits.backprop((l - offset) * share * (scalar(1) - g.g) - b * g.slope(), sink);
     }
+    mean_sums[S] += l.sum();
   }
 
   [[nodiscard]] scalar value() const noexcept {
     if (mean_weight == 0) return result;
-    detail::accumulator_t<scalar> means = 0;
+    detail::accumulator_t means = 0;
     std::size_t k = 0;
-    std::apply([&](const auto&... s) { ((means += mean_sums[k++] / static_cast<detail::accumulator_t<scalar>>(s.logits.size())), ...); },
+    std::apply([&](const auto&... s) { ((means += mean_sums[k++] / static_cast<detail::accumulator_t>(s.logits.size())), ...); },
                segments);
     return static_cast<scalar>(result + scale * mean_weight * means);
   }
 
-  // sum exp(s - shift) and sum l exp(s - shift) with a running maximum as the shift.
-  void rescaled_sums(detail::accumulator_t<scalar>& g_sum, detail::accumulator_t<scalar>& lg_sum) noexcept {
-    using acc_t = detail::accumulator_t<scalar>;
+  // sum exp(s - shift) and sum l exp(s - shift) with a running maximum as the shift, raised per
+  // block as in importance_weights_node::prepare.
+  void rescaled_sums(detail::accumulator_t& g_sum, detail::accumulator_t& lg_sum) {
+    using acc_t = detail::accumulator_t;
     shift = -std::numeric_limits<scalar>::infinity();
     g_sum = 0;
     lg_sum = 0;
     std::apply(
-        [&](const auto&... s) {
-          (
-              [&] {
-                for (std::size_t i = 0; i < s.logits.size(); ++i) {
-                  const scalar logit = s.logits.value(i);
-                  if (logit > shift) {
-                    const acc_t f = std::exp(static_cast<acc_t>(shift) - static_cast<acc_t>(logit));
-                    g_sum *= f;
-                    lg_sum *= f;
-                    shift = logit;
-                  }
-                  const acc_t e = std::exp(static_cast<acc_t>(logit - shift));
-                  g_sum += e;
-                  lg_sum += e * s.loss.value(i);
-                }
-              }(),
-              ...);
+        [&](auto&... s) {
+          (detail::for_each_block(s.logits.size(),
+                                  [&](const block_range& r) {
+                                    const auto logits = s.logits.block(r);
+                                    const scalar grown = std::max(shift, logits.maxCoeff());
+                                    if (grown > shift) {
+                                      const acc_t f = std::exp(static_cast<acc_t>(shift) - static_cast<acc_t>(grown));
+                                      g_sum *= f;
+                                      lg_sum *= f;
+                                      shift = grown;
+                                    }
+                                    const block_array<scalar> e = (logits - shift).exp();
+                                    s.loss.load(r);
+                                    g_sum += e.sum();
+                                    lg_sum += (e * s.loss.values()).sum();
+                                  }),
+           ...);
         },
         segments);
   }
@@ -272,7 +280,7 @@ auto covered_risk(const Segments&... segments) {
 // Eq. 17's penalty alone, lambda max(0, c - phi)^2 with phi (eq. 18) over the given logits.
 template <std::floating_point T, leaf... S>
 auto coverage_penalty(const rejection_options<T>& options, const S&... rejection_logits) {
-  return detail::make_rejection(options, false, true, T(0), covered_segment<zero_loss<T>, S>{{{}, rejection_logits.size()}, rejection_logits}...);
+  return detail::make_rejection(options, false, true, T(0), covered_segment<zero_loss<T>, S>{{{}, rejection_logits.size(), 0}, rejection_logits}...);
 }
 
 }  // namespace hoil::loss

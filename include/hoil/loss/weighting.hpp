@@ -8,6 +8,7 @@
 #include <type_traits>
 
 #include "hoil/core/error.hpp"
+#include "hoil/loss/block.hpp"
 #include "hoil/loss/leaves.hpp"
 
 namespace hoil::loss {
@@ -22,11 +23,14 @@ struct weighted_node : elementwise_base {
   E term;
 
   [[nodiscard]] std::size_t size() const noexcept { return term.size(); }
-  [[nodiscard]] scalar value(std::size_t i) const noexcept { return weights.value(i) * term.value(i); }
-  template <typename Acc>
-  scalar value_backprop(std::size_t i, scalar upstream, Acc& acc) const noexcept {
-    const scalar w = weights.value(i);
-    return w * term.value_backprop(i, upstream * w, acc);
+  void load(const block_range& r) {
+    weights.load(r);
+    term.load(r);
+  }
+  [[nodiscard]] auto values() const { return weights.values() * term.values(); }
+  template <typename Up, typename Sink>
+  void backprop(const Eigen::ArrayBase<Up>& upstream, Sink& sink) const {
+    term.backprop(upstream * weights.values(), sink);
   }
   void prepare(evaluation_context<scalar>& context) {
     weights.prepare(context);
@@ -48,10 +52,11 @@ struct scaled_node : elementwise_base {
   E term;
 
   [[nodiscard]] std::size_t size() const noexcept { return term.size(); }
-  [[nodiscard]] scalar value(std::size_t i) const noexcept { return k * term.value(i); }
-  template <typename Acc>
-  scalar value_backprop(std::size_t i, scalar upstream, Acc& acc) const noexcept {
-    return k * term.value_backprop(i, upstream * k, acc);
+  void load(const block_range& r) { term.load(r); }
+  [[nodiscard]] auto values() const { return k * term.values(); }
+  template <typename Up, typename Sink>
+  void backprop(const Eigen::ArrayBase<Up>& upstream, Sink& sink) const {
+    term.backprop(upstream * k, sink);
   }
   void prepare(evaluation_context<scalar>& context) { term.prepare(context); }
   template <typename F>

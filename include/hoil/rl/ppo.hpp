@@ -90,8 +90,8 @@ struct EnvironmentReward {
 template <typename Env, typename PolicyNet, typename ValueNet, typename Head>
 class Ppo {
   static_assert(check_network<PolicyNet>() && check_network<ValueNet>());
-  static_assert(Environment<Env>,
-                "hoil::rl::Ppo: Env must model hoil::Environment (observation_space, action_space, "
+  static_assert(SingleViewEnvironment<Env>,
+                "hoil::rl::Ppo: Env must model hoil::SingleViewEnvironment (observation_space, action_space, "
                 "reset(seed), step(action) -> StepResult, observation() const)");
   using Space = typename Env::observation_space;
   using Element = typename Space::element_type;
