@@ -32,6 +32,7 @@ struct Options {
   std::uint64_t steps = 1'000'000;
   std::uint64_t seed = 1;
   std::size_t copies = 1;
+  std::size_t threads = 1;
   std::uint64_t eval_every = 50'000;
   std::size_t eval_episodes = 10;
   std::filesystem::path out;
@@ -55,7 +56,8 @@ int train(const Options& o) {
   constexpr std::size_t n = Task::observation_size, a = Task::action_size;
   using Agent = hoil::rl::Ppo<Env, hoil::nn::Mlp<float, hoil::nn::Tanh, n, 64, 64, a>,
                               hoil::nn::Mlp<float, hoil::nn::Tanh, n, 64, 64, 1>, hoil::rl::GaussianHead<float, a>>;
-  const hoil::rl::PpoSettings settings = hoil::examples::ppo_defaults(Task::name);
+  hoil::rl::PpoSettings settings = hoil::examples::ppo_defaults(Task::name);
+  settings.threads = o.threads;
   Agent agent(std::vector<Env>(o.copies), settings, o.seed, o.steps);
 
   std::filesystem::create_directories(o.out);
@@ -97,6 +99,7 @@ int train(const Options& o) {
       {"eval_return_std", last_eval.std},
       {"eval_episodes", o.eval_episodes},
       {"copies", o.copies},
+      {"threads", o.threads},
       {"ppo",
        {{"rollout_steps", settings.rollout_steps},
         {"minibatch_size", settings.minibatch_size},
@@ -122,6 +125,8 @@ int main(int argc, char** argv) {
   app.add_option("--steps", o.steps, "environment steps")->check(CLI::PositiveNumber);
   app.add_option("--seed", o.seed, "random seed");
   app.add_option("--copies", o.copies, "environment copies per rollout")->check(CLI::PositiveNumber);
+  app.add_option("--threads", o.threads, "threads stepping the copies (results do not depend on it)")
+      ->check(CLI::PositiveNumber);
   app.add_option("--eval-every", o.eval_every, "environment steps between evaluations")->check(CLI::PositiveNumber);
   app.add_option("--eval-episodes", o.eval_episodes, "episodes per evaluation")->check(CLI::PositiveNumber);
   app.add_option("--out", o.out, "output folder")->required();

@@ -64,13 +64,18 @@ void reach_goal() {
   HOIL_CHECK(other.evaluate(test::ReachGoal{}, 5, 11) == agent.evaluate(test::ReachGoal{}, 5, 11));
   std::filesystem::remove(file);
 
-  // Same seed, same training.
-  Agent a(std::vector<test::ReachGoal>(2), small, 5, 1024), b(std::vector<test::ReachGoal>(2), small, 5, 1024);
+  // Same seed, same training, whether the copies are stepped on one thread or on two.
+  rl::PpoSettings two_threads = small;
+  two_threads.threads = 2;
+  Agent a(std::vector<test::ReachGoal>(3), small, 5, 1024), b(std::vector<test::ReachGoal>(3), two_threads, 5, 1024),
+      c(std::vector<test::ReachGoal>(3), small, 6, 1024);
   for (int i = 0; i < 2; ++i) {
     a.iterate();
     b.iterate();
+    c.iterate();
   }
   HOIL_CHECK(std::ranges::equal(a.policy().parameters(), b.policy().parameters()));
+  HOIL_CHECK(!std::ranges::equal(a.policy().parameters(), c.policy().parameters()));
 }
 
 void corridor() {

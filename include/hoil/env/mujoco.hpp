@@ -3,7 +3,6 @@
 #pragma once
 
 #include "hoil/env/mujoco/environment.hpp"
-#include "hoil/env/mujoco/expert_view_store.hpp"
 #include "hoil/env/mujoco/hopper.hpp"
 #include "hoil/env/mujoco/humanoid.hpp"
 #include "hoil/env/mujoco/model.hpp"
@@ -11,6 +10,5 @@
 #include "hoil/env/mujoco/swimmer.hpp"
 #include "hoil/env/mujoco/task.hpp"
 #include "hoil/env/mujoco/tasks.hpp"
-#include "hoil/env/mujoco/thread_pool.hpp"
 #include "hoil/env/mujoco/vector_environment.hpp"
 #include "hoil/env/mujoco/walker2d.hpp"

@@ -18,6 +18,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <filesystem>
+#include <memory>
 #include <numeric>
 #include <optional>
 #include <span>
@@ -30,6 +31,7 @@
 #include "hoil/core/matrix.hpp"
 #include "hoil/core/network.hpp"
 #include "hoil/core/random.hpp"
+#include "hoil/core/thread_pool.hpp"
 #include "hoil/loss/objectives.hpp"
 #include "hoil/nn/adam.hpp"
 #include "hoil/nn/learning_rate.hpp"
@@ -57,6 +59,7 @@ struct PpoSettings {
   bool normalize_observations = true;  // floating-point observations only
   double action_clip = 1.0;            // Gaussian actions are clipped to [-clip, clip] when stepping
   double initial_log_std = 0.0;
+  std::size_t threads = 1;  // environment copies are stepped in parallel; results do not depend on it
 };
 
 // What one iteration did, for progress output and metrics files.
@@ -127,8 +130,14 @@ public:
         head_optimizer_(std::max<std::size_t>(1, head_.parameters().size()), {.learning_rate = settings_.learning_rate},
                         schedule(total_env_steps)),
         value_optimizer_(ValueNet::parameter_count, {.learning_rate = settings_.learning_rate}, schedule(total_env_steps)),
+        pool_(std::make_unique<ThreadPool>(settings_.threads)),
         episode_returns_(environments_.size(), 0.0) {
-    for (std::size_t n = 0; n < environments_.size(); ++n) environments_[n].reset(Rng::derive(seed, 100 + n).next());
+    for (std::size_t n = 0; n < environments_.size(); ++n) {
+      copy_rngs_.push_back(Rng::derive(seed, 100 + n));
+      environments_[n].reset(copy_rngs_[n].next());
+    }
+    step_results_.resize(environments_.size());
+    final_observations_.resize(static_cast<Eigen::Index>(features), static_cast<Eigen::Index>(environments_.size()));
     const auto total = Eigen::Index(settings_.rollout_steps * environments_.size());
     raw_observations_.resize(Eigen::Index(features), total);
     actions_.resize(Eigen::Index(Head::action_rows), total);
@@ -222,6 +231,7 @@ private:
     if (s.rollout_steps == 0 || s.minibatch_size == 0 || s.epochs == 0) bad("rollout_steps, minibatch_size and epochs must be positive");
     if (s.minibatch_size > s.rollout_steps * copies) bad("minibatch_size is larger than a rollout (rollout_steps x copies)");
     if (!(s.gamma > 0 && s.gamma <= 1) || !(s.gae_lambda >= 0 && s.gae_lambda <= 1)) bad("gamma must be in (0, 1] and gae_lambda in [0, 1]");
+    if (s.threads == 0) bad("threads must be at least 1");
     if (!(s.clip > 0) || !(s.learning_rate > 0) || !(s.max_gradient_norm > 0) || !(s.action_clip > 0)) {
       bad("clip, learning_rate, max_gradient_norm and action_clip must be positive");
     }
@@ -261,7 +271,6 @@ private:
   void collect(PpoIteration& report) {
     const std::size_t copies = environments_.size();
     Matrix<Input> step_observations(static_cast<Eigen::Index>(features), static_cast<Eigen::Index>(copies));
-    Matrix<Input> final_observation(static_cast<Eigen::Index>(features), 1);
     Matrix<T> step_actions, logp;
     double finished_return_sum = 0;
     for (std::size_t t = 0; t < settings_.rollout_steps; ++t) {
@@ -277,27 +286,40 @@ private:
       const auto first = Eigen::Index(t * copies);
       raw_observations_.middleCols(first, Eigen::Index(copies)) = step_observations;
       actions_.middleCols(first, Eigen::Index(copies)) = step_actions;
+      // Each copy steps (and, at an episode's end, keeps its final observation and resets from
+      // its own stream) on the pool; everything shared is done after, in copy order.
+      pool_->for_each_index(copies, [&](std::size_t n) {
+        Env& env = environments_[n];
+        const StepResult r = env.step(head_.to_action(step_actions, Eigen::Index(n), settings_.action_clip));
+        step_results_[n] = r;
+        if (r.truncated && !r.terminated) write_observation(env, final_observations_, Eigen::Index(n));
+        if (r.terminated || r.truncated) env.reset(copy_rngs_[n].next());
+      });
+      bool any_truncated = false;
       for (std::size_t n = 0; n < copies; ++n) {
         const std::size_t i = t * copies + n;
-        values_[i] = v(0, Eigen::Index(n));
-        log_probs_[i] = logp(0, Eigen::Index(n));
-        const StepResult r = environments_[n].step(head_.to_action(step_actions, Eigen::Index(n), settings_.action_clip));
+        const StepResult& r = step_results_[n];
         if (!std::isfinite(r.reward)) {
           throw error(hoil::detail::concat("hoil::rl::Ppo: environment copy ", n, " returned a non-finite reward"));
         }
+        values_[i] = v(0, Eigen::Index(n));
+        log_probs_[i] = logp(0, Eigen::Index(n));
         rewards_[i] = T(r.reward);
         terminated_[i] = r.terminated;
         truncated_[i] = r.truncated;
+        any_truncated |= r.truncated && !r.terminated;
         episode_returns_[n] += r.reward;
-        if (r.truncated && !r.terminated) {
-          write_observation(environments_[n], final_observation, 0);
-          truncation_values_[i] = value_.forward(network_input(final_observation))(0, 0);
-        }
         if (r.terminated || r.truncated) {
           finished_return_sum += episode_returns_[n];
           ++report.episodes_finished;
           episode_returns_[n] = 0;
-          environments_[n].reset(rng_.next());
+        }
+      }
+      if (any_truncated) {
+        const Matrix<T>& final_values = value_.forward(network_input(final_observations_));
+        for (std::size_t n = 0; n < copies; ++n) {
+          const std::size_t i = t * copies + n;
+          if (truncated_[i] && !terminated_[i]) truncation_values_[i] = final_values(0, Eigen::Index(n));
         }
       }
     }
@@ -392,6 +414,10 @@ private:
   RunningNormalizer<T> normalizer_;
   Rng rng_;
   nn::Adam<T, Schedule> policy_optimizer_, head_optimizer_, value_optimizer_;
+  std::unique_ptr<ThreadPool> pool_;
+  std::vector<Rng> copy_rngs_;
+  std::vector<StepResult> step_results_;
+  Matrix<Input> final_observations_;
   std::vector<double> episode_returns_;
 
   Matrix<Input> raw_observations_;

@@ -14,9 +14,9 @@
 #include "hoil/core/error.hpp"
 #include "hoil/core/random.hpp"
 #include "hoil/env/mujoco/environment.hpp"
-#include "hoil/env/mujoco/expert_view_store.hpp"
+#include "hoil/core/expert_view_store.hpp"
 #include "hoil/env/mujoco/task.hpp"
-#include "hoil/env/mujoco/thread_pool.hpp"
+#include "hoil/core/thread_pool.hpp"
 
 namespace hoil::mujoco {
 

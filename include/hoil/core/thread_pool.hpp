@@ -16,7 +16,7 @@
 
 #include "hoil/core/error.hpp"
 
-namespace hoil::mujoco {
+namespace hoil {
 
 class ThreadPool {
 public:
@@ -99,4 +99,4 @@ private:
   std::vector<std::thread> workers_;
 };
 
-}  // namespace hoil::mujoco
+}  // namespace hoil
