@@ -17,6 +17,7 @@ add_subdirectory(loss)
 add_subdirectory(env)
 add_subdirectory(rl)
 add_subdirectory(data)
+add_subdirectory(process)
 add_subdirectory(compile_fail)
 add_subdirectory(package)
 

@@ -19,3 +19,7 @@ hoil_compile_fail_test(space_without_flat_size "hoil::ObservationSpace: the type
 hoil_compile_fail_test(environment_without_views "hoil::HeterogeneousEnvironment: the type needs `expert_view(state) const`")
 hoil_compile_fail_test(query_strategy_without_select "hoil::QueryStrategy: the type needs `void select(")
 hoil_compile_fail_test(sequential_size_mismatch "hoil::nn::Sequential: a layer's output_size differs from the next layer's input_size")
+# pi_2's side cannot read O_E except through the coexistence channel (access errors are the
+# compiler's own words; the expected text names our private key).
+hoil_compile_fail_test(learner_reads_expert_view "ExpertViewKey::ExpertViewKey()' is private within this context")
+hoil_compile_fail_test(learner_forges_access "hoil::CoexistenceAccess::key()' is private within this context")

@@ -6,7 +6,8 @@ execute_process(COMMAND ${COMPILER} ${flags} -DHOIL_CONTROL -fsyntax-only ${SOUR
 if(NOT control_result EQUAL 0)
   message(FATAL_ERROR "the control build of ${SOURCE} (with the missing piece supplied) failed:\n${control_out}")
 endif()
-execute_process(COMMAND ${COMPILER} ${flags} -fsyntax-only ${SOURCE}
+# LC_ALL=C: the compiler quotes with ASCII apostrophes, whatever the locale.
+execute_process(COMMAND ${CMAKE_COMMAND} -E env LC_ALL=C ${COMPILER} ${flags} -fsyntax-only ${SOURCE}
                 RESULT_VARIABLE result OUTPUT_VARIABLE out ERROR_VARIABLE out)
 if(result EQUAL 0)
   message(FATAL_ERROR "${SOURCE} compiled, but a type missing a concept requirement must be refused")

@@ -1,0 +1,116 @@
+// The coexistence channel (paper section 3.2, "observation coexistence"): the only door through
+// which the learner's side reads the expert's view O_E of its own samples while pi_2 trains.
+//
+// Rollout code on the environment's side puts each pi_2 sample's O_E view into the channel's
+// store and keeps only the opaque handle beside the sample's O_L view. query() turns a handle
+// into the O_E observation, counting it against the budget and refusing past it. The store can
+// be read only with an ExpertViewKey, and CoexistenceAccess — defined here, its key() private to
+// this channel and to the evaluation-only diagnostics — is the one maker of keys, so a type on
+// pi_2's side that includes no process header cannot name a way to O_E (tests/compile_fail).
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include "hoil/core/error.hpp"
+#include "hoil/core/expert_view_store.hpp"
+#include "hoil/core/observation_space.hpp"
+#include "hoil/process/query_budget.hpp"
+
+namespace hoil {
+
+namespace process {
+template <ObservationSpace ExpertSpace>
+class CoexistenceChannel;
+template <ObservationSpace ExpertSpace>
+class EvaluationAccess;
+}  // namespace process
+
+struct CoexistenceAccess {
+private:
+  [[nodiscard]] static constexpr ExpertViewKey key() noexcept { return {}; }
+  template <ObservationSpace ExpertSpace>
+  friend class process::CoexistenceChannel;
+  template <ObservationSpace ExpertSpace>
+  friend class process::EvaluationAccess;
+};
+
+namespace process {
+
+// Thrown by query() past the budget; the count is unchanged.
+class budget_exhausted : public error {
+public:
+  using error::error;
+};
+
+template <ObservationSpace ExpertSpace>
+class CoexistenceChannel {
+public:
+  using value_type = typename ExpertSpace::value_type;
+
+  explicit CoexistenceChannel(QueryBudget budget) : budget_(budget) {}
+
+  // Where the environment's side leaves O_E views; it hands the learner only handles.
+  [[nodiscard]] ExpertViewStore<ExpertSpace>& store() noexcept { return store_; }
+  [[nodiscard]] const ExpertViewStore<ExpertSpace>& store() const noexcept { return store_; }
+
+  // pi_2 collected `count` more samples (a ratio budget grows with them).
+  void add_learner_samples(std::uint64_t count) noexcept { learner_samples_ += count; }
+
+  [[nodiscard]] std::uint64_t queries() const noexcept { return queries_; }
+  [[nodiscard]] std::uint64_t learner_samples() const noexcept { return learner_samples_; }
+  [[nodiscard]] std::uint64_t remaining() const noexcept {
+    const std::uint64_t allowed = budget_.allowed(learner_samples_);
+    return allowed > queries_ ? allowed - queries_ : 0;
+  }
+  [[nodiscard]] const QueryBudget& budget() const noexcept { return budget_; }
+
+  // The O_E view of one sample. Throws budget_exhausted past the budget.
+  [[nodiscard]] value_type query(const ExpertViewHandle& handle) {
+    if (remaining() == 0) {
+      throw budget_exhausted(hoil::detail::concat("coexistence channel: the budget (", budget_.describe(),
+                                                  ") is spent after ", queries_, " queries and ", learner_samples_,
+                                                  " samples of pi_2"));
+    }
+    const value_type view = store_.get(handle, CoexistenceAccess::key());
+    ++queries_;
+    return view;
+  }
+
+  // Queries handles in order while the budget lasts; returns how many were answered (their
+  // views are appended to `views`).
+  std::size_t query(std::span<const ExpertViewHandle> handles, std::vector<value_type>& views) {
+    std::size_t answered = 0;
+    for (const ExpertViewHandle& handle : handles) {
+      if (remaining() == 0) break;
+      views.push_back(query(handle));
+      ++answered;
+    }
+    return answered;
+  }
+
+  // Forgets the stored views of finished rollouts (their handles stop working).
+  void clear_store() noexcept { store_.clear(); }
+
+private:
+  QueryBudget budget_;
+  ExpertViewStore<ExpertSpace> store_;
+  std::uint64_t queries_ = 0;
+  std::uint64_t learner_samples_ = 0;
+};
+
+// Reads stored O_E views without counting them, for the H/O/N diagnostics only: what it returns
+// must never reach pi_2, D2 or g2. The diagnostics are its one user; keep it that way.
+template <ObservationSpace ExpertSpace>
+class EvaluationAccess {
+public:
+  [[nodiscard]] static const typename ExpertSpace::value_type& view(const CoexistenceChannel<ExpertSpace>& channel,
+                                                                    const ExpertViewHandle& handle) {
+    return channel.store().get(handle, CoexistenceAccess::key());
+  }
+};
+
+}  // namespace process
+}  // namespace hoil

@@ -1,0 +1,76 @@
+// The query strategies of IWRE and its contenders (paper table tab:contender, section 5.1):
+// which of a batch of pi_2's samples to query for their O_E view, at most `budget` of them.
+#pragma once
+
+#include <cstddef>
+#include <vector>
+
+#include "hoil/core/error.hpp"
+#include "hoil/core/query_strategy.hpp"
+#include "hoil/core/random.hpp"
+
+namespace hoil::process {
+
+namespace detail {
+inline void require_scores(std::span<const float> scores, std::size_t expected, const char* strategy,
+                           const char* which) {
+  if (scores.size() != expected) {
+    throw invalid_argument(hoil::detail::concat(strategy, ": ", which, " scores: expected ", expected, ", got ",
+                                                scores.size()));
+  }
+}
+}  // namespace detail
+
+// GAIL, IW, BC, PPO_TrueReward: never query.
+struct NeverQuery {
+  void select(const QueryScores&, std::size_t, Rng&, std::vector<std::size_t>& chosen) const { chosen.clear(); }
+};
+
+// GAIL_Rand, IW_Rand: each sample independently with `probability`, within the budget. Set the
+// probability to the budget ratio to spend the budget at the rate IWRE may.
+struct RandomQuery {
+  double probability = 0.0;
+
+  void select(const QueryScores& scores, std::size_t budget, Rng& rng, std::vector<std::size_t>& chosen) const {
+    chosen.clear();
+    for (std::size_t i = 0; i < scores.discriminator.size() && chosen.size() < budget; ++i) {
+      if (rng.uniform() < probability) chosen.push_back(i);
+    }
+  }
+};
+
+// TPIL, GAMA: query when the (domain) discriminator's output exceeds the threshold (0.5,
+// appendix).
+struct ThresholdQuery {
+  double threshold = 0.5;
+
+  void select(const QueryScores& scores, std::size_t budget, Rng&, std::vector<std::size_t>& chosen) const {
+    chosen.clear();
+    for (std::size_t i = 0; i < scores.discriminator.size() && chosen.size() < budget; ++i) {
+      if (scores.discriminator[i] > threshold) chosen.push_back(i);
+    }
+  }
+};
+
+// IWRE (algorithm 2, line 6): query when <I(D2), g2> = +1, i.e. D2 > 0.5 (expert-like) and
+// g2 > 0.5 (covered): the samples pi_2 takes for latent demonstrations, whose O_E view D1 and g1
+// then confirm or correct. Thresholds 0.5 for both (appendix).
+struct RejectionQuery {
+  double discriminator_threshold = 0.5;
+  double coverage_threshold = 0.5;
+
+  void select(const QueryScores& scores, std::size_t budget, Rng&, std::vector<std::size_t>& chosen) const {
+    detail::require_scores(scores.coverage, scores.discriminator.size(), "RejectionQuery", "coverage");
+    chosen.clear();
+    for (std::size_t i = 0; i < scores.discriminator.size() && chosen.size() < budget; ++i) {
+      if (scores.discriminator[i] > discriminator_threshold && scores.coverage[i] > coverage_threshold) {
+        chosen.push_back(i);
+      }
+    }
+  }
+};
+
+static_assert(check_query_strategy<NeverQuery>() && check_query_strategy<RandomQuery>() &&
+              check_query_strategy<ThresholdQuery>() && check_query_strategy<RejectionQuery>());
+
+}  // namespace hoil::process

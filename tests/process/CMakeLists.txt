@@ -1,0 +1,1 @@
+hoil_add_test(test_process_channel channel_test.cpp)
