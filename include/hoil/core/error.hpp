@@ -39,12 +39,17 @@ std::string concat(Parts&&... parts) {
 
 }  // namespace detail
 
-// Throws invalid_argument naming `what` when `actual != expected`.
-inline void require_size(std::string_view what, std::size_t actual, std::size_t expected) {
-  if (actual != expected) {
-    throw invalid_argument(
-        detail::concat(what, ": expected ", expected, ", got ", actual));
+// Throws invalid_argument naming what was measured (the parts of `what`, joined) when
+// `actual != expected`. The message is built only then: hot paths (a step, a batch) call this.
+template <typename... What>
+void require_size(std::size_t actual, std::size_t expected, const What&... what) {
+  if (actual != expected) [[unlikely]] {
+    throw invalid_argument(detail::concat(what..., ": expected ", expected, ", got ", actual));
   }
+}
+
+inline void require_size(std::string_view what, std::size_t actual, std::size_t expected) {
+  require_size(actual, expected, what);
 }
 
 }  // namespace hoil

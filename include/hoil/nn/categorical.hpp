@@ -110,8 +110,8 @@ private:
   }
   static void check_actions(const MatrixRef<T>& logits, std::span<const action_type> actions, const char* where) {
     check_logits(logits, where);
-    require_size(hoil::detail::concat("Categorical::", where, ": number of actions"), actions.size(),
-                 static_cast<std::size_t>(logits.cols()));
+    require_size(actions.size(), static_cast<std::size_t>(logits.cols()), "Categorical::", where,
+                 ": number of actions");
     for (std::size_t b = 0; b < actions.size(); ++b) {
       if (actions[b] < 0 || static_cast<std::size_t>(actions[b]) >= A) {
         throw invalid_argument(hoil::detail::concat("Categorical::", where, ": action ", actions[b],

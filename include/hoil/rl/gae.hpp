@@ -42,7 +42,7 @@ void compute_gae(const GaeInputs<T>& in, const GaeSettings& settings, std::span<
                                    std::pair{"truncated", in.truncated.size()},
                                    std::pair{"truncation_values", in.truncation_values.size()},
                                    std::pair{"advantages", advantages.size()}, std::pair{"returns", returns.size()}}) {
-    require_size(hoil::detail::concat("compute_gae: ", what), size, total);
+    require_size(size, total, "compute_gae: ", what);
   }
   require_size("compute_gae: last_values", in.last_values.size(), in.copies);
   const T gamma = T(settings.gamma), gamma_lambda = T(settings.gamma * settings.lambda);

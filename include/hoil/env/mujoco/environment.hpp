@@ -91,7 +91,7 @@ public:
   // As above, for an action of run-time length (a network's output); throws invalid_argument
   // unless it has action_size entries.
   StepResult step(std::span<const float> action) {
-    require_size(hoil::detail::concat(Task::name, ": action size"), action.size(), action_size);
+    require_size(action.size(), action_size, Task::name, ": action size");
     for (std::size_t i = 0; i < action_size; ++i) {
       if (!std::isfinite(action[i])) {
         throw invalid_argument(hoil::detail::concat(Task::name, ": action[", i, "] is ", action[i],
@@ -121,8 +121,8 @@ public:
   // episode from there (the step count is kept). Throws invalid_argument on wrong sizes or
   // entries that are not finite.
   void set_state(std::span<const double> qpos, std::span<const double> qvel) {
-    require_size(hoil::detail::concat(Task::name, ": qpos size"), qpos.size(), static_cast<std::size_t>(Task::nq));
-    require_size(hoil::detail::concat(Task::name, ": qvel size"), qvel.size(), static_cast<std::size_t>(Task::nv));
+    require_size(qpos.size(), static_cast<std::size_t>(Task::nq), Task::name, ": qpos size");
+    require_size(qvel.size(), static_cast<std::size_t>(Task::nv), Task::name, ": qvel size");
     require_finite("qpos", qpos);
     require_finite("qvel", qvel);
     mjData* data = data_.get();

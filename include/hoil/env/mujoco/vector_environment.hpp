@@ -54,8 +54,7 @@ public:
   // before any copy moves; a copy whose episode ends starts the next one from its own stream,
   // so states() holds that episode's first state and final_states() the ended episode's last.
   void step(std::span<const float> actions) {
-    require_size(hoil::detail::concat(Task::name, " x ", envs_.size(), ": actions"), actions.size(),
-                 envs_.size() * action_size);
+    require_size(actions.size(), envs_.size() * action_size, Task::name, " x ", envs_.size(), ": actions");
     for (std::size_t k = 0; k < actions.size(); ++k) {
       if (!std::isfinite(actions[k])) {
         throw invalid_argument(hoil::detail::concat(
@@ -82,8 +81,7 @@ public:
   // Throws invalid_argument unless handles has size() entries.
   void store_expert_views(ExpertViewStore<expert_space>& store,
                           std::span<ExpertViewHandle> handles) const {
-    require_size(hoil::detail::concat(Task::name, " x ", envs_.size(), ": expert view handles"),
-                 handles.size(), envs_.size());
+    require_size(handles.size(), envs_.size(), Task::name, " x ", envs_.size(), ": expert view handles");
     for (std::size_t i = 0; i < envs_.size(); ++i) {
       handles[i] = store.put(envs_[i].expert_view(states_[i]));
     }
