@@ -15,6 +15,10 @@ find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 # libqhull-dev and libgl-dev must be installed (scripts/install-deps.sh does it).
 find_package(mujoco 2.2 REQUIRED CONFIG)
 find_package(Threads REQUIRED)
+# HDF5 (demonstration datasets) through pkg-config: Debian's libhdf5-dev ships no CMake package
+# config, and CMake's FindHDF5 would make every project that uses hoil enable the C language.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(hoil_HDF5 REQUIRED IMPORTED_TARGET hdf5-serial)
 
 add_library(hoil INTERFACE)
 add_library(hoil::hoil ALIAS hoil)
@@ -22,7 +26,7 @@ target_compile_features(hoil INTERFACE cxx_std_20)
 target_include_directories(hoil INTERFACE
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-target_link_libraries(hoil INTERFACE Eigen3::Eigen mujoco::mujoco Threads::Threads)
+target_link_libraries(hoil INTERFACE Eigen3::Eigen mujoco::mujoco Threads::Threads PkgConfig::hoil_HDF5)
 
 # ---- install and package config: find_package(hoil CONFIG) gives hoil::hoil ----
 install(TARGETS hoil EXPORT hoilTargets)

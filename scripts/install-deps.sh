@@ -9,6 +9,7 @@ packages=(
   libmujoco-dev             # MuJoCo 2.2
   libqhull-dev libgl-dev    # named by Debian's MuJoCo CMake config (include dir, OpenGL)
   libbenchmark-dev          # Google Benchmark, for benchmarks/
+  libhdf5-dev pkgconf       # demonstration datasets (HDF5, found through pkg-config)
   libcli11-dev              # command lines of the examples
   nlohmann-json3-dev        # the examples' summary.json
 )
