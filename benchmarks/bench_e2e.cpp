@@ -8,19 +8,14 @@
 #include <vector>
 
 #include "../examples/ppo_defaults.hpp"
-#include "hoil/core/single_view.hpp"
-#include "hoil/env/mujoco.hpp"
-#include "hoil/nn/mlp.hpp"
-#include "hoil/rl/ppo.hpp"
+#include "hoil/env/mujoco/hopper.hpp"
 
 namespace {
 
 void BM_PpoHopper(benchmark::State& state) {
   using Task = hoil::mujoco::HopperTask;
   using Env = hoil::FullView<hoil::mujoco::Environment<Task>>;
-  using Agent = hoil::rl::Ppo<Env, hoil::nn::Mlp<float, hoil::nn::Tanh, 11, 64, 64, 3>,
-                              hoil::nn::Mlp<float, hoil::nn::Tanh, 11, 64, 64, 1>, hoil::rl::GaussianHead<float, 3>>;
-  Agent agent(std::vector<Env>(1), hoil::examples::ppo_defaults(Task::name), 1, 1'000'000);
+  hoil::examples::ExpertAgent<Task> agent(std::vector<Env>(1), hoil::examples::ppo_defaults(Task::name), 1, 1'000'000);
   for (auto _ : state) {
     const hoil::rl::PpoIteration it = agent.iterate();
     benchmark::DoNotOptimize(it.policy_loss);

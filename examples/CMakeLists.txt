@@ -11,9 +11,24 @@ endfunction()
 hoil_example(hoil-density-ratio-demo density_ratio_demo.cpp)
 hoil_example(hoil-expert expert.cpp)
 target_link_libraries(hoil-expert PRIVATE nlohmann_json::nlohmann_json)
+hoil_example(hoil-collect collect.cpp)
 
 if(HOIL_BUILD_TESTS)
   # The demo passes only if the trained discriminator comes within 2 points of the Bayes accuracy.
   add_test(NAME example_density_ratio_demo
            COMMAND hoil-density-ratio-demo --steps 800 --out ${CMAKE_CURRENT_BINARY_DIR}/density_ratio_demo)
+endif()
+
+if(HOIL_BUILD_TESTS)
+  # An expert trained briefly, then rolled out into a dataset: the two programs work together.
+  set(expert_dir ${CMAKE_CURRENT_BINARY_DIR}/example_expert_reacher)
+  add_test(NAME example_expert_reacher
+           COMMAND hoil-expert --task Reacher --steps 4096 --eval-every 4096 --eval-episodes 2 --out ${expert_dir})
+  set_tests_properties(example_expert_reacher PROPERTIES FIXTURES_SETUP reacher_expert)
+  add_test(NAME example_collect_reacher
+           COMMAND hoil-collect --task Reacher --policy ${expert_dir}/policy --episodes 3 --out ${expert_dir}/demos.h5)
+  set_tests_properties(example_collect_reacher PROPERTIES FIXTURES_REQUIRED reacher_expert
+                       PASS_REGULAR_EXPRESSION "wrote .*demos.h5: 3 episodes of Reacher")
+  add_test(NAME example_unknown_task COMMAND hoil-expert --task Cheetah --out ${CMAKE_CURRENT_BINARY_DIR}/unused)
+  set_tests_properties(example_unknown_task PROPERTIES PASS_REGULAR_EXPRESSION "unknown MuJoCo task 'Cheetah'")
 endif()

@@ -53,9 +53,8 @@ Statistics statistics(const std::vector<double>& x) {
 template <typename Task>
 int train(const Options& o) {
   using Env = hoil::FullView<hoil::mujoco::Environment<Task>>;
+  using Agent = hoil::examples::ExpertAgent<Task>;
   constexpr std::size_t n = Task::observation_size, a = Task::action_size;
-  using Agent = hoil::rl::Ppo<Env, hoil::nn::Mlp<float, hoil::nn::Tanh, n, 64, 64, a>,
-                              hoil::nn::Mlp<float, hoil::nn::Tanh, n, 64, 64, 1>, hoil::rl::GaussianHead<float, a>>;
   hoil::rl::PpoSettings settings = hoil::examples::ppo_defaults(Task::name);
   settings.threads = o.threads;
   Agent agent(std::vector<Env>(o.copies), settings, o.seed, o.steps);

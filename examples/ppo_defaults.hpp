@@ -7,6 +7,9 @@
 
 #include <string_view>
 
+#include <hoil/core/single_view.hpp>
+#include <hoil/env/mujoco/environment.hpp>
+#include <hoil/nn/mlp.hpp>
 #include <hoil/rl/ppo.hpp>
 
 namespace hoil::examples {
@@ -22,5 +25,12 @@ inline rl::PpoSettings ppo_defaults(std::string_view task) {
   if (task == "Humanoid") s.action_clip = 0.4;
   return s;
 }
+
+// The expert of a task: PPO on the full observation with 64-64 tanh policy and value networks.
+template <typename Task>
+using ExpertAgent = rl::Ppo<FullView<mujoco::Environment<Task>>,
+                            nn::Mlp<float, nn::Tanh, Task::observation_size, 64, 64, Task::action_size>,
+                            nn::Mlp<float, nn::Tanh, Task::observation_size, 64, 64, 1>,
+                            rl::GaussianHead<float, Task::action_size>>;
 
 }  // namespace hoil::examples

@@ -173,19 +173,28 @@ public:
     return report;
   }
 
-  // The deterministic policy (the Gaussian's mean, the most probable action) on `episodes`
-  // episodes of `env`, seeded from `seed`: each episode's environment return.
+  // The environment's action for one observation: the deterministic policy (the Gaussian's
+  // mean, the most probable action), or a sample from it drawn with `rng`.
+  typename Env::action_space::value_type act(const typename Space::value_type& observation, bool deterministic,
+                                             Rng& rng) {
+    act_observation_.resize(static_cast<Eigen::Index>(features), 1);
+    std::ranges::copy(observation, act_observation_.data());
+    const Matrix<T>& out = policy_.forward(network_input(act_observation_));
+    if (deterministic) head_.mode(out, act_action_);
+    else head_.sample(out, rng, act_action_);
+    return head_.to_action(act_action_, 0, settings_.action_clip);
+  }
+
+  // The deterministic policy on `episodes` episodes of `env`, seeded from `seed`: each
+  // episode's environment return.
   std::vector<double> evaluate(Env env, std::size_t episodes, std::uint64_t seed, std::size_t max_steps = 100000) {
     std::vector<double> returns;
-    Matrix<Input> raw(static_cast<Eigen::Index>(features), 1);
-    Matrix<T> action;
+    Rng unused(0);
     for (std::size_t e = 0; e < episodes; ++e) {
       env.reset(Rng::derive(seed, e).next());
       double total = 0;
       for (std::size_t t = 0; t < max_steps; ++t) {
-        write_observation(env, raw, 0);
-        head_.mode(policy_.forward(network_input(raw)), action);
-        const StepResult r = env.step(head_.to_action(action, 0, settings_.action_clip));
+        const StepResult r = env.step(act(env.observation(), true, unused));
         total += r.reward;
         if (r.terminated || r.truncated) break;
       }
@@ -422,6 +431,8 @@ private:
 
   Matrix<Input> raw_observations_;
   Matrix<Input> normalized_;
+  Matrix<Input> act_observation_;
+  Matrix<T> act_action_;
   Matrix<T> actions_;
   std::vector<T> rewards_, values_, log_probs_, truncation_values_, advantages_, returns_, last_values_;
   std::vector<std::uint8_t> terminated_, truncated_;

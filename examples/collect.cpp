@@ -1,0 +1,107 @@
+// hoil-collect: rolls out a saved policy (from hoil-expert) on a MuJoCo task and writes the
+// episodes as a demonstration dataset in HDF5 (Minari's layout), with the expert's view, the
+// learner's view and the full observation of every step:
+//
+//   hoil-collect --task Hopper --policy experts/Hopper/policy --episodes 20 --seed 7 --out demos/Hopper.h5
+//
+// Actions are the policy's deterministic ones unless --stochastic is given.
+#include <CLI/CLI.hpp>
+
+#include <array>
+#include <cstdio>
+#include <filesystem>
+#include <numeric>
+#include <span>
+#include <string>
+#include <vector>
+
+#include <hoil/data.hpp>
+#include <hoil/env/mujoco.hpp>
+
+#include "ppo_defaults.hpp"
+
+namespace {
+
+struct Options {
+  std::string task;
+  std::filesystem::path policy;
+  std::size_t episodes = 20;
+  std::uint64_t seed = 1;
+  bool stochastic = false;
+  std::filesystem::path out;
+};
+
+template <typename Task>
+int collect(const Options& o, const std::string& command_line) {
+  using Env = hoil::mujoco::Environment<Task>;
+  using View = hoil::data::View;
+  hoil::examples::ExpertAgent<Task> agent(std::vector<hoil::FullView<Env>>(1), hoil::examples::ppo_defaults(Task::name),
+                                          0, 1);
+  agent.load_policy(o.policy);
+
+  hoil::data::Dataset dataset;
+  dataset.spec = hoil::data::spec_for<Env>({View::expert, View::learner, View::full});
+  dataset.metadata = {.dataset_id = "",
+                      .task = std::string(Task::name),
+                      .seed = o.seed,
+                      .policy = "PPO expert from " + o.policy.string() + (o.stochastic ? " (sampled)" : " (deterministic)"),
+                      .settings = command_line,
+                      .hoil_version = ""};
+  hoil::Rng action_rng = hoil::Rng::derive(o.seed, 1);
+  std::vector<double> returns;
+  Env env;
+  for (std::size_t e = 0; e < o.episodes; ++e) {
+    const std::uint64_t episode_seed = hoil::Rng::derive(o.seed, 1000 + e).next();
+    env.reset(episode_seed);
+    hoil::data::EpisodeRecorder recorder(dataset.spec, episode_seed);
+    const auto observe = [&] {
+      const auto expert = env.expert_view(env.state());
+      const auto learner = env.learner_view(env.state());
+      recorder.observe({std::span<const float>(expert), std::span<const float>(learner),
+                        std::span<const float>(env.state())});
+    };
+    observe();
+    double total = 0;
+    for (;;) {
+      const auto action = agent.act(env.full_view(env.state()), !o.stochastic, action_rng);
+      const hoil::StepResult r = env.step(action);
+      total += r.reward;
+      recorder.act(action, r.reward, r.terminated, r.truncated);
+      observe();
+      if (r.terminated || r.truncated) break;
+    }
+    dataset.episodes.push_back(std::move(recorder).finish());
+    returns.push_back(total);
+    std::printf("  episode %3zu/%zu  return %8.1f  steps %zu\n", e + 1, o.episodes, total,
+                static_cast<std::size_t>(dataset.episodes.back().rewards.size()));
+    std::fflush(stdout);
+  }
+  if (o.out.has_parent_path()) std::filesystem::create_directories(o.out.parent_path());
+  hoil::data::write_dataset(o.out, dataset);
+  const double mean = std::accumulate(returns.begin(), returns.end(), 0.0) / double(returns.size());
+  std::printf("wrote %s: %zu episodes of %s, mean return %.1f\n", o.out.c_str(), o.episodes,
+              std::string(Task::name).c_str(), mean);
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  Options o;
+  CLI::App app{"Roll out a saved policy and write a demonstration dataset (HDF5, Minari layout)."};
+  app.add_option("--task", o.task, "Hopper, Walker2d, Swimmer, Reacher or Humanoid")->required();
+  app.add_option("--policy", o.policy, "a policy file written by hoil-expert")->required();
+  app.add_option("--episodes", o.episodes, "episodes to record")->check(CLI::PositiveNumber);
+  app.add_option("--seed", o.seed, "random seed (episode resets, sampled actions)");
+  app.add_flag("--stochastic", o.stochastic, "sample actions instead of taking the policy's mean");
+  app.add_option("--out", o.out, "output file (.h5)")->required();
+  CLI11_PARSE(app, argc, argv);
+  std::string command_line;
+  for (int i = 0; i < argc; ++i) command_line += (i ? " " : "") + std::string(argv[i]);
+  try {
+    return hoil::mujoco::with_task(o.task, [&](auto task) { return collect<typename decltype(task)::type>(o, command_line); });
+  } catch (const hoil::error& e) {
+    std::fprintf(stderr, "hoil-collect: %s\n", e.what());
+    return 2;
+  }
+}
