@@ -1,1 +1,2 @@
 hoil_add_test(test_process_channel channel_test.cpp)
+hoil_add_test(test_process_diagnostics diagnostics_test.cpp)

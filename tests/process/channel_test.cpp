@@ -64,8 +64,9 @@ void strategies() {
   std::vector<std::size_t> chosen;
   RejectionQuery{}.select({d2, g2}, 10, rng, chosen);
   HOIL_CHECK(chosen == (std::vector<std::size_t>{0, 3, 4}));
+  // With room for two of the three, the highest D2 * g2 go first: 0.72 (0), 0.665 (4), 0.36 (3).
   RejectionQuery{}.select({d2, g2}, 2, rng, chosen);
-  HOIL_CHECK(chosen == (std::vector<std::size_t>{0, 3}));
+  HOIL_CHECK(chosen == (std::vector<std::size_t>{0, 4}));
   HOIL_CHECK_THROWS(invalid_argument, RejectionQuery{}.select({d2, {}}, 2, rng, chosen), "coverage scores: expected 5, got 0");
   ThresholdQuery{}.select({d2, {}}, 10, rng, chosen);
   HOIL_CHECK(chosen == (std::vector<std::size_t>{0, 2, 3, 4}));

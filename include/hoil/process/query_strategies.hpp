@@ -2,7 +2,9 @@
 // which of a batch of pi_2's samples to query for their O_E view, at most `budget` of them.
 #pragma once
 
+#include <algorithm>
 #include <cstddef>
+#include <span>
 #include <vector>
 
 #include "hoil/core/error.hpp"
@@ -54,7 +56,9 @@ struct ThresholdQuery {
 
 // IWRE (algorithm 2, line 6): query when <I(D2), g2> = +1, i.e. D2 > 0.5 (expert-like) and
 // g2 > 0.5 (covered): the samples pi_2 takes for latent demonstrations, whose O_E view D1 and g1
-// then confirm or correct. Thresholds 0.5 for both (appendix).
+// then confirm or correct. Thresholds 0.5 for both (appendix). When the budget cannot take them
+// all, the highest D2 * g2 go first (appendix, query efficiency: "preferentially queries those
+// data with high <D2, g2> output"); ties keep batch order.
 struct RejectionQuery {
   double discriminator_threshold = 0.5;
   double coverage_threshold = 0.5;
@@ -62,10 +66,15 @@ struct RejectionQuery {
   void select(const QueryScores& scores, std::size_t budget, Rng&, std::vector<std::size_t>& chosen) const {
     detail::require_scores(scores.coverage, scores.discriminator.size(), "RejectionQuery", "coverage");
     chosen.clear();
-    for (std::size_t i = 0; i < scores.discriminator.size() && chosen.size() < budget; ++i) {
+    for (std::size_t i = 0; i < scores.discriminator.size(); ++i) {
       if (scores.discriminator[i] > discriminator_threshold && scores.coverage[i] > coverage_threshold) {
         chosen.push_back(i);
       }
+    }
+    if (chosen.size() > budget) {
+      const auto score = [&](std::size_t i) { return scores.discriminator[i] * scores.coverage[i]; };
+      std::ranges::stable_sort(chosen, [&](std::size_t a, std::size_t b) { return score(a) > score(b); });
+      chosen.resize(budget);
     }
   }
 };
