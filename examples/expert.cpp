@@ -2,10 +2,12 @@
 //
 //   hoil-expert --task Hopper --steps 1000000 --seed 1 --out experts/Hopper
 //
-// writes DIR/policy (network, action head and observation normaliser), DIR/metrics.csv
-// (env_steps, wall_seconds, eval_return_mean, eval_return_std, train_return_mean) and
-// DIR/summary.json, and prints progress while it runs. Evaluation is deterministic (the
-// Gaussian's mean) over --eval-episodes episodes with fixed seeds.
+// writes DIR/policy (network, action head and observation normaliser: the best evaluated policy
+// of the run, the one to take demonstrations from; PPO's return on Hopper swings by 1000s between
+// evaluations), DIR/policy_final (the policy at the end), DIR/metrics.csv (env_steps,
+// wall_seconds, eval_return_mean, eval_return_std, train_return_mean) and DIR/summary.json with
+// both, and prints progress while it runs. Evaluation is deterministic (the Gaussian's mean)
+// over --eval-episodes episodes with fixed seeds.
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
@@ -14,6 +16,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <numeric>
 #include <string>
 #include <vector>
@@ -65,7 +68,8 @@ int train(const Options& o) {
   std::printf("hoil-expert: PPO on %s (full observation %zu, actions %zu), %llu steps, seed %llu, %zu copies\n",
               std::string(Task::name).c_str(), n, a, static_cast<unsigned long long>(o.steps),
               static_cast<unsigned long long>(o.seed), o.copies);
-  Statistics last_eval{};
+  Statistics last_eval{}, best_eval{.mean = -std::numeric_limits<double>::infinity(), .std = 0};
+  std::uint64_t best_env_steps = 0;
   double train_return = std::nan("");
   std::uint64_t next_eval = 0;
   const auto start = std::chrono::steady_clock::now();
@@ -81,12 +85,17 @@ int train(const Options& o) {
                   double(agent.env_steps()) / std::max(seconds(), 1e-9), last_eval.mean, last_eval.std, train_return);
       std::fflush(stdout);
       next_eval += o.eval_every;
+      if (last_eval.mean > best_eval.mean) {
+        best_eval = last_eval;
+        best_env_steps = agent.env_steps();
+        agent.save_policy(o.out / "policy");
+      }
     }
     if (agent.env_steps() >= o.steps) break;
     const hoil::rl::PpoIteration it = agent.iterate();
     if (it.episodes_finished > 0) train_return = it.episode_return_mean;
   }
-  agent.save_policy(o.out / "policy");
+  agent.save_policy(o.out / "policy_final");
   const double wall = seconds();
   const nlohmann::json summary = {
       {"task", Task::name},
@@ -97,6 +106,9 @@ int train(const Options& o) {
       {"eval_return_mean", last_eval.mean},
       {"eval_return_std", last_eval.std},
       {"eval_episodes", o.eval_episodes},
+      {"best_eval_return_mean", best_eval.mean},
+      {"best_eval_return_std", best_eval.std},
+      {"best_env_steps", best_env_steps},
       {"copies", o.copies},
       {"threads", o.threads},
       {"ppo",
@@ -110,8 +122,10 @@ int train(const Options& o) {
         {"entropy_coefficient", settings.entropy_coefficient},
         {"max_gradient_norm", settings.max_gradient_norm}}}};
   std::ofstream(o.out / "summary.json") << summary.dump(2) << '\n';
-  std::printf("done: eval return %.1f +- %.1f, %.0f steps/s; wrote %s/{policy,metrics.csv,summary.json}\n",
-              last_eval.mean, last_eval.std, double(agent.env_steps()) / wall, o.out.c_str());
+  std::printf("done: final eval return %.1f +- %.1f, best %.1f +- %.1f at %llu steps, %.0f steps/s;\n"
+              "wrote %s/{policy (best),policy_final,metrics.csv,summary.json}\n",
+              last_eval.mean, last_eval.std, best_eval.mean, best_eval.std,
+              static_cast<unsigned long long>(best_env_steps), double(agent.env_steps()) / wall, o.out.c_str());
   return 0;
 }
 
