@@ -1,0 +1,160 @@
+// Adversarial imitation on one view (GAIL, Ho & Ermon 2016; paper eq. 1 and algorithm 2 without
+// weights, rejection or queries): PPO on a SingleViewEnvironment whose reward comes from a
+// discriminator D trained to tell given positive instances (observation, action) from the
+// policy's own. This is GAIL for pi_2 on O_L against the initial data, and the trainer of the
+// auxiliary policy pi_1 on O_E against the demonstrations.
+//
+// Per iteration: PPO collects a rollout; its rewards become r = -log(1 - D) = softplus(z)
+// (DESIGN.md), normalised into [0, 1] by running bounds; PPO updates; every
+// `discriminator_every` iterations (the appendix's learner:discriminator ratio 3:1) D makes one
+// pass over the rollout in minibatches, each against as many positives drawn at random, on the
+// GAIL objective. D's inputs are standardised with the positives' statistics (fixed at the start).
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <span>
+#include <utility>
+#include <vector>
+
+#include "hoil/core/error.hpp"
+#include "hoil/core/matrix.hpp"
+#include "hoil/core/network.hpp"
+#include "hoil/core/random.hpp"
+#include "hoil/loss/objectives.hpp"
+#include "hoil/nn/adam.hpp"
+#include "hoil/process/reward_normalizer.hpp"
+#include "hoil/rl/ppo.hpp"
+#include "hoil/rl/running_normalizer.hpp"
+
+namespace hoil::process {
+
+struct DiscriminatorSettings {
+  double learning_rate = 3e-4;           // appendix: Adam 3e-4
+  std::size_t minibatch_size = 256;      // appendix: batch 256
+  std::size_t discriminator_every = 3;   // appendix: learner:discriminator update ratio 3:1
+};
+
+template <typename Env, typename PolicyNet, typename ValueNet, typename Head, typename Discriminator>
+class AdversarialImitation {
+  static_assert(check_network<Discriminator>());
+  using Agent = rl::Ppo<Env, PolicyNet, ValueNet, Head>;
+  using T = typename Agent::T;
+  static constexpr std::size_t observation_size = Agent::features;
+  static constexpr std::size_t action_rows = Head::action_rows;
+  static_assert(Discriminator::input_size == observation_size + action_rows,
+                "hoil::process::AdversarialImitation: the discriminator's input is an instance "
+                "(observation, action): observation size + action size");
+  static_assert(Discriminator::output_size == 1, "hoil::process::AdversarialImitation: D outputs one logit");
+  static_assert(std::is_same_v<typename Discriminator::input_scalar, T>,
+                "hoil::process::AdversarialImitation: D takes real-valued instances");
+
+public:
+  // `positives`: instances (observation stacked over action, one column each) that D learns to
+  // call expert-like.
+  AdversarialImitation(std::vector<Env> environments, Matrix<T> positives, rl::PpoSettings ppo,
+                       DiscriminatorSettings settings, std::uint64_t seed, std::uint64_t total_env_steps)
+      : agent_(std::move(environments), ppo, seed, total_env_steps),
+        settings_(checked(settings, positives)),
+        positives_(std::move(positives)),
+        discriminator_(Rng::derive(seed, 10).next()),
+        optimizer_(Discriminator::parameter_count, {.learning_rate = settings_.learning_rate}),
+        input_normalizer_(observation_size + action_rows),
+        rng_(Rng::derive(seed, 11)) {
+    input_normalizer_.update(positives_);
+  }
+
+  rl::PpoIteration iterate() {
+    const rl::PpoIteration report = agent_.iterate([this](auto& rollout) { reward(rollout); });
+    if (++iterations_ % settings_.discriminator_every == 0) update_discriminator();
+    return report;
+  }
+
+  [[nodiscard]] Agent& agent() noexcept { return agent_; }
+  [[nodiscard]] Discriminator& discriminator() noexcept { return discriminator_; }
+
+  // D's probabilities that the instances (columns) are expert-like.
+  void probabilities(const Matrix<T>& instances, std::vector<T>& out) {
+    input_normalizer_.normalize(instances, normalized_);
+    const Matrix<T>& z = discriminator_.forward(normalized_);
+    out.resize(static_cast<std::size_t>(z.cols()));
+    for (Eigen::Index b = 0; b < z.cols(); ++b) out[std::size_t(b)] = T(1) / (T(1) + std::exp(-z(0, b)));
+  }
+
+private:
+  static DiscriminatorSettings checked(const DiscriminatorSettings& s, const Matrix<T>& positives) {
+    if (static_cast<std::size_t>(positives.rows()) != observation_size + action_rows) {
+      throw invalid_argument(hoil::detail::concat("AdversarialImitation: positive instances have ", positives.rows(),
+                                                  " rows, expected observation ", observation_size, " + action ",
+                                                  action_rows));
+    }
+    if (positives.cols() == 0) throw invalid_argument("AdversarialImitation: no positive instances");
+    if (!positives.allFinite()) throw invalid_argument("AdversarialImitation: a positive instance is not finite");
+    if (s.minibatch_size == 0 || s.discriminator_every == 0 || !(s.learning_rate > 0)) {
+      throw invalid_argument("AdversarialImitation: minibatch_size, discriminator_every and learning_rate must be positive");
+    }
+    return s;
+  }
+
+  template <typename Rollout>
+  void reward(Rollout& rollout) {
+    instances_.resize(Eigen::Index(observation_size + action_rows), rollout.observations.cols());
+    instances_.topRows(Eigen::Index(observation_size)) = rollout.observations.template cast<T>();
+    // D sees the action the environment executed (Gaussian samples are clipped when stepping).
+    const T clip = T(agent_.settings().action_clip);
+    instances_.bottomRows(Eigen::Index(action_rows)) = rollout.actions.array().max(-clip).min(clip).matrix();
+    input_normalizer_.normalize(instances_, normalized_);
+    const Matrix<T>& z = discriminator_.forward(normalized_);
+    for (Eigen::Index i = 0; i < z.cols(); ++i) {
+      const T zi = z(0, i);  // softplus(z), stably
+      rollout.rewards[std::size_t(i)] = zi > 0 ? zi + std::log1p(std::exp(-zi)) : std::log1p(std::exp(zi));
+    }
+    reward_normalizer_.normalize(rollout.rewards);
+  }
+
+  // One pass over the last rollout's instances (still in instances_).
+  void update_discriminator() {
+    namespace hl = hoil::loss;
+    const auto n = static_cast<std::size_t>(instances_.cols());
+    const std::size_t m = std::min(settings_.minibatch_size, n);
+    std::vector<std::size_t> order(n);
+    for (std::size_t i = 0; i < n; ++i) order[i] = i;
+    for (std::size_t i = n; i > 1; --i) std::swap(order[i - 1], order[rng_.below(i)]);
+    Matrix<T> negatives(instances_.rows(), Eigen::Index(m)), positives(instances_.rows(), Eigen::Index(m));
+    Matrix<T> z_negative, z_positive;
+    std::vector<T> g_negative(m), g_positive(m);
+    for (std::size_t start = 0; start + m <= n; start += m) {
+      for (std::size_t k = 0; k < m; ++k) {
+        negatives.col(Eigen::Index(k)) = instances_.col(Eigen::Index(order[start + k]));
+        positives.col(Eigen::Index(k)) = positives_.col(Eigen::Index(rng_.below(std::uint64_t(positives_.cols()))));
+      }
+      discriminator_.zero_gradients();
+      input_normalizer_.normalize(positives, normalized_);
+      z_positive = discriminator_.forward(normalized_);
+      input_normalizer_.normalize(negatives, normalized_);
+      z_negative = discriminator_.forward(normalized_);
+      hl::gail_discriminator_objective(hl::logits<0>(z_positive, g_positive, "D on positives"),
+                                       hl::logits<1>(z_negative, g_negative, "D on the policy's samples"))
+          .evaluate();
+      // The last forward pass was on the negatives: back-propagate them first.
+      discriminator_.backward(Eigen::Map<const Matrix<T>>(g_negative.data(), 1, Eigen::Index(m)));
+      input_normalizer_.normalize(positives, normalized_);
+      discriminator_.forward(normalized_);
+      discriminator_.backward(Eigen::Map<const Matrix<T>>(g_positive.data(), 1, Eigen::Index(m)));
+      optimizer_.step(discriminator_.parameters(), discriminator_.gradients());
+    }
+  }
+
+  Agent agent_;
+  DiscriminatorSettings settings_;
+  Matrix<T> positives_;
+  Discriminator discriminator_;
+  nn::Adam<T> optimizer_;
+  rl::RunningNormalizer<T> input_normalizer_;
+  RewardNormalizer reward_normalizer_;
+  Rng rng_;
+  Matrix<T> instances_, normalized_;
+  std::uint64_t iterations_ = 0;
+};
+
+}  // namespace hoil::process
