@@ -12,6 +12,8 @@ hoil_example(hoil-density-ratio-demo density_ratio_demo.cpp)
 hoil_example(hoil-expert expert.cpp)
 target_link_libraries(hoil-expert PRIVATE nlohmann_json::nlohmann_json)
 hoil_example(hoil-collect collect.cpp)
+hoil_example(hoil-gail gail.cpp)
+target_link_libraries(hoil-gail PRIVATE nlohmann_json::nlohmann_json)
 
 if(HOIL_BUILD_TESTS)
   # The demo passes only if the trained discriminator comes within 2 points of the Bayes accuracy.
@@ -29,6 +31,12 @@ if(HOIL_BUILD_TESTS)
            COMMAND hoil-collect --task Reacher --policy ${expert_dir}/policy --episodes 3 --out ${expert_dir}/demos.h5)
   set_tests_properties(example_collect_reacher PROPERTIES FIXTURES_REQUIRED reacher_expert
                        PASS_REGULAR_EXPRESSION "wrote .*demos.h5: 3 episodes of Reacher")
+  set_tests_properties(example_collect_reacher PROPERTIES FIXTURES_SETUP reacher_demos)
+  add_test(NAME example_gail_reacher
+           COMMAND hoil-gail --task Reacher --demos ${expert_dir}/demos.h5 --view expert --steps 4096 --eval-every 4096
+                   --eval-episodes 2 --out ${expert_dir}/gail)
+  set_tests_properties(example_gail_reacher PROPERTIES FIXTURES_REQUIRED reacher_demos
+                       PASS_REGULAR_EXPRESSION "done: final eval return")
   add_test(NAME example_unknown_task COMMAND hoil-expert --task Cheetah --out ${CMAKE_CURRENT_BINARY_DIR}/unused)
   set_tests_properties(example_unknown_task PROPERTIES PASS_REGULAR_EXPRESSION "unknown MuJoCo task 'Cheetah'")
 endif()

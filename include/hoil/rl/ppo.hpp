@@ -106,7 +106,7 @@ public:
                 "hoil::rl::Ppo: policy, value network and head must use one scalar type");
   static_assert(std::is_same_v<typename ValueNet::input_scalar, Input> && std::is_same_v<Element, Input>,
                 "hoil::rl::Ppo: the networks' input scalar must be the observation's element type");
-  static_assert(PolicyNet::input_size == Space{}.flat_size() && ValueNet::input_size == Space{}.flat_size(),
+  static_assert(PolicyNet::input_size == Space::flat_size() && ValueNet::input_size == Space::flat_size(),
                 "hoil::rl::Ppo: the networks' input size must be the observation size");
   static_assert(PolicyNet::output_size == Head::output_size,
                 "hoil::rl::Ppo: the policy network's output size must be the head's (actions or logits)");
@@ -114,7 +114,7 @@ public:
   static_assert(std::is_same_v<typename Env::action_space, typename Head::action_space>,
                 "hoil::rl::Ppo: the head's action space must be the environment's");
   static constexpr bool normalizable = std::is_floating_point_v<Element>;
-  static constexpr std::size_t features = Space{}.flat_size();
+  static constexpr std::size_t features = Space::flat_size();
 
   // `total_env_steps` sizes the learning-rate schedule. Every copy of `environments` is reset
   // with a seed derived from (seed, copy).
