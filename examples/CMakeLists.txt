@@ -33,7 +33,7 @@ if(HOIL_BUILD_TESTS)
                        PASS_REGULAR_EXPRESSION "wrote .*demos.h5: 3 episodes of Reacher")
   set_tests_properties(example_collect_reacher PROPERTIES FIXTURES_SETUP reacher_demos)
   add_test(NAME example_gail_reacher
-           COMMAND hoil-gail --task Reacher --demos ${expert_dir}/demos.h5 --view expert --steps 4096 --eval-every 4096
+           COMMAND hoil-gail --task Reacher --demos ${expert_dir}/demos.h5 --episodes 3 --view expert --steps 4096 --eval-every 4096
                    --eval-episodes 2 --out ${expert_dir}/gail)
   set_tests_properties(example_gail_reacher PROPERTIES FIXTURES_REQUIRED reacher_demos
                        PASS_REGULAR_EXPRESSION "done: final eval return")
