@@ -1,6 +1,7 @@
 // Everything of hoil's core: errors, random numbers, files, observation spaces and the concepts.
 #pragma once
 
+#include "hoil/core/aligned_allocator.hpp"
 #include "hoil/core/archive.hpp"
 #include "hoil/core/crc32.hpp"
 #include "hoil/core/environment.hpp"

@@ -14,6 +14,7 @@
 #include <utility>
 #include <vector>
 
+#include "hoil/core/aligned_allocator.hpp"
 #include "hoil/core/error.hpp"
 #include "hoil/core/matrix.hpp"
 #include "hoil/core/network.hpp"
@@ -156,10 +157,10 @@ private:
     }(std::make_index_sequence<layer_count>{});
   }
 
-  // Aligned like Eigen's own matrices (64 bytes with AVX-512): unaligned weights and gradients
-  // were measured to cost about 10% of a training step of a 17-64-64-1 MLP.
-  std::vector<scalar_type, Eigen::aligned_allocator<scalar_type>> parameters_;
-  std::vector<scalar_type, Eigen::aligned_allocator<scalar_type>> gradients_;
+  // On 64-byte boundaries: weights and gradients at malloc's 16-byte alignment were measured to
+  // cost about 10% of a training step of a 17-64-64-1 MLP with AVX-512.
+  std::vector<scalar_type, AlignedAllocator<scalar_type>> parameters_;
+  std::vector<scalar_type, AlignedAllocator<scalar_type>> gradients_;
   std::tuple<Layers...> layers_;
   Matrix<scalar_type> input_;
   std::array<Matrix<scalar_type>, layer_count> outputs_;
