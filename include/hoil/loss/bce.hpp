@@ -22,9 +22,15 @@ enum class class_label { negative, positive };
 template <std::floating_point T>
 struct scalar_label {
   T y;
-  Eigen::Index size = 0;
-  void load(const block_range& r) noexcept { size = r.size; }
-  [[nodiscard]] auto values() const noexcept { return block_array<T>::Constant(size, y); }
+
+  struct evaluator {
+    T y;
+    Eigen::Index size = 0;
+
+    evaluator(const scalar_label& l, evaluation_context<T>&) noexcept : y(l.y) {}
+    void load(const block_range& r) noexcept { size = r.size; }
+    [[nodiscard]] auto values() const noexcept { return block_array<T>::Constant(size, y); }
+  };
 };
 
 template <leaf Z, typename Y>
@@ -36,19 +42,25 @@ struct bce_node : elementwise_base {
   Y y;  // scalar_label or constant_leaf (soft or per-sample labels); never differentiated
 
   [[nodiscard]] std::size_t size() const noexcept { return z.size(); }
-  block_array<scalar> e;  // exp(-|z|) of the current block
 
-  void load(const block_range& r) {
-    z.load(r);
-    y.load(r);
-    e = (-z.values().abs()).exp();
-  }
-  [[nodiscard]] auto values() const { return detail::bce_values(z.values(), e, y.values()); }
-  template <typename Up, typename Sink>
-  void backprop(const Eigen::ArrayBase<Up>& upstream, Sink& sink) const {
-    z.backprop(upstream * (detail::logistic(z.values(), e) - y.values()), sink);
-  }
-  void prepare(evaluation_context<scalar>&) noexcept {}
+  struct evaluator {
+    typename Z::evaluator z;
+    typename Y::evaluator y;
+    block_array<scalar> e;  // exp(-|z|) of the current block
+
+    evaluator(const bce_node& n, evaluation_context<scalar>& context) : z(n.z, context), y(n.y, context) {}
+    void load(const block_range& r) {
+      z.load(r);
+      y.load(r);
+      e = (-z.values().abs()).exp();
+    }
+    [[nodiscard]] auto values() const { return detail::bce_values(z.values(), e, y.values()); }
+    template <typename Up, typename Sink>
+    void backprop(const Eigen::ArrayBase<Up>& upstream, Sink& sink) const {
+      z.backprop(upstream * (detail::logistic(z.values(), e) - y.values()), sink);
+    }
+  };
+
   template <typename F>
   void for_each_leaf(F&& f) const {
     z.for_each_leaf(f);
@@ -59,7 +71,7 @@ struct bce_node : elementwise_base {
 template <leaf Z>
 auto bce(const Z& z, class_label label) {
   using T = typename Z::scalar;
-  return bce_node<Z, scalar_label<T>>{{}, z, {label == class_label::positive ? T(1) : T(0)}, {}};
+  return bce_node<Z, scalar_label<T>>{{}, z, {label == class_label::positive ? T(1) : T(0)}};
 }
 
 // A soft label y in [0, 1] for the whole batch.
@@ -68,7 +80,7 @@ auto bce(const Z& z, std::type_identity_t<typename Z::scalar> y) {
   if (!(y >= 0 && y <= 1)) {
     throw invalid_argument(detail::concat("hoil::loss: bce label of ", z.name, " must lie in [0, 1], got ", y));
   }
-  return bce_node<Z, scalar_label<typename Z::scalar>>{{}, z, {y}, {}};
+  return bce_node<Z, scalar_label<typename Z::scalar>>{{}, z, {y}};
 }
 
 // Per-sample labels in [0, 1] (e.g. the three-way labels of queried samples turned into targets).
@@ -76,7 +88,7 @@ template <leaf Z, std::floating_point T>
 auto bce(const Z& z, const constant_leaf<T>& labels) {
   static_assert(std::is_same_v<T, typename Z::scalar>, "hoil::loss: labels and logits must share a scalar type");
   detail::require_same_length(z.size(), z.name, labels.size(), labels.name);
-  return bce_node<Z, constant_leaf<T>>{{}, z, labels, {}};
+  return bce_node<Z, constant_leaf<T>>{{}, z, labels};
 }
 
 }  // namespace hoil::loss

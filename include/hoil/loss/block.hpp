@@ -19,6 +19,16 @@
 #include <cstddef>
 #include <cstdint>
 
+// Marks a per-block kernel whose whole call tree GCC (or Clang) should inline: the evaluators
+// nest several levels of small calls per block, past the inliner's budget. Only in optimised
+// builds without sanitizers: instrumented code inlined recursively takes many minutes to compile
+// and is not what anyone times.
+#if defined(__GNUC__) && defined(__OPTIMIZE__) && !defined(__SANITIZE_ADDRESS__) && !defined(__SANITIZE_THREAD__)
+#define HOIL_LOSS_FLATTEN [[gnu::flatten]]
+#else
+#define HOIL_LOSS_FLATTEN
+#endif
+
 namespace hoil::loss {
 
 // Samples per block: 256 floats are 1 KiB, so the dozen buffers a composite term keeps alive at

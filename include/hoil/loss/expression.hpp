@@ -7,8 +7,8 @@
 // element is written once per evaluation, with the contributions of all terms summed while the
 // block is in L1. Before that loop, a term that needs a batch reduction (the coverage mean(g) of
 // eq. 18, the weight normalisation) makes its own pass; a mean needs none. No heap allocation
-// (block buffers live on the stack), no virtual calls: the whole structure is in the types, and
-// evaluation copies the (small) tree of views and scalars into a local.
+// (block buffers live on the stack, in the evaluators that evaluate() builds from the terms), no
+// virtual calls: the whole structure is in the types.
 //
 // Lifetime: terms hold views of batch data and own their scalars by value, so
 // `auto loss = 0.5 * mean(bce(z, positive)) + ...;` never dangles as long as the batches live;
@@ -42,28 +42,32 @@ struct mean_term {
 
   E term;
   scalar scale = 1;
-  // Evaluation state.
-  detail::accumulator_t sum = 0;
-  scalar upstream = 0;
 
-  void prepare(evaluation_context<scalar>& context) { term.prepare(context); }
-  void reduce() noexcept {
-    sum = 0;
-    upstream = scale / static_cast<scalar>(term.size());
-  }
-  template <std::size_t S>
-  [[nodiscard]] std::size_t segment_size() const noexcept {
-    return term.size();
-  }
-  template <std::size_t S, typename Sink>
-  void step(const block_range& r, Sink& sink) {
-    term.load(r);
-    sum += term.values().sum();
-    term.backprop(block_array<scalar>::Constant(r.size, upstream), sink);
-  }
-  [[nodiscard]] scalar value() const noexcept {
-    return static_cast<scalar>(scale * sum / static_cast<detail::accumulator_t>(term.size()));
-  }
+  struct evaluator {
+    typename E::evaluator term;
+    std::size_t n;
+    scalar scale;
+    scalar upstream;
+    detail::accumulator_t sum = 0;
+
+    evaluator(const mean_term& t, evaluation_context<scalar>& context)
+        : term(t.term, context), n(t.term.size()), scale(t.scale), upstream(t.scale / static_cast<scalar>(n)) {}
+    void reduce() noexcept {}  // a mean needs no pass before the gradient loop
+    template <std::size_t S>
+    [[nodiscard]] std::size_t segment_size() const noexcept {
+      return n;
+    }
+    template <std::size_t S, typename Sink>
+    void step(const block_range& r, Sink& sink) {
+      term.load(r);
+      sum += term.values().sum();
+      term.backprop(block_array<scalar>::Constant(r.size, upstream), sink);
+    }
+    [[nodiscard]] scalar value() const noexcept {
+      return static_cast<scalar>(scale * sum / static_cast<detail::accumulator_t>(n));
+    }
+  };
+
   template <typename F>
   void for_each_leaf(F&& f) const {
     term.for_each_leaf(f);
@@ -135,8 +139,8 @@ bool overlaps(const T* a, std::size_t na, const T* b, std::size_t nb) {
 
 // Checks that each slot names one batch and one gradient buffer, and that no gradient buffer
 // overlaps another or any batch the expression reads; returns the buffers by slot.
-template <typename T, std::size_t SlotCount, typename Work>
-std::array<T*, SlotCount> bind_slots(const Work& work) {
+template <typename T, std::size_t SlotCount, typename TermTuple>
+std::array<T*, SlotCount> bind_slots(const TermTuple& terms) {
   struct binding {
     const T* input = nullptr;
     std::size_t size = 0;
@@ -144,7 +148,7 @@ std::array<T*, SlotCount> bind_slots(const Work& work) {
     const char* name = nullptr;
   };
   std::array<binding, SlotCount> table{};
-  const auto each_leaf = [&](auto&& f) { std::apply([&](const auto&... t) { (t.for_each_leaf(f), ...); }, work); };
+  const auto each_leaf = [&](auto&& f) { std::apply([&](const auto&... t) { (t.for_each_leaf(f), ...); }, terms); };
   each_leaf([&](const auto& l) {
     if constexpr (std::remove_cvref_t<decltype(l)>::slots != 0) {
       auto& b = table[std::remove_cvref_t<decltype(l)>::slot];
@@ -180,8 +184,8 @@ std::array<T*, SlotCount> bind_slots(const Work& work) {
 // Called only when the value is not finite: names the first input holding a NaN or an infinity.
 // Finite inputs give a finite value for every term here except a PPO ratio that overflows,
 // which is then returned as it is.
-template <typename Work>
-void diagnose(const Work& work) {
+template <typename TermTuple>
+void diagnose(const TermTuple& terms) {
   std::apply(
       [](const auto&... t) {
         (t.for_each_leaf([](const auto& l) {
@@ -197,7 +201,7 @@ void diagnose(const Work& work) {
         }),
          ...);
       },
-      work);
+      terms);
 }
 
 template <typename Term>
@@ -224,22 +228,26 @@ public:
   // is not finite, for the first NaN or infinite input (the buffers are then unspecified).
   scalar evaluate() const {
     using L = detail::layout<Terms...>;
-    std::tuple<Terms...> work = terms_;
-    const auto gradients = detail::bind_slots<scalar, L::slot_count>(work);
+    const auto gradients = detail::bind_slots<scalar, L::slot_count>(terms_);
     evaluation_context<scalar> context;
-    std::apply([&](auto&... t) { (t.prepare(context), ...); }, work);
+    // Built in place, left to right (the order of a braced list), so that a weight normalisation
+    // that two terms share is computed by the first and found in the context by the second.
+    std::tuple<typename Terms::evaluator...> work = std::apply(
+        [&](const auto&... t) { return std::tuple<typename Terms::evaluator...>{typename Terms::evaluator(t, context)...}; },
+        terms_);
     std::apply([](auto&... t) { (t.reduce(), ...); }, work);
     [&]<std::size_t... C>(std::index_sequence<C...>) {
       (run_component<C>(work, gradients), ...);
     }(std::make_index_sequence<L::count>{});
     const scalar value = std::apply([](const auto&... t) { return (t.value() + ...); }, work);
-    if (!std::isfinite(value)) detail::diagnose(work);
+    if (!std::isfinite(value)) detail::diagnose(terms_);
     return value;
   }
 
 private:
   template <std::size_t C>
-  static void run_component(std::tuple<Terms...>& work, const std::array<scalar*, detail::layout<Terms...>::slot_count>& gradients) {
+  static void run_component(std::tuple<typename Terms::evaluator...>& work,
+                            const std::array<scalar*, detail::layout<Terms...>::slot_count>& gradients) {
     using L = detail::layout<Terms...>;
     if constexpr (L::component[C] == C) {
       const std::size_t n = std::get<L::term_of[C]>(work).template segment_size<L::segment_of[C]>();

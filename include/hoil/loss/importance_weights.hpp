@@ -6,7 +6,8 @@
 // The weights are constants: no gradient reaches z1 (D1 is pretrained and frozen while D2 trains,
 // DESIGN.md "weights are constants w.r.t. the D2 gradient"), so the normalisation couples no
 // samples in D2's gradient. The node holds a view of z1 and the bound by value; the mean is a
-// reduction over the batch, computed in one pass before the passes that read the weights.
+// reduction over the batch, computed in one pass (by the node's evaluator) before the passes
+// that read the weights.
 #pragma once
 
 #include <algorithm>
@@ -42,7 +43,7 @@ struct evaluation_context {
     T shift;
     T scale;
   };
-  std::array<normalisation, 8> cache{};
+  std::array<normalisation, 8> cache;  // entries [0, cached) only; left uninitialised
   std::size_t cached = 0;
 };
 
@@ -53,45 +54,56 @@ struct importance_weights_node : elementwise_base {
 
   constant_leaf<T> d1_logits;
   T log_bound;
-  // Set by prepare(): w_i = exp(min(z1_i, log_bound) - shift) * scale.
-  T shift = 0;
-  T scale = 0;
 
   [[nodiscard]] std::size_t size() const noexcept { return d1_logits.size(); }
-  block_array<T> w;  // the current block's weights
 
-  void load(const block_range& r) { w = (d1_logits.block(r).min(log_bound) - shift).exp() * scale; }
-  [[nodiscard]] const block_array<T>& values() const noexcept { return w; }
-  template <typename Up, typename Sink>
-  void backprop(const Eigen::ArrayBase<Up>&, Sink&) const noexcept {}
+  // w_i = exp(min(z1_i, log_bound) - shift) * scale, with shift and scale from one pass over the
+  // batch when the evaluator is built.
+  struct evaluator {
+    const T* z1;
+    T log_bound;
+    T shift;
+    T scale;
+    block_array<T> w;  // the current block's weights
 
-  void prepare(evaluation_context<T>& context) {
-    const std::span<const T> z = d1_logits.input;
-    for (std::size_t k = 0; k < context.cached; ++k) {
-      const auto& c = context.cache[k];
-      if (c.data == z.data() && c.size == z.size() && c.log_bound == log_bound) {
-        shift = c.shift;
-        scale = c.scale;
-        return;
-      }
+    evaluator(const importance_weights_node& n, evaluation_context<T>& context)
+        : z1(n.d1_logits.input.data()), log_bound(n.log_bound) {
+      normalise(n.d1_logits, context);
     }
-    // One pass with a running maximum as the shift (as in a streaming softmax): the largest
-    // clipped alpha contributes exp(0) = 1, so the sum cannot underflow even when every z1 is
-    // very negative, and no exponential overflows. Each block is shifted by the maximum so far,
-    // including its own, and the earlier blocks' sum is rescaled when the maximum grows.
-    T m = -std::numeric_limits<T>::infinity();
-    detail::accumulator_t sum = 0;
-    detail::for_each_block(z.size(), [&](const block_range& r) {
-      const block_array<T> a = d1_logits.block(r).min(log_bound);
-      const T grown = std::max(m, a.maxCoeff());
-      if (grown > m) sum *= std::exp(static_cast<detail::accumulator_t>(m) - static_cast<detail::accumulator_t>(grown));
-      m = grown;
-      sum += (a - m).exp().sum();
-    });
-    shift = m;
-    scale = static_cast<T>(static_cast<detail::accumulator_t>(z.size()) / sum);
-    if (context.cached < context.cache.size()) context.cache[context.cached++] = {z.data(), z.size(), log_bound, shift, scale};
-  }
+    void load(const block_range& r) { w = (batch_view<T>(z1 + r.begin, r.size).min(log_bound) - shift).exp() * scale; }
+    [[nodiscard]] const block_array<T>& values() const noexcept { return w; }
+    template <typename Up, typename Sink>
+    void backprop(const Eigen::ArrayBase<Up>&, Sink&) const noexcept {}
+
+  private:
+    void normalise(const constant_leaf<T>& d1_logits, evaluation_context<T>& context) {
+      const std::span<const T> z = d1_logits.input;
+      for (std::size_t k = 0; k < context.cached; ++k) {
+        const auto& c = context.cache[k];
+        if (c.data == z.data() && c.size == z.size() && c.log_bound == log_bound) {
+          shift = c.shift;
+          scale = c.scale;
+          return;
+        }
+      }
+      // One pass with a running maximum as the shift (as in a streaming softmax): the largest
+      // clipped alpha contributes exp(0) = 1, so the sum cannot underflow even when every z1 is
+      // very negative, and no exponential overflows. Each block is shifted by the maximum so far,
+      // including its own, and the earlier blocks' sum is rescaled when the maximum grows.
+      T m = -std::numeric_limits<T>::infinity();
+      detail::accumulator_t sum = 0;
+      detail::for_each_block(z.size(), [&](const block_range& r) {
+        const block_array<T> a = d1_logits.block(r).min(log_bound);
+        const T grown = std::max(m, a.maxCoeff());
+        if (grown > m) sum *= std::exp(static_cast<detail::accumulator_t>(m) - static_cast<detail::accumulator_t>(grown));
+        m = grown;
+        sum += (a - m).exp().sum();
+      });
+      shift = m;
+      scale = static_cast<T>(static_cast<detail::accumulator_t>(z.size()) / sum);
+      if (context.cached < context.cache.size()) context.cache[context.cached++] = {z.data(), z.size(), log_bound, shift, scale};
+    }
+  };
 
   template <typename F>
   void for_each_leaf(F&& f) const {
@@ -108,7 +120,7 @@ auto importance_weights(const In& d1_logits, double bound = default_weight_bound
   }
   auto z = constant(d1_logits, name);
   using T = typename decltype(z)::scalar;
-  return importance_weights_node<T>{{}, z, static_cast<T>(std::log(bound)), 0, 0, {}};
+  return importance_weights_node<T>{{}, z, static_cast<T>(std::log(bound))};
 }
 
 }  // namespace hoil::loss

@@ -8,11 +8,13 @@
 // they view the same data and the same gradient buffer. Leaves own no data: the batch must
 // outlive the expression, as with any view.
 //
-// Every per-sample node is evaluated a block at a time (block.hpp): load(r) computes what the
-// node needs for the samples of block r (exponentials into its own block buffers), values() is
-// then an Eigen expression of its per-sample values, and backprop(upstream, sink) sends
-// upstream * dvalue/dinput down to the leaves. Evaluation works on a copy of the expression, so
-// these per-block members never change the user's object.
+// As in Eigen, a node is only a description (views and scalars); evaluation builds, inside
+// evaluate(), the node's nested `evaluator` from it: evaluator(node, context) takes what it needs
+// (and makes the batch reductions it depends on), load(r) computes the node's per-block
+// intermediates for the samples of block r (exponentials into the evaluator's block buffers),
+// values() is then an Eigen expression of its per-sample values, and backprop(upstream, sink)
+// sends upstream * dvalue/dinput down to the leaves. The block buffers thus live only for one
+// evaluation, uninitialised until a block is loaded, and never in the user's object.
 #pragma once
 
 #include <concepts>
@@ -94,17 +96,22 @@ struct logits_leaf : elementwise_base {
   std::span<T> gradient;
   const char* name;
 
-  block_range current{};  // the block being evaluated
-
   [[nodiscard]] std::size_t size() const noexcept { return input.size(); }
   [[nodiscard]] batch_view<T> block(const block_range& r) const noexcept { return {input.data() + r.begin, r.size}; }
-  void load(const block_range& r) noexcept { current = r; }
-  [[nodiscard]] batch_view<T> values() const noexcept { return block(current); }
-  template <typename Up, typename Sink>
-  void backprop(const Eigen::ArrayBase<Up>& upstream, Sink& sink) const {
-    sink.template add<Slot>(upstream);
-  }
-  void prepare(evaluation_context<T>&) noexcept {}
+
+  struct evaluator {
+    const T* data;
+    block_range current{};  // the block being evaluated
+
+    evaluator(const logits_leaf& l, evaluation_context<T>&) noexcept : data(l.input.data()) {}
+    void load(const block_range& r) noexcept { current = r; }
+    [[nodiscard]] batch_view<T> values() const noexcept { return {data + current.begin, current.size}; }
+    template <typename Up, typename Sink>
+    void backprop(const Eigen::ArrayBase<Up>& upstream, Sink& sink) const {
+      sink.template add<Slot>(upstream);
+    }
+  };
+
   template <typename F>
   void for_each_leaf(F&& f) const {
     f(*this);
@@ -121,15 +128,20 @@ struct constant_leaf : elementwise_base {
   std::span<const T> input;
   const char* name;
 
-  block_range current{};
-
   [[nodiscard]] std::size_t size() const noexcept { return input.size(); }
   [[nodiscard]] batch_view<T> block(const block_range& r) const noexcept { return {input.data() + r.begin, r.size}; }
-  void load(const block_range& r) noexcept { current = r; }
-  [[nodiscard]] batch_view<T> values() const noexcept { return block(current); }
-  template <typename Up, typename Sink>
-  void backprop(const Eigen::ArrayBase<Up>&, Sink&) const noexcept {}
-  void prepare(evaluation_context<T>&) noexcept {}
+
+  struct evaluator {
+    const T* data;
+    block_range current{};
+
+    evaluator(const constant_leaf& l, evaluation_context<T>&) noexcept : data(l.input.data()) {}
+    void load(const block_range& r) noexcept { current = r; }
+    [[nodiscard]] batch_view<T> values() const noexcept { return {data + current.begin, current.size}; }
+    template <typename Up, typename Sink>
+    void backprop(const Eigen::ArrayBase<Up>&, Sink&) const noexcept {}
+  };
+
   template <typename F>
   void for_each_leaf(F&& f) const {
     f(*this);
@@ -167,21 +179,21 @@ auto logits(const In& values, Out& gradient, const char* name = "logits") {
   if (grad.size() != in.size()) {
     require_size(detail::concat("hoil::loss: gradient buffer of ", name), grad.size(), in.size());
   }
-  return logits_leaf<std::remove_const_t<T>, Slot>{{}, in, grad, name, {}};
+  return logits_leaf<std::remove_const_t<T>, Slot>{{}, in, grad, name};
 }
 
 template <typename In>
 auto constant(const In& values, const char* name = "constant batch") {
   const auto in = as_batch(values);
   detail::require_nonempty(in, name);
-  return constant_leaf<std::remove_const_t<typename decltype(in)::element_type>>{{}, in, name, {}};
+  return constant_leaf<std::remove_const_t<typename decltype(in)::element_type>>{{}, in, name};
 }
 
 // The same batch with its gradient stopped: read by a term whose gradient must not reach it
 // (g1's rejection loss reads D1's cross-entropy, but D1 is trained by eq. 5 alone).
 template <std::floating_point T, std::size_t Slot>
 constant_leaf<T> detach(const logits_leaf<T, Slot>& l) {
-  return {{}, l.input, l.name, {}};
+  return {{}, l.input, l.name};
 }
 
 }  // namespace hoil::loss

@@ -29,43 +29,51 @@ struct ppo_surrogate_node : elementwise_base {
   scalar epsilon;
 
   [[nodiscard]] std::size_t size() const noexcept { return new_logp.size(); }
-  block_array<scalar> loss;   // the current block's values
-  block_array<scalar> slope;  // and dvalue/dlogp
 
-  void load(const block_range& r) {
-    new_logp.load(r);
-    old_logp.load(r);
-    advantages.load(r);
-    const block_array<scalar> ratio = (new_logp.values() - old_logp.values()).exp();
-    const auto a = advantages.values();
-    loss.resize(r.size);
-    slope.resize(r.size);
-    const scalar lo = scalar(1) - epsilon;
-    const scalar hi = scalar(1) + epsilon;
-    // A plain loop rather than Eigen's min/max, whose vectorised forms may drop a NaN ratio: it
-    // must stay NaN so that the bad input is reported. The exponentials above are vectorised.
-    for (Eigen::Index i = 0; i < r.size; ++i) {
-      const scalar q = ratio[i];
-      const scalar clipped = (q < lo ? lo : (q > hi ? hi : q)) * a[i];
-      const scalar unclipped = q * a[i];
-      const bool unclipped_is_min = unclipped <= clipped;
-      loss[i] = unclipped_is_min ? -unclipped : -clipped;
-      slope[i] = unclipped_is_min ? -unclipped : scalar(0);
+  struct evaluator {
+    typename LogP::evaluator new_logp;
+    typename Old::evaluator old_logp;
+    typename Adv::evaluator advantages;
+    scalar epsilon;
+    block_array<scalar> loss;   // the current block's values
+    block_array<scalar> slope;  // and dvalue/dlogp
+
+    evaluator(const ppo_surrogate_node& n, evaluation_context<scalar>& context)
+        : new_logp(n.new_logp, context), old_logp(n.old_logp, context), advantages(n.advantages, context), epsilon(n.epsilon) {}
+    void load(const block_range& r) {
+      new_logp.load(r);
+      old_logp.load(r);
+      advantages.load(r);
+      const block_array<scalar> ratio = (new_logp.values() - old_logp.values()).exp();
+      const auto a = advantages.values();
+      loss.resize(r.size);
+      slope.resize(r.size);
+      const scalar lo = scalar(1) - epsilon;
+      const scalar hi = scalar(1) + epsilon;
+      // A plain loop rather than Eigen's min/max, whose vectorised forms may drop a NaN ratio: it
+      // must stay NaN so that the bad input is reported. The exponentials above are vectorised.
+      for (Eigen::Index i = 0; i < r.size; ++i) {
+        const scalar q = ratio[i];
+        const scalar clipped = (q < lo ? lo : (q > hi ? hi : q)) * a[i];
+        const scalar unclipped = q * a[i];
+        const bool unclipped_is_min = unclipped <= clipped;
+        loss[i] = unclipped_is_min ? -unclipped : -clipped;
+        slope[i] = unclipped_is_min ? -unclipped : scalar(0);
+      }
     }
-  }
-  [[nodiscard]] const block_array<scalar>& values() const noexcept { return loss; }
-  template <typename Up, typename Sink>
-  void backprop(const Eigen::ArrayBase<Up>& upstream, Sink& sink) const {
-    new_logp.backprop(upstream * slope, sink);
-  }
-  void prepare(evaluation_context<scalar>&) noexcept {}
+    [[nodiscard]] const block_array<scalar>& values() const noexcept { return loss; }
+    template <typename Up, typename Sink>
+    void backprop(const Eigen::ArrayBase<Up>& upstream, Sink& sink) const {
+      new_logp.backprop(upstream * slope, sink);
+    }
+  };
+
   template <typename F>
   void for_each_leaf(F&& f) const {
     new_logp.for_each_leaf(f);
     old_logp.for_each_leaf(f);
     advantages.for_each_leaf(f);
   }
-
 };
 
 template <leaf LogP, typename Old, typename Adv>
@@ -78,7 +86,7 @@ auto ppo_surrogate(const LogP& new_logp, const Old& old_logp, const Adv& advanta
   detail::require_same_length(new_logp.size(), new_logp.name, old.size(), old.name);
   detail::require_same_length(new_logp.size(), new_logp.name, adv.size(), adv.name);
   using T = typename LogP::scalar;
-  return ppo_surrogate_node<LogP, std::remove_cv_t<decltype(old)>, std::remove_cv_t<decltype(adv)>>{{}, new_logp, old, adv, static_cast<T>(epsilon), {}, {}};
+  return ppo_surrogate_node<LogP, std::remove_cv_t<decltype(old)>, std::remove_cv_t<decltype(adv)>>{{}, new_logp, old, adv, static_cast<T>(epsilon)};
 }
 
 // Value regression, l_i = (v_i - R_i)^2 / 2; dl/dv_i = v_i - R_i.
@@ -92,16 +100,24 @@ struct value_error_node : elementwise_base {
   R returns;
 
   [[nodiscard]] std::size_t size() const noexcept { return predictions.size(); }
-  void load(const block_range& r) {
-    predictions.load(r);
-    returns.load(r);
-  }
-  [[nodiscard]] auto values() const { return scalar(0.5) * (predictions.values() - returns.values()).square(); }
-  template <typename Up, typename Sink>
-  void backprop(const Eigen::ArrayBase<Up>& upstream, Sink& sink) const {
-    predictions.backprop(upstream * (predictions.values() - returns.values()), sink);
-  }
-  void prepare(evaluation_context<scalar>&) noexcept {}
+
+  struct evaluator {
+    typename V::evaluator predictions;
+    typename R::evaluator returns;
+
+    evaluator(const value_error_node& n, evaluation_context<scalar>& context)
+        : predictions(n.predictions, context), returns(n.returns, context) {}
+    void load(const block_range& r) {
+      predictions.load(r);
+      returns.load(r);
+    }
+    [[nodiscard]] auto values() const { return scalar(0.5) * (predictions.values() - returns.values()).square(); }
+    template <typename Up, typename Sink>
+    void backprop(const Eigen::ArrayBase<Up>& upstream, Sink& sink) const {
+      predictions.backprop(upstream * (predictions.values() - returns.values()), sink);
+    }
+  };
+
   template <typename F>
   void for_each_leaf(F&& f) const {
     predictions.for_each_leaf(f);
@@ -125,13 +141,19 @@ struct entropy_loss_node : elementwise_base {
   H entropies;
 
   [[nodiscard]] std::size_t size() const noexcept { return entropies.size(); }
-  void load(const block_range& r) { entropies.load(r); }
-  [[nodiscard]] auto values() const { return -entropies.values(); }
-  template <typename Up, typename Sink>
-  void backprop(const Eigen::ArrayBase<Up>& upstream, Sink& sink) const {
-    entropies.backprop(-upstream, sink);
-  }
-  void prepare(evaluation_context<scalar>&) noexcept {}
+
+  struct evaluator {
+    typename H::evaluator entropies;
+
+    evaluator(const entropy_loss_node& n, evaluation_context<scalar>& context) : entropies(n.entropies, context) {}
+    void load(const block_range& r) { entropies.load(r); }
+    [[nodiscard]] auto values() const { return -entropies.values(); }
+    template <typename Up, typename Sink>
+    void backprop(const Eigen::ArrayBase<Up>& upstream, Sink& sink) const {
+      entropies.backprop(-upstream, sink);
+    }
+  };
+
   template <typename F>
   void for_each_leaf(F&& f) const {
     entropies.for_each_leaf(f);

@@ -69,12 +69,17 @@ struct zero_loss : elementwise_base {
   static constexpr std::uint64_t slots = 0;
   std::size_t n;
   [[nodiscard]] std::size_t size() const noexcept { return n; }
-  Eigen::Index current = 0;
-  void load(const block_range& r) noexcept { current = r.size; }
-  [[nodiscard]] auto values() const noexcept { return block_array<T>::Zero(current); }
-  template <typename Up, typename Sink>
-  void backprop(const Eigen::ArrayBase<Up>&, Sink&) const noexcept {}
-  void prepare(evaluation_context<T>&) noexcept {}
+
+  struct evaluator {
+    Eigen::Index current = 0;
+
+    evaluator(const zero_loss&, evaluation_context<T>&) noexcept {}
+    void load(const block_range& r) noexcept { current = r.size; }
+    [[nodiscard]] auto values() const noexcept { return block_array<T>::Zero(current); }
+    template <typename Up, typename Sink>
+    void backprop(const Eigen::ArrayBase<Up>&, Sink&) const noexcept {}
+  };
+
   template <typename F>
   void for_each_leaf(F&&) const {}
 };
@@ -95,138 +100,168 @@ struct rejection_term {
   // the same per-sample losses, so that each l_i is computed once per pass, not once per term.
   scalar mean_weight = 0;
   scalar scale = 1;
-  // Evaluation state: dL/dl_i = g_i a, dL/dg_i = (l_i - offset) a - b, all times scale.
-  // When nearly everything is rejected (mean g below sqrt of the smallest normal number: every
-  // s_i below about -40 in float), 1/G overflows and g_i underflows; then g_i / G is computed
-  // as exp(s_i - shift) a with shift = max s (sigmoid(s) = e^s to working precision there).
-  scalar a = 0;
-  scalar offset = 0;
-  scalar b = 0;
-  scalar shift = 0;
-  bool rescaled = false;
-  scalar result = 0;
-  std::array<scalar, segment_count> mean_upstream{};
-  std::array<detail::accumulator_t, segment_count> mean_sums{};
 
-  void prepare(evaluation_context<scalar>& context) {
-    std::apply([&](auto&... s) { (s.loss.prepare(context), ...); }, segments);
-  }
+  class evaluator {
+  public:
+    evaluator(const rejection_term& t, evaluation_context<scalar>& context)
+        : term_(t),
+          segments_(std::apply(
+              [&](const auto&... s) { return std::tuple<segment_evaluator<Segments>...>{segment_evaluator<Segments>(s, context)...}; },
+              t.segments)) {}
 
-  void reduce() {
-    using acc_t = detail::accumulator_t;
-    acc_t g_sum = 0;
-    acc_t lg_sum = 0;
-    std::size_t m = 0;
-    std::apply(
-        [&](auto&... s) {
-          (
-              [&] {
-                m += s.logits.size();
-                detail::for_each_block(s.logits.size(), [&](const block_range& r) {
-                  const auto logits = s.logits.block(r);
-                  const block_array<scalar> e = (-logits.abs()).exp();
-                  const block_array<scalar> g = detail::logistic(logits, e);
-                  g_sum += g.sum();
-                  if (risk) {
-                    s.loss.load(r);
-                    lg_sum += (s.loss.values() * g).sum();
-                  }
-                });
-              }(),
-              ...);
-        },
-        segments);
-    const acc_t mm = static_cast<acc_t>(m);
-    const acc_t short_by = static_cast<acc_t>(options.coverage) - g_sum / mm;
-    // Not std::max: a NaN coverage must stay NaN so that the bad input is reported.
-    const acc_t h = short_by > 0 || std::isnan(short_by) ? short_by : 0;
-    const acc_t lambda = static_cast<acc_t>(options.lambda);
-    acc_t value = penalty ? lambda * h * h : 0;
-    rescaled = risk && options.form == rejection_form::paper &&
-               g_sum < mm * std::sqrt(static_cast<acc_t>(std::numeric_limits<scalar>::min()));
-    if (rescaled) {
-      rescaled_sums(g_sum, lg_sum);
-      a = static_cast<scalar>(scale / g_sum);
-      offset = static_cast<scalar>(lg_sum / g_sum);
-      value += lg_sum / g_sum;
-    } else if (risk) {
-      const acc_t denominator = options.form == rejection_form::paper ? g_sum : mm;
-      a = static_cast<scalar>(scale / denominator);
-      offset = options.form == rejection_form::paper ? static_cast<scalar>(lg_sum / g_sum) : scalar(0);
-      value += lg_sum / denominator;
-    } else {
-      a = 0;
-      offset = 0;
+    // Flattened (block.hpp): left out of line, the segment evaluators' calls spill each block's
+    // Eigen expressions to the stack, about 10% of a 256-sample evaluation. A hand-written loop
+    // over the same maths is not helped by the attribute, so it only removes the abstraction's cost.
+    HOIL_LOSS_FLATTEN void reduce() {
+      using acc_t = detail::accumulator_t;
+      const rejection_options<scalar>& options = term_.options;
+      acc_t g_sum = 0;
+      acc_t lg_sum = 0;
+      std::size_t m = 0;
+      std::apply(
+          [&](auto&... s) {
+            (
+                [&] {
+                  m += s.node.logits.size();
+                  detail::for_each_block(s.node.logits.size(), [&](const block_range& r) {
+                    const auto logits = s.node.logits.block(r);
+                    const block_array<scalar> e = (-logits.abs()).exp();
+                    const block_array<scalar> g = detail::logistic(logits, e);
+                    g_sum += g.sum();
+                    if (term_.risk) {
+                      s.loss.load(r);
+                      lg_sum += (s.loss.values() * g).sum();
+                    }
+                  });
+                }(),
+                ...);
+          },
+          segments_);
+      const acc_t mm = static_cast<acc_t>(m);
+      const acc_t short_by = static_cast<acc_t>(options.coverage) - g_sum / mm;
+      // Not std::max: a NaN coverage must stay NaN so that the bad input is reported.
+      const acc_t h = short_by > 0 || std::isnan(short_by) ? short_by : 0;
+      const acc_t lambda = static_cast<acc_t>(options.lambda);
+      const acc_t scale = term_.scale;
+      acc_t value = term_.penalty ? lambda * h * h : 0;
+      rescaled_ = term_.risk && options.form == rejection_form::paper &&
+                  g_sum < mm * std::sqrt(static_cast<acc_t>(std::numeric_limits<scalar>::min()));
+      if (rescaled_) {
+        rescaled_sums(g_sum, lg_sum);
+        a_ = static_cast<scalar>(scale / g_sum);
+        offset_ = static_cast<scalar>(lg_sum / g_sum);
+        value += lg_sum / g_sum;
+      } else if (term_.risk) {
+        const acc_t denominator = options.form == rejection_form::paper ? g_sum : mm;
+        a_ = static_cast<scalar>(scale / denominator);
+        offset_ = options.form == rejection_form::paper ? static_cast<scalar>(lg_sum / g_sum) : scalar(0);
+        value += lg_sum / denominator;
+      } else {
+        a_ = 0;
+        offset_ = 0;
+      }
+      b_ = term_.penalty ? static_cast<scalar>(scale * 2 * lambda * h / mm) : scalar(0);
+      result_ = static_cast<scalar>(scale * value);
+      std::size_t k = 0;
+      std::apply(
+          [&](const auto&... s) {
+            ((mean_upstream_[k++] = term_.scale * term_.mean_weight / static_cast<scalar>(s.node.logits.size())), ...);
+          },
+          segments_);
+      mean_sums_.fill(0);
     }
-    b = penalty ? static_cast<scalar>(scale * 2 * lambda * h / mm) : scalar(0);
-    result = static_cast<scalar>(scale * value);
-    std::size_t k = 0;
-    std::apply([&](const auto&... s) { ((mean_upstream[k++] = scale * mean_weight / static_cast<scalar>(s.logits.size())), ...); },
-               segments);
-    mean_sums.fill(0);
-  }
 
-  template <std::size_t S>
-  [[nodiscard]] std::size_t segment_size() const noexcept {
-    return std::get<S>(segments).logits.size();
-  }
-
-  template <std::size_t S, typename Sink>
-  void step(const block_range& r, Sink& sink) {
-    auto& s = std::get<S>(segments);
-    s.loss.load(r);
-    s.logits.load(r);
-    const auto logits = s.logits.values();
-    const detail::logistic_block<scalar> g(logits);
-    const block_array<scalar> l = s.loss.values();
-    if (!rescaled) {
-      s.loss.backprop(g.g * a + mean_upstream[S], sink);
-      s.logits.backprop(((l - offset) * a - b) * g.slope(), sink);
-    } else {
-      const block_array<scalar> share = (logits - shift).exp() * a;  // g_i / G
-      s.loss.backprop(share + mean_upstream[S], sink);
-      s.logits.backprop((l - offset) * share * (scalar(1) - g.g) - b * g.slope(), sink);
+    template <std::size_t S>
+    [[nodiscard]] std::size_t segment_size() const noexcept {
+      return std::get<S>(segments_).node.logits.size();
     }
-    mean_sums[S] += l.sum();
-  }
 
-  [[nodiscard]] scalar value() const noexcept {
-    if (mean_weight == 0) return result;
-    detail::accumulator_t means = 0;
-    std::size_t k = 0;
-    std::apply([&](const auto&... s) { ((means += mean_sums[k++] / static_cast<detail::accumulator_t>(s.logits.size())), ...); },
-               segments);
-    return static_cast<scalar>(result + scale * mean_weight * means);
-  }
+    template <std::size_t S, typename Sink>
+    HOIL_LOSS_FLATTEN void step(const block_range& r, Sink& sink) {  // flattened: see reduce()
+      auto& s = std::get<S>(segments_);
+      s.loss.load(r);
+      s.logits.load(r);
+      const auto logits = s.logits.values();
+      const detail::logistic_block<scalar> g(logits);
+      const block_array<scalar> l = s.loss.values();
+      if (!rescaled_) {
+        s.loss.backprop(g.g * a_ + mean_upstream_[S], sink);
+        s.logits.backprop(((l - offset_) * a_ - b_) * g.slope(), sink);
+      } else {
+        const block_array<scalar> share = (logits - shift_).exp() * a_;  // g_i / G
+        s.loss.backprop(share + mean_upstream_[S], sink);
+        s.logits.backprop((l - offset_) * share * (scalar(1) - g.g) - b_ * g.slope(), sink);
+      }
+      mean_sums_[S] += l.sum();
+    }
 
-  // sum exp(s - shift) and sum l exp(s - shift) with a running maximum as the shift, raised per
-  // block as in importance_weights_node::prepare.
-  void rescaled_sums(detail::accumulator_t& g_sum, detail::accumulator_t& lg_sum) {
-    using acc_t = detail::accumulator_t;
-    shift = -std::numeric_limits<scalar>::infinity();
-    g_sum = 0;
-    lg_sum = 0;
-    std::apply(
-        [&](auto&... s) {
-          (detail::for_each_block(s.logits.size(),
-                                  [&](const block_range& r) {
-                                    const auto logits = s.logits.block(r);
-                                    const scalar grown = std::max(shift, logits.maxCoeff());
-                                    if (grown > shift) {
-                                      const acc_t f = std::exp(static_cast<acc_t>(shift) - static_cast<acc_t>(grown));
-                                      g_sum *= f;
-                                      lg_sum *= f;
-                                      shift = grown;
-                                    }
-                                    const block_array<scalar> e = (logits - shift).exp();
-                                    s.loss.load(r);
-                                    g_sum += e.sum();
-                                    lg_sum += (e * s.loss.values()).sum();
-                                  }),
-           ...);
-        },
-        segments);
-  }
+    [[nodiscard]] scalar value() const noexcept {
+      if (term_.mean_weight == 0) return result_;
+      detail::accumulator_t means = 0;
+      std::size_t k = 0;
+      std::apply(
+          [&](const auto&... s) {
+            ((means += mean_sums_[k++] / static_cast<detail::accumulator_t>(s.node.logits.size())), ...);
+          },
+          segments_);
+      return static_cast<scalar>(result_ + term_.scale * term_.mean_weight * means);
+    }
+
+  private:
+    template <typename Segment>
+    struct segment_evaluator {
+      const Segment& node;
+      typename decltype(Segment::loss)::evaluator loss;
+      typename decltype(Segment::logits)::evaluator logits;
+
+      segment_evaluator(const Segment& s, evaluation_context<scalar>& context)
+          : node(s), loss(s.loss, context), logits(s.logits, context) {}
+    };
+
+    // sum exp(s - shift) and sum l exp(s - shift) with a running maximum as the shift, raised
+    // per block as in the importance weights' normalisation.
+    void rescaled_sums(detail::accumulator_t& g_sum, detail::accumulator_t& lg_sum) {
+      using acc_t = detail::accumulator_t;
+      shift_ = -std::numeric_limits<scalar>::infinity();
+      g_sum = 0;
+      lg_sum = 0;
+      std::apply(
+          [&](auto&... s) {
+            (detail::for_each_block(s.node.logits.size(),
+                                    [&](const block_range& r) {
+                                      const auto logits = s.node.logits.block(r);
+                                      const scalar grown = std::max(shift_, logits.maxCoeff());
+                                      if (grown > shift_) {
+                                        const acc_t f = std::exp(static_cast<acc_t>(shift_) - static_cast<acc_t>(grown));
+                                        g_sum *= f;
+                                        lg_sum *= f;
+                                        shift_ = grown;
+                                      }
+                                      const block_array<scalar> e = (logits - shift_).exp();
+                                      s.loss.load(r);
+                                      g_sum += e.sum();
+                                      lg_sum += (e * s.loss.values()).sum();
+                                    }),
+             ...);
+          },
+          segments_);
+    }
+
+    const rejection_term& term_;
+    std::tuple<segment_evaluator<Segments>...> segments_;
+    // dL/dl_i = g_i a, dL/dg_i = (l_i - offset) a - b, all times the term's scale. When nearly
+    // everything is rejected (mean g below sqrt of the smallest normal number: every s_i below
+    // about -40 in float), 1/G overflows and g_i underflows; then g_i / G is computed as
+    // exp(s_i - shift) a with shift = max s (sigmoid(s) = e^s to working precision there).
+    scalar a_ = 0;
+    scalar offset_ = 0;
+    scalar b_ = 0;
+    scalar shift_ = 0;
+    bool rescaled_ = false;
+    scalar result_ = 0;
+    std::array<scalar, segment_count> mean_upstream_{};
+    std::array<detail::accumulator_t, segment_count> mean_sums_{};
+  };
 
   template <typename F>
   void for_each_leaf(F&& f) const {
@@ -280,7 +315,7 @@ auto covered_risk(const Segments&... segments) {
 // Eq. 17's penalty alone, lambda max(0, c - phi)^2 with phi (eq. 18) over the given logits.
 template <std::floating_point T, leaf... S>
 auto coverage_penalty(const rejection_options<T>& options, const S&... rejection_logits) {
-  return detail::make_rejection(options, false, true, T(0), covered_segment<zero_loss<T>, S>{{{}, rejection_logits.size(), 0}, rejection_logits}...);
+  return detail::make_rejection(options, false, true, T(0), covered_segment<zero_loss<T>, S>{{{}, rejection_logits.size()}, rejection_logits}...);
 }
 
 }  // namespace hoil::loss

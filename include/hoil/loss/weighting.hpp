@@ -23,19 +23,24 @@ struct weighted_node : elementwise_base {
   E term;
 
   [[nodiscard]] std::size_t size() const noexcept { return term.size(); }
-  void load(const block_range& r) {
-    weights.load(r);
-    term.load(r);
-  }
-  [[nodiscard]] auto values() const { return weights.values() * term.values(); }
-  template <typename Up, typename Sink>
-  void backprop(const Eigen::ArrayBase<Up>& upstream, Sink& sink) const {
-    term.backprop(upstream * weights.values(), sink);
-  }
-  void prepare(evaluation_context<scalar>& context) {
-    weights.prepare(context);
-    term.prepare(context);
-  }
+
+  struct evaluator {
+    typename W::evaluator weights;
+    typename E::evaluator term;
+
+    evaluator(const weighted_node& n, evaluation_context<scalar>& context)
+        : weights(n.weights, context), term(n.term, context) {}
+    void load(const block_range& r) {
+      weights.load(r);
+      term.load(r);
+    }
+    [[nodiscard]] auto values() const { return weights.values() * term.values(); }
+    template <typename Up, typename Sink>
+    void backprop(const Eigen::ArrayBase<Up>& upstream, Sink& sink) const {
+      term.backprop(upstream * weights.values(), sink);
+    }
+  };
+
   template <typename F>
   void for_each_leaf(F&& f) const {
     weights.for_each_leaf(f);
@@ -52,13 +57,20 @@ struct scaled_node : elementwise_base {
   E term;
 
   [[nodiscard]] std::size_t size() const noexcept { return term.size(); }
-  void load(const block_range& r) { term.load(r); }
-  [[nodiscard]] auto values() const { return k * term.values(); }
-  template <typename Up, typename Sink>
-  void backprop(const Eigen::ArrayBase<Up>& upstream, Sink& sink) const {
-    term.backprop(upstream * k, sink);
-  }
-  void prepare(evaluation_context<scalar>& context) { term.prepare(context); }
+
+  struct evaluator {
+    scalar k;
+    typename E::evaluator term;
+
+    evaluator(const scaled_node& n, evaluation_context<scalar>& context) : k(n.k), term(n.term, context) {}
+    void load(const block_range& r) { term.load(r); }
+    [[nodiscard]] auto values() const { return k * term.values(); }
+    template <typename Up, typename Sink>
+    void backprop(const Eigen::ArrayBase<Up>& upstream, Sink& sink) const {
+      term.backprop(upstream * k, sink);
+    }
+  };
+
   template <typename F>
   void for_each_leaf(F&& f) const {
     term.for_each_leaf(f);
