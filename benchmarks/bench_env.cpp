@@ -3,7 +3,8 @@
 // (checks, observation, reward, health, time limit). Both restart an episode where the task
 // would end it, so that both simulate the same kind of states (a fallen hopper lying on the floor
 // has more contacts than a hopping one); the restart is in both timings. BM_VecEnvStep steps 8
-// copies on 1 or 2 threads; items per second are environment steps per second throughout.
+// copies (BM_VecEnvStep32: 32) on 1 or 2 threads; items per second are environment steps per
+// second throughout.
 #include <array>
 #include <cstddef>
 #include <cstdint>
@@ -75,9 +76,11 @@ void raw_mj_step(benchmark::State& state) {
   state.SetItemsProcessed(state.iterations());
 }
 
-template <typename Task>
+// Copies per batch: with 8, one copy's step (tens of microseconds, varying with contacts) is a
+// large share of each thread's work, so load imbalance caps the 2-thread speed-up; 32 shows the
+// pool with finer grain.
+template <typename Task, std::size_t copies>
 void vec_env_step(benchmark::State& state) {
-  constexpr std::size_t copies = 8;
   VectorEnvironment<Task> vec(copies, static_cast<std::size_t>(state.range(0)));
   vec.reset(1);
   const std::vector<float> actions = random_actions<Task>(action_pool);
@@ -96,7 +99,11 @@ void register_task() {
   const std::string name(Task::name);
   benchmark::RegisterBenchmark(("BM_EnvStep/" + name).c_str(), env_step<Task>);
   benchmark::RegisterBenchmark(("BM_RawMjStep/" + name).c_str(), raw_mj_step<Task>);
-  benchmark::RegisterBenchmark(("BM_VecEnvStep/" + name).c_str(), vec_env_step<Task>)
+  benchmark::RegisterBenchmark(("BM_VecEnvStep/" + name).c_str(), vec_env_step<Task, 8>)
+      ->Arg(1)
+      ->Arg(2)
+      ->UseRealTime();
+  benchmark::RegisterBenchmark(("BM_VecEnvStep32/" + name).c_str(), vec_env_step<Task, 32>)
       ->Arg(1)
       ->Arg(2)
       ->UseRealTime();

@@ -53,7 +53,7 @@ public:
     run_indices();
     for (std::uint32_t left = pending_.load(std::memory_order_acquire); left != 0;
          left = pending_.load(std::memory_order_acquire)) {
-      pending_.wait(left, std::memory_order_acquire);
+      spin_then_wait(pending_, left);
     }
     if (failure_) std::rethrow_exception(std::exchange(failure_, nullptr));
   }
@@ -64,12 +64,25 @@ private:
   void work() {
     std::uint32_t seen = 0;
     for (;;) {
-      generation_.wait(seen, std::memory_order_acquire);
+      spin_then_wait(generation_, seen);
       seen = generation_.load(std::memory_order_acquire);
       if (stopping_.load(std::memory_order_relaxed)) return;
       run_indices();
       if (pending_.fetch_sub(1, std::memory_order_acq_rel) == 1) pending_.notify_one();
     }
+  }
+
+  // A job of environment steps lasts tens of microseconds; being woken by the kernel costs
+  // several. Spinning briefly first (about 10 microseconds) keeps short jobs from paying it,
+  // and a thread that finds nothing to do then sleeps as before.
+  static void spin_then_wait(const std::atomic<std::uint32_t>& value, std::uint32_t old) {
+    for (int i = 0; i < 256; ++i) {
+      if (value.load(std::memory_order_acquire) != old) return;
+#if defined(__x86_64__) || defined(__i386__)
+      __builtin_ia32_pause();
+#endif
+    }
+    value.wait(old, std::memory_order_acquire);
   }
 
   void run_indices() {
