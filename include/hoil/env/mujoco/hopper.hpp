@@ -15,7 +15,7 @@
 
 namespace hoil::mujoco {
 
-struct HopperTask {
+struct HopperTask : detail::ForwardLocomotion<HopperTask> {
   static constexpr std::string_view name = "Hopper";
   static constexpr std::size_t observation_size = 11;  // qpos[1:] (5) ++ clip(qvel, ±10) (6)
   static constexpr std::size_t action_size = 3;
@@ -78,20 +78,10 @@ struct HopperTask {
 </mujoco>
 )mjcf";
 
-  struct Before {
-    double x;
-  };
-
-  static void reset(const mjModel& model, mjData& data, Rng& rng) {
-    detail::perturb_initial_state(model, data, rng, reset_noise);
-  }
-  static Before before_step(const mjModel&, const mjData& data) { return {data.qpos[0]}; }
-
   // forward velocity + healthy reward - 1e-3 |a|^2. The healthy reward is paid on every step,
   // the last one included: Gymnasium pays it whenever it terminates on falling.
   static double reward(const mjModel& model, const mjData& data, const Before& before) {
-    const double velocity = (data.qpos[0] - before.x) / detail::step_duration(model, frame_skip);
-    return velocity + healthy_reward - ctrl_cost_weight * detail::squared_norm(data.ctrl, model.nu);
+    return forward_velocity(model, data, before) + healthy_reward - control_cost(model, data);
   }
 
   // z > 0.7, |angle| < 0.2 and every entry of (qpos, qvel)[2:] within ±100, all strict.

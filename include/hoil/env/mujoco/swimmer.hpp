@@ -15,7 +15,7 @@
 
 namespace hoil::mujoco {
 
-struct SwimmerTask {
+struct SwimmerTask : detail::ForwardLocomotion<SwimmerTask> {
   static constexpr std::string_view name = "Swimmer";
   static constexpr std::size_t observation_size = 8;  // qpos[2:] (3) ++ qvel (5)
   static constexpr std::size_t action_size = 2;
@@ -66,19 +66,9 @@ struct SwimmerTask {
 </mujoco>
 )mjcf";
 
-  struct Before {
-    double x;
-  };
-
-  static void reset(const mjModel& model, mjData& data, Rng& rng) {
-    detail::perturb_initial_state(model, data, rng, reset_noise);
-  }
-  static Before before_step(const mjModel&, const mjData& data) { return {data.qpos[0]}; }
-
   // x velocity - 1e-4 |a|^2; there is no healthy reward.
   static double reward(const mjModel& model, const mjData& data, const Before& before) {
-    const double velocity = (data.qpos[0] - before.x) / detail::step_duration(model, frame_skip);
-    return velocity - ctrl_cost_weight * detail::squared_norm(data.ctrl, model.nu);
+    return forward_velocity(model, data, before) - control_cost(model, data);
   }
 
   // The swimmer cannot fail: only the time limit ends an episode.

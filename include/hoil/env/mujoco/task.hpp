@@ -96,6 +96,28 @@ inline double step_duration(const mjModel& model, int frame_skip) noexcept {
   return model.opt.timestep * frame_skip;
 }
 
+// What the planar walkers and the swimmer share (Hopper, Walker2d, Swimmer v4): a reset of
+// qpos0 and zero velocity plus uniform noise of Task::reset_noise, and a reward led by the
+// root's x velocity over the step. A task derives from ForwardLocomotion<itself>.
+template <typename Task>
+struct ForwardLocomotion {
+  struct Before {
+    double x;
+  };
+
+  static void reset(const mjModel& model, mjData& data, Rng& rng) {
+    perturb_initial_state(model, data, rng, Task::reset_noise);
+  }
+  static Before before_step(const mjModel&, const mjData& data) { return {data.qpos[0]}; }
+
+  static double forward_velocity(const mjModel& model, const mjData& data, const Before& before) {
+    return (data.qpos[0] - before.x) / step_duration(model, Task::frame_skip);
+  }
+  static double control_cost(const mjModel& model, const mjData& data) {
+    return Task::ctrl_cost_weight * squared_norm(data.ctrl, model.nu);
+  }
+};
+
 }  // namespace detail
 
 }  // namespace hoil::mujoco

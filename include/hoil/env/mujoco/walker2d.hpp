@@ -15,7 +15,7 @@
 
 namespace hoil::mujoco {
 
-struct Walker2dTask {
+struct Walker2dTask : detail::ForwardLocomotion<Walker2dTask> {
   static constexpr std::string_view name = "Walker2d";
   static constexpr std::size_t observation_size = 17;  // qpos[1:] (8) ++ clip(qvel, ±10) (9)
   static constexpr std::size_t action_size = 6;
@@ -92,19 +92,9 @@ struct Walker2dTask {
 </mujoco>
 )mjcf";
 
-  struct Before {
-    double x;
-  };
-
-  static void reset(const mjModel& model, mjData& data, Rng& rng) {
-    detail::perturb_initial_state(model, data, rng, reset_noise);
-  }
-  static Before before_step(const mjModel&, const mjData& data) { return {data.qpos[0]}; }
-
   // forward velocity + healthy reward - 1e-3 |a|^2, as for Hopper.
   static double reward(const mjModel& model, const mjData& data, const Before& before) {
-    const double velocity = (data.qpos[0] - before.x) / detail::step_duration(model, frame_skip);
-    return velocity + healthy_reward - ctrl_cost_weight * detail::squared_norm(data.ctrl, model.nu);
+    return forward_velocity(model, data, before) + healthy_reward - control_cost(model, data);
   }
 
   // 0.8 < z < 2.0 and -1 < angle < 1, strict.
