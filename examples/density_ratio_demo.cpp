@@ -15,6 +15,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <span>
 #include <vector>
 
 #include <hoil/core/random.hpp>
@@ -41,7 +42,8 @@ struct Problem {
   Eigen::VectorXf mean_positive, mean_negative;
   float sigma = 1.0f;
 
-  void sample(hoil::Rng& rng, const Eigen::VectorXf& mean, hoil::Matrix<float>& batch) const {
+  template <typename Columns>
+  void sample(hoil::Rng& rng, const Eigen::VectorXf& mean, Columns&& batch) const {
     for (Eigen::Index b = 0; b < batch.cols(); ++b) {
       for (Eigen::Index i = 0; i < batch.rows(); ++i) batch(i, b) = mean(i) + sigma * float(rng.normal());
     }
@@ -96,9 +98,11 @@ int run(const Settings& s) {
   hoil::Rng rng = hoil::Rng::derive(s.seed, 1);
   hoil::Rng eval_rng = hoil::Rng::derive(s.seed, 2);
   const auto n = Eigen::Index(s.batch);
-  hoil::Matrix<float> pos(features, n), neg(features, n), z_pos, z_neg;
-  std::vector<float> g_pos(s.batch), g_neg(s.batch);
-  hoil::Matrix<float> gradient(1, n);
+  // Positives in columns [0, n), negatives in [n, 2n): one forward and one backward pass of D
+  // serve both halves of the objective.
+  hoil::Matrix<float> batch(features, 2 * n);
+  std::vector<float> gradient(2 * s.batch);
+  std::span<float> g_pos(gradient.data(), s.batch), g_neg(gradient.data() + s.batch, s.batch);
 
   std::ofstream csv(s.out / "metrics.csv");
   csv << "step,wall_seconds,loss,eval_accuracy,eval_mean_abs_logit_error\n";
@@ -112,19 +116,15 @@ int run(const Settings& s) {
               untrained.mean_abs_logit_error);
   const std::uint64_t report_every = std::max<std::uint64_t>(1, s.steps / 10);
   for (std::uint64_t step = 1; step <= s.steps; ++step) {
-    problem.sample(rng, problem.mean_positive, pos);
-    problem.sample(rng, problem.mean_negative, neg);
+    problem.sample(rng, problem.mean_positive, batch.leftCols(n));
+    problem.sample(rng, problem.mean_negative, batch.rightCols(n));
     d.zero_gradients();
-    z_pos = d.forward(pos);
-    z_neg = d.forward(neg);
+    const hoil::Matrix<float>& z = d.forward(batch);
+    const std::span<const float> z_pos(z.data(), s.batch), z_neg(z.data() + s.batch, s.batch);
     const float loss = hoil::loss::gail_discriminator_objective(hoil::loss::logits<0>(z_pos, g_pos),
                                                                 hoil::loss::logits<1>(z_neg, g_neg))
                            .evaluate();
-    // Each forward pass keeps only its own batch, so back-propagate each right after it.
-    d.forward(pos);
-    d.backward(Eigen::Map<const hoil::Matrix<float>>(g_pos.data(), 1, n));
-    d.forward(neg);
-    d.backward(Eigen::Map<const hoil::Matrix<float>>(g_neg.data(), 1, n));
+    d.backward(Eigen::Map<const hoil::Matrix<float>>(gradient.data(), 1, 2 * n));
     adam.step(d.parameters(), d.gradients());
     if (step % report_every == 0 || step == s.steps) {
       const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
@@ -145,7 +145,7 @@ int run(const Settings& s) {
                                                               {.learning_rate = s.learning_rate},
                                                               {.total_steps = s.steps, .final_fraction = 0.1});
   hoil::nn::load(model, reloaded, reloaded_adam);
-  const bool same = (reloaded.forward(pos) - d.forward(pos)).cwiseAbs().maxCoeff() == 0.0f;
+  const bool same = (reloaded.forward(batch) - d.forward(batch)).cwiseAbs().maxCoeff() == 0.0f;
   const Evaluation final_eval = evaluate(d, problem, eval_rng, 20000);
   std::printf("final: accuracy %.4f of Bayes %.4f; mean |z - log ratio| %.3f; saved %s (reload %s)\n",
               final_eval.accuracy, bayes, final_eval.mean_abs_logit_error, model.c_str(),

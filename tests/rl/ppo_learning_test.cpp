@@ -38,9 +38,8 @@ const rl::PpoSettings small{.rollout_steps = 128, .minibatch_size = 64, .epochs 
                             .learning_rate = 3e-3, .max_gradient_norm = 0.5};
 
 template <typename Agent>
-double train(Agent& agent, int iterations) {
+void train(Agent& agent, int iterations) {
   for (int i = 0; i < iterations; ++i) agent.iterate();
-  return 0;
 }
 
 void reach_goal() {

@@ -45,7 +45,7 @@ public:
   // out (1 x B) = log pi(actions | mean)
   void log_prob(const MatrixRef<T>& mean, const MatrixRef<T>& actions, Matrix<T>& out) const {
     check_pair(mean, actions, "log_prob");
-    const auto sigma = log_std().array().exp().eval();
+    const Eigen::Array<T, Eigen::Index(A), 1> sigma = log_std().array().exp();  // fixed size: no allocation
     const T constant = log_std().sum() + T(A) * T(0.5 * std::log(2 * std::numbers::pi));
     out = (-T(0.5) * ((actions - mean).array().colwise() / sigma).square().colwise().sum()) - constant;
   }
@@ -63,7 +63,7 @@ public:
       throw invalid_argument(hoil::detail::concat("DiagonalGaussian::backward_log_prob: dlogp is ", dlogp.rows(),
                                                   " x ", dlogp.cols(), ", expected 1 x ", mean.cols()));
     }
-    const auto inverse_variance = (-2 * log_std().array()).exp().eval();
+    const Eigen::Array<T, Eigen::Index(A), 1> inverse_variance = (-2 * log_std().array()).exp();
     // d log pi / d mu_j = (a_j - mu_j) / sigma_j^2 ; d log pi / d log sigma_j = (a_j - mu_j)^2 / sigma_j^2 - 1
     dmean = ((actions - mean).array().colwise() * inverse_variance).rowwise() * dlogp.array().row(0);
     const auto standardized_sq = ((actions - mean).array().square().colwise() * inverse_variance) - 1;

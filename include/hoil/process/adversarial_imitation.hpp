@@ -120,27 +120,24 @@ private:
     std::vector<std::size_t> order(n);
     for (std::size_t i = 0; i < n; ++i) order[i] = i;
     for (std::size_t i = n; i > 1; --i) std::swap(order[i - 1], order[rng_.below(i)]);
-    Matrix<T> negatives(instances_.rows(), Eigen::Index(m)), positives(instances_.rows(), Eigen::Index(m));
-    Matrix<T> z_negative, z_positive;
-    std::vector<T> g_negative(m), g_positive(m);
+    // Positives in columns [0, m), the policy's samples in [m, 2m): one forward and one backward
+    // pass of D serve both halves of the GAIL objective.
+    Matrix<T> batch(instances_.rows(), Eigen::Index(2 * m));
+    std::vector<T> gradient(2 * m);
     for (std::size_t start = 0; start + m <= n; start += m) {
       for (std::size_t k = 0; k < m; ++k) {
-        negatives.col(Eigen::Index(k)) = instances_.col(Eigen::Index(order[start + k]));
-        positives.col(Eigen::Index(k)) = positives_.col(Eigen::Index(rng_.below(std::uint64_t(positives_.cols()))));
+        batch.col(Eigen::Index(k)) = positives_.col(Eigen::Index(rng_.below(std::uint64_t(positives_.cols()))));
+        batch.col(Eigen::Index(m + k)) = instances_.col(Eigen::Index(order[start + k]));
       }
       discriminator_.zero_gradients();
-      input_normalizer_.normalize(positives, normalized_);
-      z_positive = discriminator_.forward(normalized_);
-      input_normalizer_.normalize(negatives, normalized_);
-      z_negative = discriminator_.forward(normalized_);
+      input_normalizer_.normalize(batch, normalized_);
+      const Matrix<T>& z = discriminator_.forward(normalized_);
+      const std::span<const T> z_positive(z.data(), m), z_negative(z.data() + m, m);
+      std::span<T> g_positive(gradient.data(), m), g_negative(gradient.data() + m, m);
       hl::gail_discriminator_objective(hl::logits<0>(z_positive, g_positive, "D on positives"),
                                        hl::logits<1>(z_negative, g_negative, "D on the policy's samples"))
           .evaluate();
-      // The last forward pass was on the negatives: back-propagate them first.
-      discriminator_.backward(Eigen::Map<const Matrix<T>>(g_negative.data(), 1, Eigen::Index(m)));
-      input_normalizer_.normalize(positives, normalized_);
-      discriminator_.forward(normalized_);
-      discriminator_.backward(Eigen::Map<const Matrix<T>>(g_positive.data(), 1, Eigen::Index(m)));
+      discriminator_.backward(Eigen::Map<const Matrix<T>>(gradient.data(), 1, Eigen::Index(2 * m)));
       optimizer_.step(discriminator_.parameters(), discriminator_.gradients());
     }
   }
