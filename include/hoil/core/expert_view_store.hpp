@@ -99,4 +99,30 @@ private:
   std::vector<value_type> views_;
 };
 
+// The O_E views of one environment copy's steps during a rollout, in step order, kept until they
+// move into an ExpertViewStore. Nothing reads a view out of a tape: put_into() copies one into a
+// store and gives back only its handle. One tape per copy lets copies record while they step in
+// parallel; moving them into the one store happens afterwards, in sample order.
+template <ObservationSpace Space>
+class ExpertViewTape {
+public:
+  using value_type = typename Space::value_type;
+
+  void record(const value_type& view) { views_.push_back(view); }
+  [[nodiscard]] std::size_t size() const noexcept { return views_.size(); }
+
+  // Throws invalid_argument past the tape's end.
+  [[nodiscard]] ExpertViewHandle put_into(ExpertViewStore<Space>& store, std::size_t step) const {
+    if (step >= views_.size()) {
+      throw invalid_argument(hoil::detail::concat("ExpertViewTape: step ", step, " is past the ", views_.size(),
+                                                  " recorded views"));
+    }
+    return store.put(views_[step]);
+  }
+  void clear() noexcept { views_.clear(); }
+
+private:
+  std::vector<value_type> views_;
+};
+
 }  // namespace hoil

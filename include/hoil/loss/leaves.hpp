@@ -182,6 +182,14 @@ auto logits(const In& values, Out& gradient, const char* name = "logits") {
   return logits_leaf<std::remove_const_t<T>, Slot>{{}, in, grad, name};
 }
 
+// A span names its buffer without owning it, so a temporary span (a slice of a larger buffer) is
+// a valid gradient buffer too.
+template <std::size_t Slot, typename In, typename T, std::size_t Extent>
+auto logits(const In& values, std::span<T, Extent>&& gradient, const char* name = "logits") {
+  std::span<T, Extent>& buffer = gradient;
+  return logits<Slot>(values, buffer, name);
+}
+
 template <typename In>
 auto constant(const In& values, const char* name = "constant batch") {
   const auto in = as_batch(values);

@@ -23,6 +23,16 @@ auto gail_discriminator_objective(const Pos& positives, const Neg& negatives) {
   return mean(bce(positives, class_label::positive)) + mean(bce(negatives, class_label::negative));
 }
 
+// IW (GAIL with importance weighting, paper section 5.1; eq. 9 without rejection): the positives'
+// cross-entropies weighted by w = normalised min(exp(z1), bound) from D1's logits on their O_E view:
+//   mean_pos w softplus(-z) + mean_neg softplus(z).
+template <leaf Pos, leaf Neg, typename D1Batch>
+auto iw_discriminator_objective(const Pos& positives, const Neg& negatives, const D1Batch& d1_positive_logits,
+                                double weight_bound = default_weight_bound) {
+  return mean(importance_weights(d1_positive_logits, weight_bound) * bce(positives, class_label::positive)) +
+         mean(bce(negatives, class_label::negative));
+}
+
 // Pretraining on O_E (Algorithm 1): D1 by eq. 5 and g1 by eq. 17, "respectively". Positives are
 // the demonstrations, negatives the initial data. g1's rejection loss reads D1's per-sample
 // cross-entropy as a constant, so D1's gradient is eq. 5's alone and g1's is eq. 17's alone.

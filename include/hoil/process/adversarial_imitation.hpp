@@ -23,17 +23,12 @@
 #include "hoil/core/random.hpp"
 #include "hoil/loss/objectives.hpp"
 #include "hoil/nn/adam.hpp"
+#include "hoil/process/learner_settings.hpp"
 #include "hoil/process/reward_normalizer.hpp"
 #include "hoil/rl/ppo.hpp"
 #include "hoil/rl/running_normalizer.hpp"
 
 namespace hoil::process {
-
-struct DiscriminatorSettings {
-  double learning_rate = 3e-4;           // appendix: Adam 3e-4
-  std::size_t minibatch_size = 256;      // appendix: batch 256
-  std::size_t discriminator_every = 3;   // appendix: learner:discriminator update ratio 3:1
-};
 
 template <typename Env, typename PolicyNet, typename ValueNet, typename Head, typename Discriminator>
 class AdversarialImitation {

@@ -222,6 +222,16 @@ public:
     normalizer_ = normalizer;
   }
 
+  // Adds raw observations (columns) to the running normaliser's statistics, as collecting does:
+  // for training the policy on data before any rollout (behaviour cloning).
+  void observe(const Matrix<Input>& raw) {
+    if constexpr (normalizable) {
+      if (settings_.normalize_observations) normalizer_.update(raw);
+    }
+  }
+  // What the policy and value networks are fed for raw observations (standardised when enabled).
+  const Matrix<Input>& policy_input(const Matrix<Input>& raw) { return network_input(raw); }
+
   [[nodiscard]] PolicyNet& policy() noexcept { return policy_; }
   [[nodiscard]] ValueNet& value() noexcept { return value_; }
   [[nodiscard]] Head& head() noexcept { return head_; }

@@ -1,0 +1,439 @@
+// The HOIL learner of the adversarial family (paper section 3.2, appendix algorithms 1-2): IWRE
+// and the contenders that differ from it by a policy (GAIL, IW, GAIL-Rand, IW-Rand).
+//
+// Construction (algorithm 1 and the appendix's pretraining): D1 and g1 learn on O_E, the
+// demonstrations (positives) against the initial data (negatives), by eqs. 5 and 17; pi_2 is
+// pretrained by behaviour cloning on the initial data's O_L view. D1 is then fixed, so the
+// importance weights alpha = exp(z1) of the initial data (eq. 9) are its logits on their O_E view.
+//
+// Each iteration (algorithm 2): pi_2 collects a rollout on O_L through CoexistingView, whose O_E
+// views go to the coexistence channel's store; PPO updates pi_2 on rewards
+// r = softplus(z2) = -log(1 - D2), normalised into [0, 1]; the query strategy picks samples from
+// D2's and g2's scores, the channel answers within the budget, and D1/g1 label the answers (see
+// algorithm_policies.hpp for what each algorithm does with them); every `discriminator_every`
+// iterations D2 (and g2) make one pass over the rollout against the positives: the initial data,
+// weighted or not, plus the queried samples GAIL-Rand/IW-Rand adopt.
+#pragma once
+
+#include <algorithm>
+#include <cmath>
+#include <cstddef>
+#include <cstdint>
+#include <filesystem>
+#include <span>
+#include <type_traits>
+#include <utility>
+#include <vector>
+
+#include "hoil/core/environment.hpp"
+#include "hoil/core/error.hpp"
+#include "hoil/core/matrix.hpp"
+#include "hoil/core/random.hpp"
+#include "hoil/loss/objectives.hpp"
+#include "hoil/process/algorithm_policies.hpp"
+#include "hoil/process/behaviour_cloning.hpp"
+#include "hoil/process/classifier.hpp"
+#include "hoil/process/coexistence_channel.hpp"
+#include "hoil/process/coexisting_view.hpp"
+#include "hoil/process/diagnostics.hpp"
+#include "hoil/process/hoil_data.hpp"
+#include "hoil/process/labels.hpp"
+#include "hoil/process/learner_settings.hpp"
+#include "hoil/process/reward_normalizer.hpp"
+#include "hoil/rl/ppo.hpp"
+
+namespace hoil::process {
+
+template <typename Algorithm, typename Env, typename Networks>
+class AdversarialLearner {
+  static_assert(check_heterogeneous_environment<Env>());
+  using View = CoexistingView<Env>;
+  using ExpertSpace = typename Env::expert_space;
+
+public:
+  using Agent = rl::Ppo<View, typename Networks::policy, typename Networks::value, typename Networks::head>;
+  using T = typename Agent::T;
+  static constexpr std::size_t expert_size = ExpertSpace::flat_size();
+  static constexpr std::size_t learner_size = Env::learner_space::flat_size();
+  static constexpr std::size_t action_rows = Networks::head::action_rows;
+  static constexpr bool weighted = Algorithm::weighting::importance;
+  static constexpr bool rejecting = Algorithm::rejection::selective;
+  using Query = typename Algorithm::query;
+  using Labels = typename Algorithm::labels;
+  static constexpr bool querying = !std::is_same_v<Labels, NoLabels>;
+  static_assert(querying != std::is_same_v<Query, NeverQuery>,
+                "hoil::process::AdversarialLearner: an algorithm queries (a strategy other than NeverQuery) "
+                "exactly when it uses labels (other than NoLabels)");
+  static_assert(!std::is_same_v<Query, RejectionQuery> || rejecting,
+                "hoil::process::AdversarialLearner: RejectionQuery needs g2 (SelectiveRejection)");
+  static_assert(std::is_same_v<T, float>, "hoil::process::AdversarialLearner: networks in float");
+
+  // `environments`: pi_2's copies (their number and `settings.ppo.threads` set the parallelism);
+  // `total_env_steps` sizes the learning-rate schedule and finished().
+  AdversarialLearner(std::vector<Env> environments, HoilData data, const LearnerSettings& settings, std::uint64_t seed,
+                     std::uint64_t total_env_steps)
+      : settings_(checked(settings)),
+        data_(validated(std::move(data))),
+        tapes_(environments.size()),
+        agent_(attach(std::move(environments), tapes_), settings_.ppo, seed, total_env_steps),
+        channel_(querying ? settings_.budget : QueryBudget::none()),
+        query_(make_query(settings_)),
+        d1_(Rng::derive(seed, 20).next(), settings_.discriminator.learning_rate, expert_reference(data_)),
+        g1_(Rng::derive(seed, 21).next(), settings_.discriminator.learning_rate, expert_reference(data_)),
+        d2_(Rng::derive(seed, 22).next(), settings_.discriminator.learning_rate, data_.initial_learner),
+        g2_(Rng::derive(seed, 23).next(), settings_.discriminator.learning_rate, data_.initial_learner),
+        rng_(Rng::derive(seed, 24)),
+        total_env_steps_(total_env_steps),
+        positives_(data_.initial_learner) {
+    pretrain_expert_side(Rng::derive(seed, 25));
+    const Matrix<T>& z1 = d1_.forward(data_.initial_expert);
+    positive_d1_logits_.assign(z1.data(), z1.data() + z1.size());
+    pretrain_policy(Rng::derive(seed, 26).next());
+  }
+
+  LearnerIteration iterate() {
+    for (auto& tape : tapes_) tape.clear();
+    LearnerIteration report;
+    report.ppo = agent_.iterate([this](auto& rollout) { reward(rollout); });
+    hand_over_expert_views();
+    const std::uint64_t queries_before = channel_.queries();
+    if constexpr (querying) query_and_label();
+    if (settings_.diagnostics_every != 0 && (iterations_ % settings_.diagnostics_every) == 0) {
+      report.regions = diagnose();
+    }
+    if (++iterations_ % settings_.discriminator.discriminator_every == 0) update_discriminator();
+    report.queries = channel_.queries();
+    report.new_queries = channel_.queries() - queries_before;
+    return report;
+  }
+
+  [[nodiscard]] bool finished() const noexcept { return agent_.env_steps() >= total_env_steps_; }
+  [[nodiscard]] std::uint64_t env_steps() const noexcept { return agent_.env_steps(); }
+  [[nodiscard]] std::uint64_t queries() const noexcept { return channel_.queries(); }
+  [[nodiscard]] const CoexistenceChannel<ExpertSpace>& channel() const noexcept { return channel_; }
+  [[nodiscard]] Agent& agent() noexcept { return agent_; }
+
+  // pi_2's deterministic policy on O_L: each episode's environment return.
+  std::vector<double> evaluate(Env environment, std::size_t episodes, std::uint64_t seed) {
+    return agent_.evaluate(View(std::move(environment)), episodes, seed);
+  }
+  void save_policy(const std::filesystem::path& path) const { agent_.save_policy(path); }
+
+  // sigmoid(D1), sigmoid(g1) of O_E instances and sigmoid(D2), sigmoid(g2) of O_L instances.
+  void expert_side(const Matrix<T>& instances, std::vector<float>& d1, std::vector<float>& g1) {
+    d1_.probabilities(instances, d1);
+    g1_.probabilities(instances, g1);
+  }
+  void learner_side(const Matrix<T>& instances, std::vector<float>& d2, std::vector<float>& g2) {
+    d2_.probabilities(instances, d2);
+    if constexpr (rejecting) g2_.probabilities(instances, g2);
+    else g2.assign(d2.size(), 1.0f);  // without a rejection model every sample counts as covered
+  }
+
+private:
+  static LearnerSettings checked(const LearnerSettings& s) {
+    const auto& d = s.discriminator;
+    if (d.minibatch_size == 0 || d.discriminator_every == 0 || !(d.learning_rate > 0)) {
+      throw invalid_argument("HOIL learner: discriminator minibatch_size, discriminator_every and learning_rate must be positive");
+    }
+    if (s.query_buffer == 0 || s.query_epochs == 0) {
+      throw invalid_argument("HOIL learner: query_buffer and query_epochs must be positive");
+    }
+    if (!(s.query_threshold > 0 && s.query_threshold < 1)) {
+      throw invalid_argument(hoil::detail::concat("HOIL learner: query_threshold ", s.query_threshold, " is outside (0, 1)"));
+    }
+    return s;
+  }
+
+  static HoilData validated(HoilData data) {
+    validate(data, expert_size, learner_size, action_rows);
+    return data;
+  }
+
+  static std::vector<View> attach(std::vector<Env> environments, std::vector<ExpertViewTape<ExpertSpace>>& tapes) {
+    std::vector<View> views;
+    views.reserve(environments.size());
+    for (std::size_t n = 0; n < environments.size(); ++n) views.emplace_back(std::move(environments[n]), tapes[n]);
+    return views;
+  }
+
+  // D1 and g1 standardise their inputs with the demonstrations' and the initial data's statistics together.
+  static Matrix<T> expert_reference(const HoilData& data) {
+    Matrix<T> both(data.demonstrations.rows(), data.demonstrations.cols() + data.initial_expert.cols());
+    both << data.demonstrations, data.initial_expert;
+    return both;
+  }
+
+  static Query make_query(const LearnerSettings& s) {
+    if constexpr (std::is_same_v<Query, RandomQuery>) {
+      // Spend the budget at the rate its ratio allows (an absolute budget: as fast as it lasts).
+      return RandomQuery{.probability = s.budget.is_ratio() ? s.budget.fraction() : 1.0};
+    } else if constexpr (std::is_same_v<Query, RejectionQuery>) {
+      return RejectionQuery{.discriminator_threshold = s.query_threshold, .coverage_threshold = s.query_threshold};
+    } else if constexpr (std::is_same_v<Query, ThresholdQuery>) {
+      return ThresholdQuery{.threshold = s.query_threshold};
+    } else {
+      return Query{};
+    }
+  }
+
+  // Algorithm 1: D1 by eq. 5 and g1 by eq. 17, demonstrations (positives) against initial data.
+  void pretrain_expert_side(Rng rng) {
+    namespace hl = hoil::loss;
+    const auto& s = settings_.expert_pretraining;
+    const auto demos = std::uint64_t(data_.demonstrations.cols()), initial = std::uint64_t(data_.initial_expert.cols());
+    const std::size_t m = std::min<std::size_t>(s.minibatch_size, std::min(demos, initial));
+    const std::size_t steps = s.epochs * std::max<std::size_t>(1, std::max(demos, initial) / m);
+    Matrix<T> batch(Eigen::Index(expert_size + action_rows), Eigen::Index(2 * m));
+    std::vector<T> d_gradient(2 * m), g_gradient(2 * m);
+    for (std::size_t step = 0; step < steps; ++step) {
+      for (std::size_t k = 0; k < m; ++k) {
+        batch.col(Eigen::Index(k)) = data_.demonstrations.col(Eigen::Index(rng.below(demos)));
+        batch.col(Eigen::Index(m + k)) = data_.initial_expert.col(Eigen::Index(rng.below(initial)));
+      }
+      const Matrix<T>& z = d1_.forward(batch);
+      const Matrix<T>& s1 = g1_.forward(batch);
+      hl::iwre_d1_g1_objective(hl::logits<0>(std::span(z.data(), m), std::span(d_gradient).first(m), "D1 on demonstrations"),
+                               hl::logits<1>(std::span(z.data() + m, m), std::span(d_gradient).last(m), "D1 on initial data"),
+                               hl::logits<2>(std::span(s1.data(), m), std::span(g_gradient).first(m), "g1 on demonstrations"),
+                               hl::logits<3>(std::span(s1.data() + m, m), std::span(g_gradient).last(m), "g1 on initial data"),
+                               settings_.rejection)
+          .evaluate();
+      d1_.learn(d_gradient);
+      g1_.learn(g_gradient);
+    }
+  }
+
+  // pi_2's behaviour cloning on the initial data's O_L view.
+  void pretrain_policy(std::uint64_t seed) {
+    if (settings_.policy_pretraining.epochs == 0) return;
+    const Matrix<T> observations = data_.initial_learner.topRows(Eigen::Index(learner_size));
+    const Matrix<T> actions = data_.initial_learner.bottomRows(Eigen::Index(action_rows));
+    agent_.observe(observations);
+    BehaviourCloning<Agent> cloning(settings_.policy_pretraining, seed);
+    cloning.train(agent_, observations, actions, settings_.policy_pretraining.epochs);
+  }
+
+  // The rollout's instances (O_L; executed action) become D2's negatives, and their rewards softplus(z2).
+  template <typename Rollout>
+  void reward(Rollout& rollout) {
+    instances_.resize(Eigen::Index(learner_size + action_rows), rollout.observations.cols());
+    instances_.topRows(Eigen::Index(learner_size)) = rollout.observations.template cast<T>();
+    const T clip = T(agent_.settings().action_clip);
+    instances_.bottomRows(Eigen::Index(action_rows)) = rollout.actions.array().max(-clip).min(clip).matrix();
+    const Matrix<T>& z = d2_.forward(instances_);
+    for (Eigen::Index i = 0; i < z.cols(); ++i) {
+      const T zi = z(0, i);  // softplus(z), stably
+      rollout.rewards[std::size_t(i)] = zi > 0 ? zi + std::log1p(std::exp(-zi)) : std::log1p(std::exp(zi));
+    }
+    reward_normalizer_.normalize(rollout.rewards);
+  }
+
+  // The copies' tapes into the channel's store, in the rollout's sample order (step t of copy n
+  // is sample t * copies + n).
+  void hand_over_expert_views() {
+    channel_.clear_store();
+    const std::size_t copies = tapes_.size(), samples = std::size_t(instances_.cols()), steps = samples / copies;
+    handles_.resize(samples);
+    for (std::size_t n = 0; n < copies; ++n) {
+      require_size("HOIL learner: O_E views recorded by an environment copy", tapes_[n].size(), steps);
+    }
+    for (std::size_t t = 0; t < steps; ++t) {
+      for (std::size_t n = 0; n < copies; ++n) handles_[t * copies + n] = tapes_[n].put_into(channel_.store(), t);
+    }
+    channel_.add_learner_samples(samples);
+  }
+
+  void query_and_label() {
+    learner_side(instances_, d2_probability_, g2_probability_);
+    const QueryScores scores{.discriminator = d2_probability_,
+                             .coverage = rejecting ? std::span<const float>(g2_probability_) : std::span<const float>()};
+    query_.select(scores, std::size_t(std::min<std::uint64_t>(channel_.remaining(), instances_.cols())), rng_, chosen_);
+    if (chosen_.empty()) return;
+    chosen_handles_.clear();
+    for (const std::size_t i : chosen_) chosen_handles_.push_back(handles_[i]);
+    answers_.clear();
+    const std::size_t answered = channel_.query(chosen_handles_, answers_);
+    queried_.resize(Eigen::Index(expert_size + action_rows), Eigen::Index(answered));
+    for (std::size_t k = 0; k < answered; ++k) {
+      std::ranges::copy(answers_[k], queried_.col(Eigen::Index(k)).data());
+      queried_.col(Eigen::Index(k)).tail(Eigen::Index(action_rows)) =
+          instances_.col(Eigen::Index(chosen_[k])).tail(Eigen::Index(action_rows));
+    }
+    if constexpr (std::is_same_v<Labels, ExpertLikePositives>) adopt_expert_like(answered);
+    else label_regions(answered);
+  }
+
+  // GAIL-Rand, IW-Rand (appendix, query efficiency): D1 > 0.5 on the O_E view makes the sample a
+  // positive of D2 (its importance weight from the same D1 logit).
+  void adopt_expert_like(std::size_t answered) {
+    const Matrix<T>& z1 = d1_.forward(queried_);
+    for (std::size_t k = 0; k < answered; ++k) {
+      if (z1(0, Eigen::Index(k)) <= 0) continue;  // sigmoid(z1) > 0.5
+      positives_.conservativeResize(Eigen::NoChange, positives_.cols() + 1);
+      positives_.col(positives_.cols() - 1) = instances_.col(Eigen::Index(chosen_[k]));
+      positive_d1_logits_.push_back(z1(0, Eigen::Index(k)));
+    }
+  }
+
+  // IWRE (algorithm 2, lines 6-7): the label <I(D1), g1> of the O_E view goes to the query
+  // buffer with the O_L instance; a full buffer trains D2 and g2 (learn_from_labels).
+  void label_regions(std::size_t answered) {
+    d1_.probabilities(queried_, d1_probability_);
+    g1_.probabilities(queried_, g1_probability_);
+    for (std::size_t k = 0; k < answered; ++k) {
+      const Region label = region_of(d1_probability_[k], g1_probability_[k]);
+      const auto column = buffer_.cols();
+      buffer_.conservativeResize(instances_.rows(), column + 1);
+      buffer_.col(column) = instances_.col(Eigen::Index(chosen_[k]));
+      buffer_labels_.push_back(label);
+    }
+    if (buffer_labels_.size() >= settings_.query_buffer) {
+      learn_from_labels();
+      buffer_.resize(instances_.rows(), 0);
+      buffer_labels_.clear();
+    }
+  }
+
+  // D2 and g2 towards the buffer's labels (DESIGN.md): H, expert and covered; N, non-expert and
+  // covered; O, not covered. H and N samples enter eq. 17 with per-sample targets (1 for H, 0
+  // for N) and g2 as their rejection model; O samples teach g2 to abstain (target 0), not D2.
+  void learn_from_labels() {
+    namespace hl = hoil::loss;
+    const std::size_t n = buffer_labels_.size();
+    const std::size_t m = std::min(settings_.discriminator.minibatch_size, n);
+    std::vector<std::size_t> order(n);
+    for (std::size_t i = 0; i < n; ++i) order[i] = i;
+    Matrix<T> batch(buffer_.rows(), Eigen::Index(m));
+    std::vector<T> targets, d_gradient(m), g_gradient(m);
+    for (std::size_t epoch = 0; epoch < settings_.query_epochs; ++epoch) {
+      for (std::size_t i = n; i > 1; --i) std::swap(order[i - 1], order[rng_.below(i)]);
+      for (std::size_t start = 0; start + m <= n; start += m) {
+        // Covered samples (H, N) first, then the observed ones (O).
+        std::size_t covered = 0;
+        targets.clear();
+        for (std::size_t k = 0; k < m; ++k) {
+          if (buffer_labels_[order[start + k]] == Region::observed) continue;
+          batch.col(Eigen::Index(covered++)) = buffer_.col(Eigen::Index(order[start + k]));
+          targets.push_back(buffer_labels_[order[start + k]] == Region::latent ? T(1) : T(0));
+        }
+        for (std::size_t k = 0, o = covered; k < m; ++k) {
+          if (buffer_labels_[order[start + k]] == Region::observed) batch.col(Eigen::Index(o++)) = buffer_.col(Eigen::Index(order[start + k]));
+        }
+        const Matrix<T>& z2 = d2_.forward(batch);
+        const Matrix<T>& s2 = g2_.forward(batch);
+        const std::span<const T> z(z2.data(), m), s(s2.data(), m);
+        const std::span<T> dz(d_gradient), ds(g_gradient);
+        std::fill(dz.begin(), dz.end(), T(0));
+        if (covered > 0 && covered < m) {
+          (hl::means_plus_rejection_loss(settings_.rejection,
+                                         hl::covered(hl::bce(hl::logits<0>(z.first(covered), dz.first(covered), "D2 on labelled H/N"),
+                                                             hl::constant(std::span<const T>(targets), "H/N targets")),
+                                                     hl::logits<1>(s.first(covered), ds.first(covered), "g2 on labelled H/N"))) +
+           hl::mean(hl::bce(hl::logits<2>(s.subspan(covered), ds.subspan(covered), "g2 on labelled O"),
+                            hl::class_label::negative)))
+              .evaluate();
+        } else if (covered == m) {
+          hl::means_plus_rejection_loss(settings_.rejection,
+                                        hl::covered(hl::bce(hl::logits<0>(z, dz, "D2 on labelled H/N"),
+                                                            hl::constant(std::span<const T>(targets), "H/N targets")),
+                                                    hl::logits<1>(s, ds, "g2 on labelled H/N")))
+              .evaluate();
+        } else {
+          hl::mean(hl::bce(hl::logits<0>(s, ds, "g2 on labelled O"), hl::class_label::negative)).evaluate();
+        }
+        d2_.learn(d_gradient);
+        g2_.learn(g_gradient);
+      }
+    }
+  }
+
+  // One pass over the rollout: minibatches of m of pi_2's samples (negatives) against m
+  // positives drawn at random, in one forward pass of D2 (and g2) over the 2m columns.
+  void update_discriminator() {
+    namespace hl = hoil::loss;
+    const auto n = std::size_t(instances_.cols());
+    const std::size_t m = std::min(settings_.discriminator.minibatch_size, n);
+    std::vector<std::size_t> order(n);
+    for (std::size_t i = 0; i < n; ++i) order[i] = i;
+    for (std::size_t i = n; i > 1; --i) std::swap(order[i - 1], order[rng_.below(i)]);
+    Matrix<T> batch(instances_.rows(), Eigen::Index(2 * m));
+    std::vector<T> d_gradient(2 * m), g_gradient(2 * m), z1(m);
+    const auto pool = std::uint64_t(positives_.cols());
+    for (std::size_t start = 0; start + m <= n; start += m) {
+      for (std::size_t k = 0; k < m; ++k) {
+        const auto j = rng_.below(pool);
+        batch.col(Eigen::Index(k)) = positives_.col(Eigen::Index(j));
+        z1[k] = positive_d1_logits_[j];
+        batch.col(Eigen::Index(m + k)) = instances_.col(Eigen::Index(order[start + k]));
+      }
+      const std::span<T> dz(d_gradient);
+      if constexpr (rejecting) {
+        const Matrix<T>& s2 = g2_.forward(batch);
+        const Matrix<T>& z2 = d2_.forward(batch);
+        const std::span<T> ds(g_gradient);
+        hl::iwre_d2_g2_objective(hl::logits<0>(std::span(z2.data(), m), dz.first(m), "D2 on positives"),
+                                 hl::logits<1>(std::span(z2.data() + m, m), dz.last(m), "D2 on pi_2's samples"),
+                                 hl::logits<2>(std::span(s2.data(), m), ds.first(m), "g2 on positives"),
+                                 hl::logits<3>(std::span(s2.data() + m, m), ds.last(m), "g2 on pi_2's samples"),
+                                 std::span<const T>(z1),
+                                 loss::iwre_d2_options<T>{.weight_bound = settings_.weight_bound, .rejection = settings_.rejection})
+            .evaluate();
+        g2_.learn(g_gradient);
+      } else {
+        const Matrix<T>& z2 = d2_.forward(batch);
+        const auto positives = hl::logits<0>(std::span(z2.data(), m), dz.first(m), "D2 on positives");
+        const auto negatives = hl::logits<1>(std::span(z2.data() + m, m), dz.last(m), "D2 on pi_2's samples");
+        if constexpr (weighted) {
+          hl::iw_discriminator_objective(positives, negatives, std::span<const T>(z1), settings_.weight_bound).evaluate();
+        } else {
+          hl::gail_discriminator_objective(positives, negatives).evaluate();
+        }
+      }
+      d2_.learn(d_gradient);
+    }
+  }
+
+  // The H/O/N figures of this rollout: the learner's side I[D2] g2 on O_L against the expert's
+  // side I[D1] g1 on the hidden O_E view (evaluation only; nothing here reaches pi_2, D2 or g2).
+  RegionFigures diagnose() {
+    hidden_expert_instances(channel_, std::span<const ExpertViewHandle>(handles_),
+                            MatrixRef<T>(instances_.bottomRows(Eigen::Index(action_rows))), hidden_);
+    expert_side(hidden_, d1_probability_, g1_probability_);
+    learner_side(instances_, d2_probability_, g2_probability_);
+    expert_regions_.resize(handles_.size());
+    learner_regions_.resize(handles_.size());
+    for (std::size_t i = 0; i < handles_.size(); ++i) {
+      expert_regions_[i] = region_of(d1_probability_[i], g1_probability_[i]);
+      learner_regions_[i] = region_of(d2_probability_[i], g2_probability_[i]);
+    }
+    return region_figures(expert_regions_, learner_regions_);
+  }
+
+  LearnerSettings settings_;
+  HoilData data_;
+  std::vector<ExpertViewTape<ExpertSpace>> tapes_;  // one per copy; sized once, so the views' pointers stay valid
+  Agent agent_;
+  CoexistenceChannel<ExpertSpace> channel_;
+  Query query_;
+  Classifier<typename Networks::expert_discriminator> d1_, g1_;
+  Classifier<typename Networks::learner_discriminator> d2_, g2_;
+  Rng rng_;
+  std::uint64_t total_env_steps_;
+  std::uint64_t iterations_ = 0;
+  RewardNormalizer reward_normalizer_;
+  Matrix<T> positives_;                  // D2's positives: the initial data's O_L instances, then adopted queries
+  std::vector<T> positive_d1_logits_;    // D1's logit on each positive's O_E view (alpha = exp(z1))
+  Matrix<T> instances_;                  // the last rollout's (O_L; action), column i = sample i
+  std::vector<ExpertViewHandle> handles_;  // the last rollout's O_E views in the channel, by sample
+  Matrix<T> buffer_;                     // IWRE's query buffer: labelled O_L instances
+  std::vector<Region> buffer_labels_;
+  std::vector<float> d1_probability_, g1_probability_, d2_probability_, g2_probability_;
+  std::vector<std::size_t> chosen_;
+  std::vector<ExpertViewHandle> chosen_handles_;
+  std::vector<typename ExpertSpace::value_type> answers_;
+  Matrix<T> queried_, hidden_;
+  std::vector<Region> expert_regions_, learner_regions_;
+};
+
+}  // namespace hoil::process

@@ -1,0 +1,71 @@
+// A binary classifier on instances (one column each) as the HOIL process uses them: a network
+// with one logit output, its Adam optimiser, and a fixed standardisation of its inputs. D1, g1
+// (on O_E) and D2, g2 (on O_L) are each one of these; what they learn is decided by the loss the
+// caller evaluates on their logits (hoil/loss/objectives.hpp).
+//
+// Use: forward(batch) gives the logits; the caller evaluates its objective into a gradient
+// w.r.t. those logits; learn(gradient) backpropagates it and takes one Adam step.
+#pragma once
+
+#include <cmath>
+#include <cstdint>
+#include <span>
+#include <type_traits>
+#include <vector>
+
+#include "hoil/core/matrix.hpp"
+#include "hoil/core/network.hpp"
+#include "hoil/nn/adam.hpp"
+#include "hoil/rl/running_normalizer.hpp"
+
+namespace hoil::process {
+
+template <typename Net>
+class Classifier {
+  static_assert(check_network<Net>());
+  static_assert(Net::output_size == 1, "hoil::process::Classifier: the network outputs one logit");
+
+public:
+  using T = typename Net::scalar_type;
+  static_assert(std::is_same_v<typename Net::input_scalar, T>,
+                "hoil::process::Classifier: the network takes real-valued instances");
+  static constexpr std::size_t input_size = Net::input_size;
+
+  // The inputs are standardised with the statistics of `reference` (features x samples), fixed
+  // from then on, so that the classifier's view of an instance never drifts.
+  Classifier(std::uint64_t seed, double learning_rate, const Matrix<T>& reference)
+      : net_(seed), optimizer_(Net::parameter_count, {.learning_rate = learning_rate}), normalizer_(input_size) {
+    require_size("hoil::process::Classifier: reference instance size", std::size_t(reference.rows()), input_size);
+    normalizer_.update(reference);
+  }
+
+  // Logits, one column per instance (kept until the next forward).
+  const Matrix<T>& forward(const MatrixRef<T>& instances) {
+    normalizer_.normalize(instances, normalized_);
+    return net_.forward(normalized_);
+  }
+
+  // Backpropagates dLoss/dlogit of the last forward's batch and takes one optimiser step.
+  void learn(std::span<const T> gradient) {
+    net_.zero_gradients();
+    net_.backward(Eigen::Map<const Matrix<T>>(gradient.data(), 1, Eigen::Index(gradient.size())));
+    optimizer_.step(net_.parameters(), net_.gradients());
+  }
+
+  // sigmoid of the logits of `instances`.
+  void probabilities(const MatrixRef<T>& instances, std::vector<float>& out) {
+    const Matrix<T>& z = forward(instances);
+    out.resize(std::size_t(z.cols()));
+    for (Eigen::Index i = 0; i < z.cols(); ++i) out[std::size_t(i)] = float(T(1) / (T(1) + std::exp(-z(0, i))));
+  }
+
+  [[nodiscard]] Net& network() noexcept { return net_; }
+
+private:
+  Net net_;
+  nn::Adam<T> optimizer_;
+  rl::RunningNormalizer<T> normalizer_;
+  Matrix<T> normalized_;
+};
+
+}  // namespace hoil::process

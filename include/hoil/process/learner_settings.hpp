@@ -1,0 +1,53 @@
+// Run-time settings of the HOIL learners and what one training iteration reports. Defaults are
+// the paper's appendix where it gives a value; the others say why they are what they are.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <optional>
+
+#include "hoil/loss/importance_weights.hpp"
+#include "hoil/loss/rejection.hpp"
+#include "hoil/process/behaviour_cloning.hpp"
+#include "hoil/process/diagnostics.hpp"
+#include "hoil/process/query_budget.hpp"
+#include "hoil/rl/ppo.hpp"
+
+namespace hoil::process {
+
+struct DiscriminatorSettings {
+  double learning_rate = 3e-4;           // appendix: Adam 3e-4
+  std::size_t minibatch_size = 256;      // appendix: batch 256
+  std::size_t discriminator_every = 3;   // appendix: learner:discriminator update ratio 3:1
+};
+
+struct LearnerSettings {
+  rl::PpoSettings ppo{};
+  DiscriminatorSettings discriminator{};
+  // The paper reports budgets as ratios of pi_2's samples (appendix, budget figure) without
+  // naming the default; 0.1 is the middle of that figure's range.
+  QueryBudget budget = QueryBudget::ratio(0.1);
+  double weight_bound = loss::default_weight_bound;
+  loss::rejection_options<float> rejection{};  // c = 0.8, lambda = 1 (appendix)
+  // D1 and g1 on O_E, demonstrations against initial data. The paper gives no epoch count for
+  // them; 20 passes fit a 100-100 discriminator to 20 + 20 trajectories without driving every
+  // weight to the clip bound, and take a few seconds.
+  SupervisedSettings expert_pretraining{.epochs = 20, .minibatch_size = 256, .learning_rate = 3e-4};
+  // pi_2 by behaviour cloning on the initial data's O_L view (appendix: 100 epochs, all methods).
+  SupervisedSettings policy_pretraining{};
+  std::size_t query_buffer = 5000;  // appendix: queried samples collected before D2/g2 learn from them
+  std::size_t query_epochs = 4;     // appendix: passes over a full query buffer
+  double query_threshold = 0.5;     // appendix: D2 > 0.5 and g2 > 0.5 (TPIL/GAMA: domain output > 0.5)
+  // H/O/N figures every this many iterations (0: never). They read the hidden O_E view through
+  // the evaluation-only path and cost four discriminator passes over the rollout.
+  std::size_t diagnostics_every = 1;
+};
+
+struct LearnerIteration {
+  rl::PpoIteration ppo{};          // env_steps, wall_seconds, episodes, mean (normalised) reward...
+  std::uint64_t queries = 0;       // through the coexistence channel, so far
+  std::uint64_t new_queries = 0;   // in this iteration
+  std::optional<RegionFigures> regions;  // when diagnostics ran this iteration
+};
+
+}  // namespace hoil::process

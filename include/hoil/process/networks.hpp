@@ -1,0 +1,32 @@
+// The networks a HOIL learner uses, as one policy type: pi_2's policy and value networks and
+// action head (on O_L), D2/g2 (on O_L instances) and D1/g1 (on O_E instances). The defaults are
+// the baselines' MuJoCo networks (paper appendix: "network architectures of the policy part the
+// same as Dhariwal et al.": 64-64 tanh) and the 100-100 tanh discriminator of the baselines' GAIL.
+#pragma once
+
+#include <cstddef>
+
+#include "hoil/core/environment.hpp"
+#include "hoil/core/spaces/box.hpp"
+#include "hoil/nn/activation.hpp"
+#include "hoil/nn/mlp.hpp"
+#include "hoil/rl/policy_head.hpp"
+
+namespace hoil::process {
+
+template <typename Env>
+struct DefaultNetworks {
+  static constexpr std::size_t learner_size = Env::learner_space::flat_size();
+  static constexpr std::size_t expert_size = Env::expert_space::flat_size();
+  static constexpr std::size_t action_size = Env::action_space::flat_size();
+  static_assert(std::is_floating_point_v<typename Env::action_space::element_type>,
+                "hoil::process::DefaultNetworks: continuous actions only; give a Networks type for others");
+
+  using policy = nn::Mlp<float, nn::Tanh, learner_size, 64, 64, action_size>;
+  using value = nn::Mlp<float, nn::Tanh, learner_size, 64, 64, 1>;
+  using head = rl::GaussianHead<float, action_size>;
+  using learner_discriminator = nn::Mlp<float, nn::Tanh, learner_size + action_size, 100, 100, 1>;  // D2, g2
+  using expert_discriminator = nn::Mlp<float, nn::Tanh, expert_size + action_size, 100, 100, 1>;    // D1, g1
+};
+
+}  // namespace hoil::process

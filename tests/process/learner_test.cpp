@@ -1,0 +1,113 @@
+// The HOIL learner on a two-view toy task (two_view_reach.hpp): from demonstrations in O_E and
+// pi_1's half-good initial data, IWRE, which weights the initial data by D1 and queries through
+// the channel, ends clearly above GAIL, which imitates all of pi_1; same seed, same result; the
+// channel's count stays within the budget; bad data are refused before training.
+#include <chrono>
+#include <cstdio>
+#include <numeric>
+#include <string>
+#include <vector>
+
+#include "check.hpp"
+#include "hoil/algo/gail.hpp"
+#include "hoil/algo/iwre.hpp"
+#include "hoil/process/learner.hpp"
+#include "process/two_view_reach.hpp"
+
+namespace {
+
+using namespace hoil;
+using Env = test::TwoViewReach;
+
+struct SmallNetworks {
+  using policy = nn::Mlp<float, nn::Tanh, 2, 32, 32, 1>;
+  using value = nn::Mlp<float, nn::Tanh, 2, 32, 32, 1>;
+  using head = rl::GaussianHead<float, 1>;
+  using learner_discriminator = nn::Mlp<float, nn::Tanh, 3, 32, 32, 1>;
+  using expert_discriminator = nn::Mlp<float, nn::Tanh, 3, 32, 32, 1>;
+};
+
+process::LearnerSettings toy_settings() {
+  process::LearnerSettings s;
+  s.ppo = {.rollout_steps = 128, .minibatch_size = 64, .epochs = 4, .gamma = 0.95, .learning_rate = 3e-3, .initial_log_std = -0.5};
+  s.discriminator = {.learning_rate = 3e-3, .minibatch_size = 64, .discriminator_every = 1};
+  s.budget = process::QueryBudget::ratio(0.2);
+  s.query_buffer = 500;
+  s.expert_pretraining = {.epochs = 30, .minibatch_size = 64, .learning_rate = 3e-3};
+  s.policy_pretraining = {.epochs = 20, .minibatch_size = 64, .learning_rate = 1e-3};
+  return s;
+}
+
+constexpr std::size_t copies = 4, iterations = 200;
+constexpr std::uint64_t steps = iterations * 128 * copies;
+
+double mean(const std::vector<double>& v) { return std::accumulate(v.begin(), v.end(), 0.0) / double(v.size()); }
+
+template <typename Algorithm>
+std::vector<double> train(const process::HoilData& data, std::uint64_t seed, std::uint64_t* queries = nullptr) {
+  Learner<Algorithm, Env, SmallNetworks> learner(std::vector<Env>(copies), data, toy_settings(), seed, steps);
+  while (!learner.finished()) {
+    const process::LearnerIteration it = learner.iterate();
+    HOIL_CHECK_MSG(std::isfinite(it.ppo.mean_reward), std::string(Algorithm::name) + ": non-finite reward");
+    HOIL_CHECK_MSG(it.queries <= std::uint64_t(0.2 * double(learner.env_steps())) + 0,
+                   std::string(Algorithm::name) + ": more queries than the budget allows");
+  }
+  if (queries != nullptr) *queries = learner.queries();
+  return learner.evaluate(Env{}, 30, 99);
+}
+
+void iwre_beats_gail() {
+  const auto toy = test::two_view_reach_data(5);
+  std::printf("expert %.2f, pi_1 %.2f\n", toy.expert_return, toy.pi1_return);
+  const auto start = std::chrono::steady_clock::now();
+  std::uint64_t queries = 0;
+  const double iwre = mean(train<algo::IWRE>(toy.data, 1, &queries));
+  const double iwre_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  const double gail = mean(train<algo::GAIL>(toy.data, 1));
+  std::printf("IWRE %.2f (%llu queries, %.1f s), GAIL %.2f\n", iwre, static_cast<unsigned long long>(queries), iwre_seconds,
+              gail);
+  HOIL_CHECK_MSG(queries > 0, "IWRE made no queries");
+  HOIL_CHECK_MSG(iwre > gail + 2.0, "IWRE " + std::to_string(iwre) + " is not clearly above GAIL " + std::to_string(gail));
+  HOIL_CHECK_MSG(iwre > toy.pi1_return, "IWRE " + std::to_string(iwre) + " is not above pi_1 " + std::to_string(toy.pi1_return));
+}
+
+void same_seed_same_result() {
+  const auto toy = test::two_view_reach_data(6);
+  process::LearnerSettings s = toy_settings();
+  const auto run = [&] {
+    Learner<algo::IWRE, Env, SmallNetworks> learner(std::vector<Env>(copies), toy.data, s, 4, 6 * 128 * copies);
+    for (int i = 0; i < 6; ++i) learner.iterate();
+    return std::pair(learner.evaluate(Env{}, 5, 3), learner.queries());
+  };
+  const auto a = run(), b = run();
+  HOIL_CHECK_MSG(a == b, "two IWRE runs with one seed differ");
+}
+
+void refuses_bad_data() {
+  auto toy = test::two_view_reach_data(7, 2);
+  process::HoilData wrong = toy.data;
+  wrong.demonstrations.conservativeResize(4, Eigen::NoChange);
+  HOIL_CHECK_THROWS(invalid_argument,
+                    (Learner<algo::IWRE, Env, SmallNetworks>(std::vector<Env>(1), wrong, toy_settings(), 1, 1000)),
+                    "demonstrations (O_E) have 4 rows");
+  process::HoilData nan = toy.data;
+  nan.initial_learner(0, 3) = std::nanf("");
+  HOIL_CHECK_THROWS(invalid_argument,
+                    (Learner<algo::GAIL, Env, SmallNetworks>(std::vector<Env>(1), nan, toy_settings(), 1, 1000)),
+                    "initial data (O_L) hold a non-finite value");
+  process::HoilData misaligned = toy.data;
+  misaligned.initial_learner(2, 0) += 1;
+  HOIL_CHECK_THROWS(invalid_argument,
+                    (Learner<algo::GAIL, Env, SmallNetworks>(std::vector<Env>(1), misaligned, toy_settings(), 1, 1000)),
+                    "not the same samples");
+}
+
+}  // namespace
+
+int main() {
+  return test::run("process_learner", [] {
+    refuses_bad_data();
+    same_seed_same_result();
+    iwre_beats_gail();
+  });
+}
