@@ -40,3 +40,10 @@ if(HOIL_BUILD_TESTS)
   add_test(NAME example_unknown_task COMMAND hoil-expert --task Cheetah --out ${CMAKE_CURRENT_BINARY_DIR}/unused)
   set_tests_properties(example_unknown_task PROPERTIES PASS_REGULAR_EXPRESSION "unknown MuJoCo task 'Cheetah'")
 endif()
+
+# hoil-mujoco: the HOIL process with any algorithm on any MuJoCo task (one unit per task).
+hoil_executable(hoil-mujoco mujoco/main.cpp mujoco/task_hopper.cpp mujoco/task_walker2d.cpp mujoco/task_swimmer.cpp
+                mujoco/task_reacher.cpp mujoco/task_humanoid.cpp)
+target_link_libraries(hoil-mujoco PRIVATE CLI11::CLI11 nlohmann_json::nlohmann_json)
+hoil_example(hoil-compare compare.cpp)
+target_link_libraries(hoil-compare PRIVATE nlohmann_json::nlohmann_json)

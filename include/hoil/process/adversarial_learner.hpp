@@ -31,15 +31,18 @@
 #include "hoil/core/random.hpp"
 #include "hoil/loss/objectives.hpp"
 #include "hoil/process/algorithm_policies.hpp"
-#include "hoil/process/behaviour_cloning.hpp"
 #include "hoil/process/classifier.hpp"
 #include "hoil/process/coexistence_channel.hpp"
+#include "hoil/process/coexisting_rollouts.hpp"
 #include "hoil/process/coexisting_view.hpp"
 #include "hoil/process/diagnostics.hpp"
 #include "hoil/process/hoil_data.hpp"
+#include "hoil/process/initial_data_cloning.hpp"
 #include "hoil/process/labels.hpp"
 #include "hoil/process/learner_settings.hpp"
+#include "hoil/process/learner_settings_check.hpp"
 #include "hoil/process/reward_normalizer.hpp"
+#include "hoil/process/rollout_instances.hpp"
 #include "hoil/rl/ppo.hpp"
 
 namespace hoil::process {
@@ -72,11 +75,10 @@ public:
   // `total_env_steps` sizes the learning-rate schedule and finished().
   AdversarialLearner(std::vector<Env> environments, HoilData data, const LearnerSettings& settings, std::uint64_t seed,
                      std::uint64_t total_env_steps)
-      : settings_(checked(settings)),
+      : settings_(checked_learner_settings(settings)),
         data_(validated(std::move(data))),
-        tapes_(environments.size()),
-        agent_(attach(std::move(environments), tapes_), settings_.ppo, seed, total_env_steps),
-        channel_(querying ? settings_.budget : QueryBudget::none()),
+        rollouts_(environments.size(), querying ? settings_.budget : QueryBudget::none()),
+        agent_(rollouts_.attach(std::move(environments)), settings_.ppo, seed, total_env_steps),
         query_(make_query(settings_)),
         d1_(Rng::derive(seed, 20).next(), settings_.discriminator.learning_rate, expert_reference(data_)),
         g1_(Rng::derive(seed, 21).next(), settings_.discriminator.learning_rate, expert_reference(data_)),
@@ -92,25 +94,25 @@ public:
   }
 
   LearnerIteration iterate() {
-    for (auto& tape : tapes_) tape.clear();
+    rollouts_.start_rollout();
     LearnerIteration report;
     report.ppo = agent_.iterate([this](auto& rollout) { reward(rollout); });
-    hand_over_expert_views();
-    const std::uint64_t queries_before = channel_.queries();
+    rollouts_.hand_over(std::size_t(instances_.cols()));
+    const std::uint64_t queries_before = rollouts_.channel().queries();
     if constexpr (querying) query_and_label();
     if (settings_.diagnostics_every != 0 && (iterations_ % settings_.diagnostics_every) == 0) {
       report.regions = diagnose();
     }
     if (++iterations_ % settings_.discriminator.discriminator_every == 0) update_discriminator();
-    report.queries = channel_.queries();
-    report.new_queries = channel_.queries() - queries_before;
+    report.queries = rollouts_.channel().queries();
+    report.new_queries = rollouts_.channel().queries() - queries_before;
     return report;
   }
 
   [[nodiscard]] bool finished() const noexcept { return agent_.env_steps() >= total_env_steps_; }
   [[nodiscard]] std::uint64_t env_steps() const noexcept { return agent_.env_steps(); }
-  [[nodiscard]] std::uint64_t queries() const noexcept { return channel_.queries(); }
-  [[nodiscard]] const CoexistenceChannel<ExpertSpace>& channel() const noexcept { return channel_; }
+  [[nodiscard]] std::uint64_t queries() const noexcept { return rollouts_.channel().queries(); }
+  [[nodiscard]] const CoexistenceChannel<ExpertSpace>& channel() const noexcept { return rollouts_.channel(); }
   [[nodiscard]] Agent& agent() noexcept { return agent_; }
 
   // pi_2's deterministic policy on O_L: each episode's environment return.
@@ -131,30 +133,9 @@ public:
   }
 
 private:
-  static LearnerSettings checked(const LearnerSettings& s) {
-    const auto& d = s.discriminator;
-    if (d.minibatch_size == 0 || d.discriminator_every == 0 || !(d.learning_rate > 0)) {
-      throw invalid_argument("HOIL learner: discriminator minibatch_size, discriminator_every and learning_rate must be positive");
-    }
-    if (s.query_buffer == 0 || s.query_epochs == 0) {
-      throw invalid_argument("HOIL learner: query_buffer and query_epochs must be positive");
-    }
-    if (!(s.query_threshold > 0 && s.query_threshold < 1)) {
-      throw invalid_argument(hoil::detail::concat("HOIL learner: query_threshold ", s.query_threshold, " is outside (0, 1)"));
-    }
-    return s;
-  }
-
   static HoilData validated(HoilData data) {
     validate(data, expert_size, learner_size, action_rows);
     return data;
-  }
-
-  static std::vector<View> attach(std::vector<Env> environments, std::vector<ExpertViewTape<ExpertSpace>>& tapes) {
-    std::vector<View> views;
-    views.reserve(environments.size());
-    for (std::size_t n = 0; n < environments.size(); ++n) views.emplace_back(std::move(environments[n]), tapes[n]);
-    return views;
   }
 
   // D1 and g1 standardise their inputs with the demonstrations' and the initial data's statistics together.
@@ -207,59 +188,26 @@ private:
   // pi_2's behaviour cloning on the initial data's O_L view.
   void pretrain_policy(std::uint64_t seed) {
     if (settings_.policy_pretraining.epochs == 0) return;
-    const Matrix<T> observations = data_.initial_learner.topRows(Eigen::Index(learner_size));
-    const Matrix<T> actions = data_.initial_learner.bottomRows(Eigen::Index(action_rows));
-    agent_.observe(observations);
-    BehaviourCloning<Agent> cloning(settings_.policy_pretraining, seed);
-    cloning.train(agent_, observations, actions, settings_.policy_pretraining.epochs);
+    InitialDataCloning<Agent> cloning(agent_, data_.initial_learner, settings_.policy_pretraining, seed);
+    cloning.train(agent_, settings_.policy_pretraining.epochs);
   }
 
   // The rollout's instances (O_L; executed action) become D2's negatives, and their rewards softplus(z2).
   template <typename Rollout>
   void reward(Rollout& rollout) {
-    instances_.resize(Eigen::Index(learner_size + action_rows), rollout.observations.cols());
-    instances_.topRows(Eigen::Index(learner_size)) = rollout.observations.template cast<T>();
-    const T clip = T(agent_.settings().action_clip);
-    instances_.bottomRows(Eigen::Index(action_rows)) = rollout.actions.array().max(-clip).min(clip).matrix();
-    const Matrix<T>& z = d2_.forward(instances_);
-    for (Eigen::Index i = 0; i < z.cols(); ++i) {
-      const T zi = z(0, i);  // softplus(z), stably
-      rollout.rewards[std::size_t(i)] = zi > 0 ? zi + std::log1p(std::exp(-zi)) : std::log1p(std::exp(zi));
-    }
-    reward_normalizer_.normalize(rollout.rewards);
-  }
-
-  // The copies' tapes into the channel's store, in the rollout's sample order (step t of copy n
-  // is sample t * copies + n).
-  void hand_over_expert_views() {
-    channel_.clear_store();
-    const std::size_t copies = tapes_.size(), samples = std::size_t(instances_.cols()), steps = samples / copies;
-    handles_.resize(samples);
-    for (std::size_t n = 0; n < copies; ++n) {
-      require_size("HOIL learner: O_E views recorded by an environment copy", tapes_[n].size(), steps);
-    }
-    for (std::size_t t = 0; t < steps; ++t) {
-      for (std::size_t n = 0; n < copies; ++n) handles_[t * copies + n] = tapes_[n].put_into(channel_.store(), t);
-    }
-    channel_.add_learner_samples(samples);
+    rollout_instances(rollout, agent_.settings().action_clip, instances_);
+    softplus_rewards(d2_.forward(instances_), rollout.rewards, reward_normalizer_);
   }
 
   void query_and_label() {
     learner_side(instances_, d2_probability_, g2_probability_);
     const QueryScores scores{.discriminator = d2_probability_,
                              .coverage = rejecting ? std::span<const float>(g2_probability_) : std::span<const float>()};
-    query_.select(scores, std::size_t(std::min<std::uint64_t>(channel_.remaining(), instances_.cols())), rng_, chosen_);
+    auto& channel = rollouts_.channel();
+    query_.select(scores, std::size_t(std::min<std::uint64_t>(channel.remaining(), instances_.cols())), rng_, chosen_);
     if (chosen_.empty()) return;
-    chosen_handles_.clear();
-    for (const std::size_t i : chosen_) chosen_handles_.push_back(handles_[i]);
-    answers_.clear();
-    const std::size_t answered = channel_.query(chosen_handles_, answers_);
-    queried_.resize(Eigen::Index(expert_size + action_rows), Eigen::Index(answered));
-    for (std::size_t k = 0; k < answered; ++k) {
-      std::ranges::copy(answers_[k], queried_.col(Eigen::Index(k)).data());
-      queried_.col(Eigen::Index(k)).tail(Eigen::Index(action_rows)) =
-          instances_.col(Eigen::Index(chosen_[k])).tail(Eigen::Index(action_rows));
-    }
+    const std::size_t answered = query_instances(rollouts_, std::span<const std::size_t>(chosen_),
+                                                 MatrixRef<T>(instances_.bottomRows(Eigen::Index(action_rows))), queried_);
     if constexpr (std::is_same_v<Labels, ExpertLikePositives>) adopt_expert_like(answered);
     else label_regions(answered);
   }
@@ -269,24 +217,32 @@ private:
   void adopt_expert_like(std::size_t answered) {
     const Matrix<T>& z1 = d1_.forward(queried_);
     for (std::size_t k = 0; k < answered; ++k) {
-      if (z1(0, Eigen::Index(k)) <= 0) continue;  // sigmoid(z1) > 0.5
-      positives_.conservativeResize(Eigen::NoChange, positives_.cols() + 1);
-      positives_.col(positives_.cols() - 1) = instances_.col(Eigen::Index(chosen_[k]));
-      positive_d1_logits_.push_back(z1(0, Eigen::Index(k)));
+      if (z1(0, Eigen::Index(k)) > 0) adopt(chosen_[k], z1(0, Eigen::Index(k)));  // sigmoid(z1) > 0.5
     }
   }
 
+  void adopt(std::size_t sample, T d1_logit) {
+    positives_.conservativeResize(Eigen::NoChange, positives_.cols() + 1);
+    positives_.col(positives_.cols() - 1) = instances_.col(Eigen::Index(sample));
+    positive_d1_logits_.push_back(d1_logit);
+  }
+
   // IWRE (algorithm 2, lines 6-7): the label <I(D1), g1> of the O_E view goes to the query
-  // buffer with the O_L instance; a full buffer trains D2 and g2 (learn_from_labels).
+  // buffer with the O_L instance; a full buffer trains D2 and g2 (learn_from_labels). A latent
+  // demonstration (H) is an expert-like instance on D2's side too, so it also joins D2's
+  // positives, weighted by its D1 logit: otherwise the next updates, which see it among pi_2's
+  // samples (negatives), would undo what its label taught D2.
   void label_regions(std::size_t answered) {
-    d1_.probabilities(queried_, d1_probability_);
+    const Matrix<T>& z1 = d1_.forward(queried_);
     g1_.probabilities(queried_, g1_probability_);
     for (std::size_t k = 0; k < answered; ++k) {
-      const Region label = region_of(d1_probability_[k], g1_probability_[k]);
+      const T logit = z1(0, Eigen::Index(k));
+      const Region label = region_of(1 / (1 + std::exp(-double(logit))), g1_probability_[k]);
       const auto column = buffer_.cols();
       buffer_.conservativeResize(instances_.rows(), column + 1);
       buffer_.col(column) = instances_.col(Eigen::Index(chosen_[k]));
       buffer_labels_.push_back(label);
+      if (label == Region::latent) adopt(chosen_[k], logit);
     }
     if (buffer_labels_.size() >= settings_.query_buffer) {
       learn_from_labels();
@@ -397,13 +353,14 @@ private:
   // The H/O/N figures of this rollout: the learner's side I[D2] g2 on O_L against the expert's
   // side I[D1] g1 on the hidden O_E view (evaluation only; nothing here reaches pi_2, D2 or g2).
   RegionFigures diagnose() {
-    hidden_expert_instances(channel_, std::span<const ExpertViewHandle>(handles_),
+    const std::vector<ExpertViewHandle>& handles = rollouts_.handles();
+    hidden_expert_instances(rollouts_.channel(), std::span<const ExpertViewHandle>(handles),
                             MatrixRef<T>(instances_.bottomRows(Eigen::Index(action_rows))), hidden_);
     expert_side(hidden_, d1_probability_, g1_probability_);
     learner_side(instances_, d2_probability_, g2_probability_);
-    expert_regions_.resize(handles_.size());
-    learner_regions_.resize(handles_.size());
-    for (std::size_t i = 0; i < handles_.size(); ++i) {
+    expert_regions_.resize(handles.size());
+    learner_regions_.resize(handles.size());
+    for (std::size_t i = 0; i < handles.size(); ++i) {
       expert_regions_[i] = region_of(d1_probability_[i], g1_probability_[i]);
       learner_regions_[i] = region_of(d2_probability_[i], g2_probability_[i]);
     }
@@ -412,9 +369,8 @@ private:
 
   LearnerSettings settings_;
   HoilData data_;
-  std::vector<ExpertViewTape<ExpertSpace>> tapes_;  // one per copy; sized once, so the views' pointers stay valid
+  CoexistingRollouts<Env> rollouts_;  // the copies' O_E tapes and the channel they hand over to
   Agent agent_;
-  CoexistenceChannel<ExpertSpace> channel_;
   Query query_;
   Classifier<typename Networks::expert_discriminator> d1_, g1_;
   Classifier<typename Networks::learner_discriminator> d2_, g2_;
@@ -425,13 +381,10 @@ private:
   Matrix<T> positives_;                  // D2's positives: the initial data's O_L instances, then adopted queries
   std::vector<T> positive_d1_logits_;    // D1's logit on each positive's O_E view (alpha = exp(z1))
   Matrix<T> instances_;                  // the last rollout's (O_L; action), column i = sample i
-  std::vector<ExpertViewHandle> handles_;  // the last rollout's O_E views in the channel, by sample
   Matrix<T> buffer_;                     // IWRE's query buffer: labelled O_L instances
   std::vector<Region> buffer_labels_;
   std::vector<float> d1_probability_, g1_probability_, d2_probability_, g2_probability_;
   std::vector<std::size_t> chosen_;
-  std::vector<ExpertViewHandle> chosen_handles_;
-  std::vector<typename ExpertSpace::value_type> answers_;
   Matrix<T> queried_, hidden_;
   std::vector<Region> expert_regions_, learner_regions_;
 };

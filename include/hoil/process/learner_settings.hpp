@@ -35,7 +35,11 @@ struct LearnerSettings {
   SupervisedSettings expert_pretraining{.epochs = 20, .minibatch_size = 256, .learning_rate = 3e-4};
   // pi_2 by behaviour cloning on the initial data's O_L view (appendix: 100 epochs, all methods).
   SupervisedSettings policy_pretraining{};
-  std::size_t query_buffer = 5000;  // appendix: queried samples collected before D2/g2 learn from them
+  // LBC's DAgger-style updates of pi_2 on the teacher's labels (appendix: "each time the buffer
+  // is full ... LBC will update pi_2 for 100 epochs with batch size 256 using ... the mean-square
+  // loss for MuJoCo"; the learning rate is not given, so Adam's 3e-4 of the other networks).
+  SupervisedSettings lbc{};
+  std::size_t query_buffer = 5000;  // appendix: queried samples collected before D2/g2 (LBC: pi_2) learn from them
   std::size_t query_epochs = 4;     // appendix: passes over a full query buffer
   double query_threshold = 0.5;     // appendix: D2 > 0.5 and g2 > 0.5 (TPIL/GAMA: domain output > 0.5)
   // H/O/N figures every this many iterations (0: never). They read the hidden O_E view through

@@ -1,0 +1,69 @@
+// hoil-mujoco: the HOIL process on a MuJoCo task with one algorithm (paper section 5.1):
+//
+//   hoil-mujoco --task Hopper --algo iwre --seed 1 --steps 1000000 --budget 0.1 --out runs/hopper-iwre-1 --work runs/hopper
+//
+// prepares (or reuses, from --work) the expert, the demonstrations, pi_1 and the initial data,
+// then trains pi_2 on O_L with the chosen algorithm, printing progress, and writes
+// DIR/metrics.csv (env_steps, wall_seconds, eval_return_mean, eval_return_std, queries and the
+// H/O/N figures), DIR/summary.json and DIR/policy. Names, the budget and the work folder are
+// checked before anything trains.
+#include <CLI/CLI.hpp>
+
+#include <algorithm>
+#include <cstdio>
+#include <string>
+
+#include <hoil/algorithms.hpp>
+#include <hoil/env/mujoco/tasks.hpp>
+#include <hoil/process/query_budget.hpp>
+
+#include "options.hpp"
+
+namespace hoil::examples {
+int run_hopper(const MujocoOptions& o);
+int run_walker2d(const MujocoOptions& o);
+int run_swimmer(const MujocoOptions& o);
+int run_reacher(const MujocoOptions& o);
+int run_humanoid(const MujocoOptions& o);
+}  // namespace hoil::examples
+
+int main(int argc, char** argv) {
+  using namespace hoil::examples;
+  MujocoOptions o;
+  std::string algorithms;
+  for (const auto name : hoil::algorithm_names) algorithms += (algorithms.empty() ? "" : ", ") + std::string(name);
+  CLI::App app{"The HOIL process on a MuJoCo task: expert, demonstrations, pi_1, initial data, then pi_2 with one algorithm."};
+  app.add_option("--task", o.task, "Hopper, Walker2d, Swimmer, Reacher or Humanoid")->required();
+  app.add_option("--algo", o.algo, "one of " + algorithms)->required();
+  app.add_option("--seed", o.seed, "pi_2's random seed");
+  app.add_option("--steps", o.steps, "pi_2's environment steps")->check(CLI::PositiveNumber);
+  app.add_option("--budget", o.budget, "query budget as a ratio of pi_2's samples, in (0, 1]");
+  app.add_option("--out", o.out, "this run's output folder")->required();
+  app.add_option("--work", o.work, "folder caching the expert, pi_1 and the datasets (default: --out)");
+  app.add_option("--data-seed", o.data_seed, "seed of the expert, pi_1 and the datasets");
+  app.add_option("--expert-steps", o.expert_steps, "expert PPO steps (default: the task's)");
+  app.add_option("--pi1-steps", o.pi1_steps, "pi_1's GAIL steps (default: a quarter of --steps)");
+  app.add_option("--episodes", o.episodes, "demonstration and initial-data episodes")->check(CLI::PositiveNumber);
+  app.add_option("--eval-every", o.eval_every, "environment steps between evaluations")->check(CLI::PositiveNumber);
+  app.add_option("--eval-episodes", o.eval_episodes, "episodes per evaluation")->check(CLI::PositiveNumber);
+  app.add_option("--threads", o.threads, "threads stepping environment copies")->check(CLI::PositiveNumber);
+  CLI11_PARSE(app, argc, argv);
+  for (int i = 0; i < argc; ++i) o.command_line += (i ? " " : "") + std::string(argv[i]);
+  if (o.work.empty()) o.work = o.out;
+  try {
+    // Every name and range before any training.
+    hoil::with_algorithm(o.algo, [](auto) {});
+    (void)hoil::process::QueryBudget::ratio(o.budget);
+    return hoil::mujoco::with_task(o.task, [&](auto task) {
+      using Task = typename decltype(task)::type;
+      if constexpr (std::is_same_v<Task, hoil::mujoco::HopperTask>) return run_hopper(o);
+      else if constexpr (std::is_same_v<Task, hoil::mujoco::Walker2dTask>) return run_walker2d(o);
+      else if constexpr (std::is_same_v<Task, hoil::mujoco::SwimmerTask>) return run_swimmer(o);
+      else if constexpr (std::is_same_v<Task, hoil::mujoco::ReacherTask>) return run_reacher(o);
+      else return run_humanoid(o);
+    });
+  } catch (const hoil::error& e) {
+    std::fprintf(stderr, "hoil-mujoco: %s\n", e.what());
+    return 2;
+  }
+}

@@ -1,0 +1,36 @@
+// hoil-mujoco's command-line settings (main.cpp parses them; the per-task units run them).
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <filesystem>
+#include <string>
+
+namespace hoil::examples {
+
+struct MujocoOptions {
+  std::string task;
+  std::string algo;
+  std::uint64_t seed = 1;            // pi_2's learner
+  std::uint64_t steps = 1'000'000;   // pi_2's environment steps
+  double budget = 0.1;               // query budget, a ratio of pi_2's samples
+  std::filesystem::path out;         // this run's metrics, summary and policy
+  std::filesystem::path work;        // cached expert, demonstrations, pi_1 and initial data (default: out)
+  std::uint64_t data_seed = 1;       // expert, pi_1 and both datasets
+  std::uint64_t expert_steps = 0;    // 0: the task's default (expert_steps_for)
+  std::uint64_t pi1_steps = 0;       // 0: a quarter of `steps` (paper section 5.1)
+  std::size_t episodes = 20;         // demonstrations and initial-data trajectories (paper: 20 each)
+  std::uint64_t eval_every = 50'000;
+  std::size_t eval_episodes = 10;
+  std::size_t threads = 1;
+  std::string command_line;
+};
+
+// Full-observation PPO steps for a task's expert: what reached each task's target in the PPO
+// issue's measurements on this machine (Hopper and Walker2d 2M, Swimmer and Reacher 1M).
+inline std::uint64_t expert_steps_for(const std::string& task) {
+  if (task == "Hopper" || task == "Walker2d" || task == "Humanoid") return 2'000'000;
+  return 1'000'000;
+}
+
+}  // namespace hoil::examples

@@ -1,0 +1,179 @@
+// The HOIL process's preparation on a MuJoCo task (paper section 3.2 and 5.1), each step cached
+// in the work folder so that runs of several algorithms and seeds share it:
+//   WORK/expert/      PPO on the full observation with the true reward (hoil-expert's training)
+//   WORK/demos.h5     20 deterministic expert episodes; the learners read their O_E view only
+//   WORK/pi1/         pi_1: GAIL on O_E against the demonstrations for a quarter of pi_2's steps
+//   WORK/initial.h5   20 deterministic pi_1 episodes with both views (the initial data)
+//   WORK/prepare.json what the folder was prepared with; a later run with other settings is refused
+#pragma once
+
+#include <nlohmann/json.hpp>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <hoil/data.hpp>
+#include <hoil/env/mujoco.hpp>
+#include <hoil/process/hoil_data.hpp>
+
+#include "../pipeline.hpp"
+#include "../ppo_defaults.hpp"
+#include "options.hpp"
+
+namespace hoil::examples {
+
+struct Prepared {
+  process::HoilData data;
+  double expert_return = 0;  // mean over the demonstrations
+  double pi1_return = 0;     // mean over the initial data
+};
+
+namespace detail {
+
+inline double mean_return(const data::Dataset& d) {
+  double total = 0;
+  for (const auto& e : d.episodes) total += e.rewards.sum();
+  return total / double(d.episodes.size());
+}
+
+inline void check_work_folder(const MujocoOptions& o, const nlohmann::json& wanted) {
+  const std::filesystem::path record = o.work / "prepare.json";
+  if (std::filesystem::exists(record)) {
+    nlohmann::json found;
+    try {
+      std::ifstream(record) >> found;
+    } catch (const nlohmann::json::exception& e) {
+      throw invalid_argument(hoil::detail::concat("'", record.string(), "' is not readable JSON (", e.what(),
+                                                  "); remove the work folder or choose another with --work"));
+    }
+    if (found != wanted) {
+      throw invalid_argument(hoil::detail::concat("work folder '", o.work.string(), "' was prepared with ", found.dump(),
+                                                  ", this run needs ", wanted.dump(), "; choose another --work folder"));
+    }
+    return;
+  }
+  std::filesystem::create_directories(o.work);
+  std::ofstream(record) << wanted.dump(2) << '\n';
+}
+
+template <typename Task>
+data::Dataset read_cached(const std::filesystem::path& path, std::initializer_list<data::View> views) {
+  data::Dataset d = data::read_dataset(path, data::spec_for<mujoco::Environment<Task>>(views));
+  if (d.metadata.task != Task::name) {
+    throw invalid_argument(hoil::detail::concat("'", path.string(), "' holds episodes of ", d.metadata.task, ", not ", Task::name));
+  }
+  return d;
+}
+
+}  // namespace detail
+
+template <typename Task>
+Prepared prepare(const MujocoOptions& o) {
+  using Env = mujoco::Environment<Task>;
+  using View = data::View;
+  const std::uint64_t expert_steps = o.expert_steps != 0 ? o.expert_steps : expert_steps_for(o.task);
+  const std::uint64_t pi1_steps = o.pi1_steps != 0 ? o.pi1_steps : std::max<std::uint64_t>(o.steps / 4, 2048);
+  detail::check_work_folder(o, {{"task", Task::name},
+                                {"data_seed", o.data_seed},
+                                {"expert_steps", expert_steps},
+                                {"pi1_steps", pi1_steps},
+                                {"episodes", o.episodes}});
+  const Evaluations evaluations{.every = o.eval_every, .episodes = o.eval_episodes, .seed = 1'000'000 + o.data_seed};
+
+  // The expert.
+  using Expert = ExpertAgent<Task>;
+  rl::PpoSettings expert_settings = ppo_defaults(Task::name);
+  expert_settings.threads = o.threads;
+  Expert expert(std::vector<FullView<Env>>(1), expert_settings, o.data_seed, expert_steps);
+  const std::filesystem::path expert_dir = o.work / "expert";
+  if (!std::filesystem::exists(expert_dir / "policy")) {
+    std::printf("[1/4] expert: PPO on %s's full observation for %llu steps -> %s\n", std::string(Task::name).c_str(),
+                static_cast<unsigned long long>(expert_steps), expert_dir.c_str());
+    std::filesystem::create_directories(expert_dir);
+    std::ofstream csv(expert_dir / "metrics.csv");
+    csv << "env_steps,wall_seconds,eval_return_mean,eval_return_std\n";
+    const TrainingLoop loop{.env_steps = [&] { return expert.env_steps(); },
+                            .iterate = [&] { expert.iterate(); },
+                            .evaluate = [&] { return expert.evaluate(FullView<Env>{}, evaluations.episodes, evaluations.seed); },
+                            .save_best = [&] { expert.save_policy(expert_dir / "policy"); }};
+    const TrainingResult r = loop.run(expert_steps, evaluations, csv);
+    std::printf("      expert: best eval return %.1f at %llu steps (%.0f s)\n", r.best.mean,
+                static_cast<unsigned long long>(r.best_env_steps), r.wall_seconds);
+  }
+  expert.load_policy(expert_dir / "policy");
+
+  // The demonstrations.
+  const std::filesystem::path demos_path = o.work / "demos.h5";
+  if (!std::filesystem::exists(demos_path)) {
+    std::printf("[2/4] demonstrations: %zu expert episodes -> %s\n", o.episodes, demos_path.c_str());
+    Rng unused(0);
+    std::vector<double> returns;
+    const data::Dataset demos = record_episodes<Task>(
+        [&](const Env& env) { return expert.act(env.full_view(env.state()), true, unused); }, o.episodes,
+        Rng::derive(o.data_seed, 1).next(), "PPO expert (deterministic)", o.command_line, returns);
+    data::write_dataset(demos_path, demos);
+  }
+  const data::Dataset demos = detail::read_cached<Task>(demos_path, {View::expert});
+
+  // pi_1: GAIL on O_E against the demonstrations.
+  using Pi1 = typename GailOnView<Task, ExpertSide>::Learner;
+  using Pi1Env = typename GailOnView<Task, ExpertSide>::Env;
+  const Matrix<float> demo_instances = process::instances(demos, View::expert);
+  auto pi1 = std::make_shared<Pi1>(std::vector<Pi1Env>(1), demo_instances, ppo_defaults(Task::name),
+                                   process::DiscriminatorSettings{}, Rng::derive(o.data_seed, 2).next(), pi1_steps);
+  const std::filesystem::path pi1_dir = o.work / "pi1";
+  if (!std::filesystem::exists(pi1_dir / "policy")) {
+    std::printf("[3/4] pi_1: GAIL on O_E (%zu features) for %llu steps -> %s\n", Task::expert_indices.size(),
+                static_cast<unsigned long long>(pi1_steps), pi1_dir.c_str());
+    std::filesystem::create_directories(pi1_dir);
+    std::ofstream csv(pi1_dir / "metrics.csv");
+    csv << "env_steps,wall_seconds,eval_return_mean,eval_return_std\n";
+    auto& agent = pi1->agent();
+    const TrainingLoop loop{.env_steps = [&] { return agent.env_steps(); },
+                            .iterate = [&] { pi1->iterate(); },
+                            .evaluate = [&] { return agent.evaluate(Pi1Env{}, evaluations.episodes, evaluations.seed); },
+                            .save_best = {}};
+    const TrainingResult r = loop.run(pi1_steps, evaluations, csv);
+    // The policy at the end of its budget, not the best evaluated one: pi_1 is what a quarter of
+    // the training buys (paper section 5.1).
+    agent.save_policy(pi1_dir / "policy");
+    std::printf("      pi_1: final eval return %.1f (%.0f s)\n", r.last.mean, r.wall_seconds);
+  }
+  pi1->agent().load_policy(pi1_dir / "policy");
+
+  // The initial data: pi_1's episodes with both views.
+  const std::filesystem::path initial_path = o.work / "initial.h5";
+  if (!std::filesystem::exists(initial_path)) {
+    std::printf("[4/4] initial data: %zu pi_1 episodes -> %s\n", o.episodes, initial_path.c_str());
+    Rng unused(0);
+    std::vector<double> returns;
+    const data::Dataset initial = record_episodes<Task>(
+        [&](const Env& env) { return pi1->agent().act(env.expert_view(env.state()), true, unused); }, o.episodes,
+        Rng::derive(o.data_seed, 3).next(), "pi_1: GAIL on O_E (deterministic)", o.command_line, returns);
+    data::write_dataset(initial_path, initial);
+  }
+  const data::Dataset initial = detail::read_cached<Task>(initial_path, {View::expert, View::learner});
+
+  Prepared p{.data = process::hoil_data(demos, initial), .expert_return = detail::mean_return(demos),
+             .pi1_return = detail::mean_return(initial)};
+  // pi_1 as the teacher some baselines act through (LBC, GAMA): deterministic actions on O_E.
+  p.data.auxiliary_policy = [pi1](const Matrix<float>& observations, Matrix<float>& actions) {
+    Rng unused(0);
+    actions.resize(Eigen::Index(Task::action_size), observations.cols());
+    typename Env::expert_space::value_type observation{};
+    for (Eigen::Index b = 0; b < observations.cols(); ++b) {
+      std::copy_n(observations.col(b).data(), observation.size(), observation.begin());
+      const auto a = pi1->agent().act(observation, true, unused);
+      std::copy(a.begin(), a.end(), actions.col(b).data());
+    }
+  };
+  std::printf("prepared %s: expert %.1f, pi_1 %.1f (mean returns of the demonstrations and the initial data)\n",
+              std::string(Task::name).c_str(), p.expert_return, p.pi1_return);
+  return p;
+}
+
+}  // namespace hoil::examples

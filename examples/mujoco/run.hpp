@@ -1,0 +1,119 @@
+// One learner run of hoil-mujoco: Learner<Algorithm, Env> trained on the prepared data, with
+// evaluations on O_L, DIR/metrics.csv, DIR/summary.json and DIR/policy (the final policy).
+#pragma once
+
+#include <nlohmann/json.hpp>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <hoil/algorithms.hpp>
+#include <hoil/env/mujoco.hpp>
+
+#include "../pipeline.hpp"
+#include "../ppo_defaults.hpp"
+#include "options.hpp"
+#include "prepare.hpp"
+
+namespace hoil::examples {
+
+inline process::LearnerSettings learner_settings(const MujocoOptions& o) {
+  process::LearnerSettings s;
+  s.ppo = ppo_defaults(o.task);
+  s.ppo.threads = o.threads;
+  s.budget = process::QueryBudget::ratio(o.budget);
+  return s;
+}
+
+inline nlohmann::json settings_json(const process::LearnerSettings& s) {
+  return {{"ppo",
+           {{"rollout_steps", s.ppo.rollout_steps}, {"minibatch_size", s.ppo.minibatch_size}, {"epochs", s.ppo.epochs},
+            {"gamma", s.ppo.gamma}, {"gae_lambda", s.ppo.gae_lambda}, {"clip", s.ppo.clip},
+            {"learning_rate", s.ppo.learning_rate}, {"threads", s.ppo.threads}}},
+          {"discriminator",
+           {{"learning_rate", s.discriminator.learning_rate}, {"minibatch_size", s.discriminator.minibatch_size},
+            {"discriminator_every", s.discriminator.discriminator_every}}},
+          {"budget", s.budget.describe()},
+          {"weight_bound", s.weight_bound},
+          {"coverage_target", s.rejection.coverage},
+          {"coverage_lambda", s.rejection.lambda},
+          {"expert_pretraining_epochs", s.expert_pretraining.epochs},
+          {"policy_pretraining_epochs", s.policy_pretraining.epochs},
+          {"query_buffer", s.query_buffer},
+          {"query_epochs", s.query_epochs},
+          {"query_threshold", s.query_threshold}};
+}
+
+template <typename Task, typename Algorithm>
+int run_learner(const MujocoOptions& o, const Prepared& prepared) {
+  using Env = mujoco::Environment<Task>;
+  const process::LearnerSettings settings = learner_settings(o);
+  std::printf("%s on %s: O_E %zu features, O_L %zu, %llu steps, seed %llu, budget %s\n",
+              std::string(Algorithm::name).c_str(), std::string(Task::name).c_str(), Env::expert_space::flat_size(),
+              Env::learner_space::flat_size(), static_cast<unsigned long long>(o.steps),
+              static_cast<unsigned long long>(o.seed), settings.budget.describe().c_str());
+  Learner<Algorithm, Env> learner(std::vector<Env>(1), prepared.data, settings, o.seed, o.steps);
+
+  std::filesystem::create_directories(o.out);
+  std::ofstream csv(o.out / "metrics.csv");
+  csv << "env_steps,wall_seconds,eval_return_mean,eval_return_std,queries,accuracy_H,accuracy_O,accuracy_N,ratio_H,"
+         "ratio_O,ratio_N\n";
+  std::optional<process::RegionFigures> regions;
+  const Evaluations evaluations{.every = o.eval_every, .episodes = o.eval_episodes, .seed = 2'000'000};
+  const TrainingLoop loop{
+      .env_steps = [&] { return learner.env_steps(); },
+      .iterate =
+          [&] {
+            const process::LearnerIteration it = learner.iterate();
+            if (it.regions) regions = it.regions;
+          },
+      .evaluate = [&] { return learner.evaluate(Env{}, evaluations.episodes, evaluations.seed); },
+      .save_best = {},
+      .extra =
+          [&] {
+            std::string row = std::to_string(learner.queries());
+            for (std::size_t k = 0; k < 3; ++k) row += ',' + csv_number(regions ? regions->accuracy[k] : std::nan(""));
+            for (std::size_t k = 0; k < 3; ++k) row += ',' + csv_number(regions ? regions->ratio[k] : std::nan(""));
+            return row;
+          }};
+  const TrainingResult r = loop.run(o.steps, evaluations, csv, [&] { return learner.finished(); });
+  learner.save_policy(o.out / "policy");
+
+  const double steps = double(learner.env_steps());
+  const nlohmann::json summary = {{"task", Task::name},
+                                  {"algo", Algorithm::name},
+                                  {"seed", o.seed},
+                                  {"data_seed", o.data_seed},
+                                  {"env_steps", learner.env_steps()},
+                                  {"wall_seconds", r.wall_seconds},
+                                  {"env_steps_per_second", steps / r.wall_seconds},
+                                  {"expert_return_mean", prepared.expert_return},
+                                  {"pi1_return_mean", prepared.pi1_return},
+                                  {"final_return_mean", r.last.mean},
+                                  {"final_return_std", r.last.std},
+                                  {"best_return_mean", r.best.mean},
+                                  {"eval_episodes", o.eval_episodes},
+                                  {"queries", learner.queries()},
+                                  {"query_ratio", steps > 0 ? double(learner.queries()) / steps : 0.0},
+                                  {"settings", settings_json(settings)},
+                                  {"command_line", o.command_line}};
+  std::ofstream(o.out / "summary.json") << summary.dump(2) << '\n';
+  std::printf("done: %s on %s, final eval return %.1f +- %.1f (expert %.1f, pi_1 %.1f), %llu queries, %.0f s; wrote %s\n",
+              std::string(Algorithm::name).c_str(), std::string(Task::name).c_str(), r.last.mean, r.last.std,
+              prepared.expert_return, prepared.pi1_return, static_cast<unsigned long long>(learner.queries()),
+              r.wall_seconds, o.out.c_str());
+  return 0;
+}
+
+// hoil-mujoco for one task: preparation, then the chosen algorithm.
+template <typename Task>
+int run_task(const MujocoOptions& o) {
+  const Prepared prepared = prepare<Task>(o);
+  return with_algorithm(o.algo, [&](auto algorithm) { return run_learner<Task, typename decltype(algorithm)::type>(o, prepared); });
+}
+
+}  // namespace hoil::examples

@@ -1,0 +1,92 @@
+// The BC baseline (Bain & Sammut 1996; paper section 5.1 and table tab:contender): pi_2 learns
+// pi_1's actions from the initial data's O_L view by supervised learning (mean squared error of
+// a Gaussian policy's mean, cross-entropy of a categorical one's logits), and nothing else: no
+// environment interaction, no reward, no queries of O_E. The demonstrations, recorded in O_E
+// only, are of no use to it.
+//
+// One iterate() is one epoch over the initial data (settings.policy_pretraining's minibatch and
+// learning rate); the learner is finished after settings.policy_pretraining.epochs of them, so
+// BC gets the same training as every other method's pretrained pi_2. total_env_steps is unused.
+//
+// An rl::Ppo agent on LearnerView<Env> holds pi_2 (policy, head, observation normaliser) so that
+// evaluate() and save_policy() are those of every other learner; it never collects a rollout.
+#pragma once
+
+#include <chrono>
+#include <cstddef>
+#include <cstdint>
+#include <filesystem>
+#include <iterator>
+#include <utility>
+#include <vector>
+
+#include "hoil/core/environment.hpp"
+#include "hoil/core/random.hpp"
+#include "hoil/core/single_view.hpp"
+#include "hoil/process/hoil_data.hpp"
+#include "hoil/process/initial_data_cloning.hpp"
+#include "hoil/process/learner_settings.hpp"
+#include "hoil/rl/ppo.hpp"
+
+namespace hoil::process {
+
+template <typename Env, typename Networks>
+class BehaviourCloningLearner {
+  static_assert(check_heterogeneous_environment<Env>());
+  using View = LearnerView<Env>;
+
+public:
+  using Agent = rl::Ppo<View, typename Networks::policy, typename Networks::value, typename Networks::head>;
+  static constexpr std::size_t expert_size = Env::expert_space::flat_size();
+  static constexpr std::size_t learner_size = Env::learner_space::flat_size();
+  static constexpr std::size_t action_rows = Networks::head::action_rows;
+
+  // `environments` only give the agent its (never stepped) copies; `total_env_steps` is unused.
+  BehaviourCloningLearner(std::vector<Env> environments, HoilData data, const LearnerSettings& settings,
+                          std::uint64_t seed, std::uint64_t total_env_steps)
+      : settings_(settings),
+        agent_(std::vector<View>(std::make_move_iterator(environments.begin()), std::make_move_iterator(environments.end())),
+               settings_.ppo, seed, total_env_steps),
+        // Seed stream 26, the one every learner's pretraining of pi_2 draws from.
+        cloning_(agent_, validated(data).initial_learner, settings_.policy_pretraining, Rng::derive(seed, 26).next()) {}
+
+  // One epoch of behaviour cloning. The report's ppo.policy_loss is the epoch's mean BC loss;
+  // env_steps, episodes and mean_reward stay 0 (no environment, no reward) and regions stay
+  // empty (no discriminators).
+  LearnerIteration iterate() {
+    const auto start = std::chrono::steady_clock::now();
+    LearnerIteration report;
+    report.ppo.policy_loss = cloning_.train(agent_, 1);
+    wall_seconds_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    report.ppo.iteration = ++epochs_;
+    report.ppo.wall_seconds = wall_seconds_;
+    report.ppo.learning_rate = settings_.policy_pretraining.learning_rate;
+    return report;
+  }
+
+  [[nodiscard]] bool finished() const noexcept { return epochs_ >= settings_.policy_pretraining.epochs; }
+  // Always 0: BC never steps an environment; its samples are the initial data.
+  [[nodiscard]] std::uint64_t env_steps() const noexcept { return 0; }
+  [[nodiscard]] std::uint64_t queries() const noexcept { return 0; }
+  [[nodiscard]] Agent& agent() noexcept { return agent_; }
+
+  // pi_2's deterministic policy on O_L: each episode's environment return.
+  std::vector<double> evaluate(Env environment, std::size_t episodes, std::uint64_t seed) {
+    return agent_.evaluate(View(std::move(environment)), episodes, seed);
+  }
+  void save_policy(const std::filesystem::path& path) const { agent_.save_policy(path); }
+
+private:
+  static const HoilData& validated(const HoilData& data) {
+    validate(data, expert_size, learner_size, action_rows);
+    return data;
+  }
+
+  LearnerSettings settings_;
+  Agent agent_;
+  InitialDataCloning<Agent> cloning_;
+  std::uint64_t epochs_ = 0;
+  double wall_seconds_ = 0;
+};
+
+}  // namespace hoil::process

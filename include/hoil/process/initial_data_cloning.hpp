@@ -1,0 +1,39 @@
+// pi_2's behaviour cloning on the initial data's O_L view: the pretraining every method shares
+// (paper appendix: "pi_2 ... pretrained for 100 epochs for all methods using evolving data") and
+// the whole of the BC baseline. The rows of HoilData::initial_learner are O_L's features, then
+// the action's rows.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+
+#include "hoil/core/matrix.hpp"
+#include "hoil/process/behaviour_cloning.hpp"
+
+namespace hoil::process {
+
+template <typename Agent>
+class InitialDataCloning {
+  using T = typename Agent::T;
+  using Input = typename Agent::Input;
+
+public:
+  // Adds the observations to the agent's normaliser (what BehaviourCloning expects of it).
+  InitialDataCloning(Agent& agent, const Matrix<float>& initial_learner, const SupervisedSettings& settings,
+                     std::uint64_t seed)
+      : observations_(initial_learner.topRows(Eigen::Index(Agent::features)).template cast<Input>()),
+        actions_(initial_learner.bottomRows(initial_learner.rows() - Eigen::Index(Agent::features)).template cast<T>()),
+        cloning_(settings, seed) {
+    agent.observe(observations_);
+  }
+
+  // `epochs` passes over the initial data; the last one's mean loss.
+  double train(Agent& agent, std::size_t epochs) { return cloning_.train(agent, observations_, actions_, epochs); }
+
+private:
+  Matrix<Input> observations_;
+  Matrix<T> actions_;
+  BehaviourCloning<Agent> cloning_;
+};
+
+}  // namespace hoil::process

@@ -1,0 +1,24 @@
+// The checks of LearnerSettings that every HOIL learner with a discriminator makes before it
+// trains (IWRE and its contenders, TPIL, GAMA): a bad value is refused with its name.
+#pragma once
+
+#include "hoil/core/error.hpp"
+#include "hoil/process/learner_settings.hpp"
+
+namespace hoil::process {
+
+[[nodiscard]] inline LearnerSettings checked_learner_settings(const LearnerSettings& s) {
+  const auto& d = s.discriminator;
+  if (d.minibatch_size == 0 || d.discriminator_every == 0 || !(d.learning_rate > 0)) {
+    throw invalid_argument("HOIL learner: discriminator minibatch_size, discriminator_every and learning_rate must be positive");
+  }
+  if (s.query_buffer == 0 || s.query_epochs == 0) {
+    throw invalid_argument("HOIL learner: query_buffer and query_epochs must be positive");
+  }
+  if (!(s.query_threshold > 0 && s.query_threshold < 1)) {
+    throw invalid_argument(hoil::detail::concat("HOIL learner: query_threshold ", s.query_threshold, " is outside (0, 1)"));
+  }
+  return s;
+}
+
+}  // namespace hoil::process

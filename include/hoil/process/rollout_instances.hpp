@@ -1,0 +1,63 @@
+// The instances x = (view; action) a HOIL learner makes of pi_2's rollout: on O_L for its
+// discriminator and for the rewards r = softplus(z) it gives PPO, and on O_E for the samples it
+// queries through the coexistence channel.
+#pragma once
+
+#include <algorithm>
+#include <cmath>
+#include <cstddef>
+#include <span>
+#include <vector>
+
+#include "hoil/core/error.hpp"
+#include "hoil/core/expert_view_store.hpp"
+#include "hoil/core/matrix.hpp"
+#include "hoil/process/coexisting_rollouts.hpp"
+#include "hoil/process/reward_normalizer.hpp"
+
+namespace hoil::process {
+
+// (O_L; executed action), one column per sample in the rollout's order; the actions clipped to
+// [-clip, clip] as the environment received them.
+template <typename Rollout, typename T>
+void rollout_instances(const Rollout& rollout, double action_clip, Matrix<T>& instances) {
+  const Eigen::Index features = rollout.observations.rows(), action_rows = rollout.actions.rows();
+  instances.resize(features + action_rows, rollout.observations.cols());
+  instances.topRows(features) = rollout.observations.template cast<T>();
+  const T clip = T(action_clip);
+  instances.bottomRows(action_rows) = rollout.actions.array().max(-clip).min(clip).matrix();
+}
+
+// r = softplus(z) = -log(1 - sigmoid(z)) of a discriminator's logits (1 x B; DESIGN.md), then
+// normalised into [0, 1] by `normalizer` (appendix).
+template <typename T>
+void softplus_rewards(const Matrix<T>& logits, std::span<T> rewards, RewardNormalizer& normalizer) {
+  require_size("HOIL learner: rewards for the discriminator's logits", rewards.size(), std::size_t(logits.cols()));
+  for (Eigen::Index i = 0; i < logits.cols(); ++i) {
+    const T zi = logits(0, i);  // softplus(z), stably
+    rewards[std::size_t(i)] = zi > 0 ? zi + std::log1p(std::exp(-zi)) : std::log1p(std::exp(zi));
+  }
+  normalizer.normalize(rewards);
+}
+
+// Queries the O_E views of the samples `chosen` (indices into the rollout last handed over) in
+// order while the budget lasts. The answered samples' instances (O_E view; the sample's column
+// of `actions`) become the columns of `instances`; returns how many were answered.
+template <typename Env, typename T>
+std::size_t query_instances(CoexistingRollouts<Env>& rollouts, std::span<const std::size_t> chosen,
+                            const MatrixRef<T>& actions, Matrix<T>& instances) {
+  constexpr auto expert_size = Eigen::Index(Env::expert_space::flat_size());
+  std::vector<ExpertViewHandle> handles;
+  handles.reserve(chosen.size());
+  for (const std::size_t i : chosen) handles.push_back(rollouts.handles()[i]);
+  std::vector<typename Env::expert_space::value_type> answers;
+  const std::size_t answered = rollouts.channel().query(handles, answers);
+  instances.resize(expert_size + actions.rows(), Eigen::Index(answered));
+  for (std::size_t k = 0; k < answered; ++k) {
+    std::ranges::copy(answers[k], instances.col(Eigen::Index(k)).data());
+    instances.col(Eigen::Index(k)).tail(actions.rows()) = actions.col(Eigen::Index(chosen[k]));
+  }
+  return answered;
+}
+
+}  // namespace hoil::process

@@ -1,0 +1,60 @@
+// Every algorithm runs a few iterations on a MuJoCo task (HOIL_TASK, one test per task so that
+// each unit compiles in reasonable time) with the default networks, without a non-finite reward,
+// evaluation return or H/O/N figure, and within its query budget.
+#include <cmath>
+#include <cstdio>
+#include <string>
+
+#include "check.hpp"
+#include "hoil/algorithms.hpp"
+#include "hoil/env/mujoco.hpp"
+#include "process/random_hoil_data.hpp"
+
+namespace {
+
+using namespace hoil;
+using Env = mujoco::Environment<mujoco::HOIL_TASK>;
+
+process::LearnerSettings small_settings() {
+  process::LearnerSettings s;
+  s.ppo = {.rollout_steps = 64, .minibatch_size = 32, .epochs = 2};
+  s.discriminator = {.learning_rate = 3e-4, .minibatch_size = 32, .discriminator_every = 1};
+  s.budget = process::QueryBudget::ratio(0.5);
+  s.query_buffer = 32;
+  s.query_epochs = 1;
+  s.expert_pretraining = {.epochs = 1, .minibatch_size = 64, .learning_rate = 3e-4};
+  s.policy_pretraining = {.epochs = 2, .minibatch_size = 64, .learning_rate = 3e-4};
+  return s;
+}
+
+template <typename Algorithm>
+void runs(const process::HoilData& data) {
+  const std::string what = std::string(Algorithm::name) + " on " + std::string(mujoco::HOIL_TASK::name);
+  constexpr std::uint64_t steps = 6 * 64 * 2;
+  Learner<Algorithm, Env> learner(std::vector<Env>(2), data, small_settings(), 3, steps);
+  for (int i = 0; i < 6 && !learner.finished(); ++i) {
+    const process::LearnerIteration it = learner.iterate();
+    HOIL_CHECK_MSG(std::isfinite(it.ppo.mean_reward), what + ": non-finite mean reward");
+    HOIL_CHECK_MSG(double(it.queries) <= 0.5 * double(learner.env_steps()) || Algorithm::name == "lbc",
+                   what + ": " + std::to_string(it.queries) + " queries exceed the budget");
+    if (it.regions) {
+      for (const double r : it.regions->ratio) HOIL_CHECK_MSG(std::isfinite(r), what + ": non-finite H/O/N ratio");
+    }
+  }
+  const std::vector<double> returns = learner.evaluate(Env{}, 2, 5);
+  for (const double r : returns) HOIL_CHECK_MSG(std::isfinite(r), what + ": non-finite evaluation return");
+  std::printf("  %-10s %zu queries, return %.1f\n", std::string(Algorithm::name).c_str(), std::size_t(learner.queries()),
+              returns.front());
+}
+
+}  // namespace
+
+int main() {
+  return test::run("process_algorithms", [] {
+    const process::HoilData data = test::random_hoil_data<Env>(7, 4, 200);
+    for (const std::string_view name : algorithm_names) {
+      with_algorithm(name, [&](auto algorithm) { runs<typename decltype(algorithm)::type>(data); });
+    }
+    HOIL_CHECK_THROWS(invalid_argument, with_algorithm("dagger", [](auto) {}), "unknown algorithm 'dagger'; the algorithms are iwre");
+  });
+}
