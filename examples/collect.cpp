@@ -7,17 +7,16 @@
 // Actions are the policy's deterministic ones unless --stochastic is given.
 #include <CLI/CLI.hpp>
 
-#include <array>
 #include <cstdio>
 #include <filesystem>
 #include <numeric>
-#include <span>
 #include <string>
 #include <vector>
 
 #include <hoil/data.hpp>
 #include <hoil/env/mujoco.hpp>
 
+#include "pipeline.hpp"
 #include "ppo_defaults.hpp"
 
 namespace {
@@ -34,48 +33,15 @@ struct Options {
 template <typename Task>
 int collect(const Options& o, const std::string& command_line) {
   using Env = hoil::mujoco::Environment<Task>;
-  using View = hoil::data::View;
   hoil::examples::ExpertAgent<Task> agent(std::vector<hoil::FullView<Env>>(1), hoil::examples::ppo_defaults(Task::name),
                                           0, 1);
   agent.load_policy(o.policy);
-
-  hoil::data::Dataset dataset;
-  dataset.spec = hoil::data::spec_for<Env>({View::expert, View::learner, View::full});
-  dataset.metadata = {.dataset_id = "",
-                      .task = std::string(Task::name),
-                      .seed = o.seed,
-                      .policy = "PPO expert from " + o.policy.string() + (o.stochastic ? " (sampled)" : " (deterministic)"),
-                      .settings = command_line,
-                      .hoil_version = ""};
   hoil::Rng action_rng = hoil::Rng::derive(o.seed, 1);
   std::vector<double> returns;
-  Env env;
-  for (std::size_t e = 0; e < o.episodes; ++e) {
-    const std::uint64_t episode_seed = hoil::Rng::derive(o.seed, 1000 + e).next();
-    env.reset(episode_seed);
-    hoil::data::EpisodeRecorder recorder(dataset.spec, episode_seed);
-    const auto observe = [&] {
-      const auto expert = env.expert_view(env.state());
-      const auto learner = env.learner_view(env.state());
-      recorder.observe({std::span<const float>(expert), std::span<const float>(learner),
-                        std::span<const float>(env.state())});
-    };
-    observe();
-    double total = 0;
-    for (;;) {
-      const auto action = agent.act(env.full_view(env.state()), !o.stochastic, action_rng);
-      const hoil::StepResult r = env.step(action);
-      total += r.reward;
-      recorder.act(action, r.reward, r.terminated, r.truncated);
-      observe();
-      if (r.terminated || r.truncated) break;
-    }
-    dataset.episodes.push_back(std::move(recorder).finish());
-    returns.push_back(total);
-    std::printf("  episode %3zu/%zu  return %8.1f  steps %zu\n", e + 1, o.episodes, total,
-                static_cast<std::size_t>(dataset.episodes.back().rewards.size()));
-    std::fflush(stdout);
-  }
+  const hoil::data::Dataset dataset = hoil::examples::record_episodes<Task>(
+      [&](const Env& env) { return agent.act(env.full_view(env.state()), !o.stochastic, action_rng); }, o.episodes,
+      o.seed, "PPO expert from " + o.policy.string() + (o.stochastic ? " (sampled)" : " (deterministic)"), command_line,
+      returns);
   if (o.out.has_parent_path()) std::filesystem::create_directories(o.out.parent_path());
   hoil::data::write_dataset(o.out, dataset);
   const double mean = std::accumulate(returns.begin(), returns.end(), 0.0) / double(returns.size());

@@ -117,8 +117,11 @@ void print_table(const std::vector<Row>& rows) {
   for (const Row& r : rows) {
     char final_text[32];
     std::snprintf(final_text, sizeof final_text, "%.1f +- %.1f", r.final_return.mean, r.final_return.std);
-    std::printf("%-9s %-10s %5zu %9.1f %9.1f %20s %8.1f%% %11.4f %9.0f\n", r.task.c_str(), r.algo.c_str(), r.seeds,
-                r.expert, r.pi1, final_text, 100 * r.final_return.mean / r.expert, r.query_ratio.mean, r.wall.mean);
+    // A share of the expert's return means something only for positive returns (not Reacher's).
+    char share[16] = "n/a";
+    if (r.expert > 0) std::snprintf(share, sizeof share, "%.1f%%", 100 * r.final_return.mean / r.expert);
+    std::printf("%-9s %-10s %5zu %9.1f %9.1f %20s %9s %11.4f %9.0f\n", r.task.c_str(), r.algo.c_str(), r.seeds,
+                r.expert, r.pi1, final_text, share, r.query_ratio.mean, r.wall.mean);
   }
 }
 
@@ -128,7 +131,7 @@ void write_csv(const std::vector<Row>& rows, const fs::path& path) {
          "wall_seconds\n";
   for (const Row& r : rows) {
     out << r.task << ',' << r.algo << ',' << r.seeds << ',' << r.expert << ',' << r.pi1 << ',' << r.final_return.mean
-        << ',' << r.final_return.std << ',' << r.final_return.mean / r.expert << ',' << r.query_ratio.mean << ','
+        << ',' << r.final_return.std << ',' << (r.expert > 0 ? std::to_string(r.final_return.mean / r.expert) : "") << ',' << r.query_ratio.mean << ','
         << r.wall.mean << '\n';
   }
 }

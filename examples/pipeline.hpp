@@ -109,7 +109,8 @@ inline std::string csv_number(double x) {
 }
 
 // Rolls `act` (the environment -> its action) out for `episodes` episodes of a MuJoCo task and
-// records every view of every step; `returns` receives each episode's return.
+// records every view of every step, printing a line per episode; `returns` receives each
+// episode's return. Episode e is reset with a seed derived from (seed, 1000 + e).
 template <typename Task, typename Act>
 data::Dataset record_episodes(Act&& act, std::size_t episodes, std::uint64_t seed, std::string policy,
                               std::string settings, std::vector<double>& returns) {
@@ -141,6 +142,9 @@ data::Dataset record_episodes(Act&& act, std::size_t episodes, std::uint64_t see
     }
     dataset.episodes.push_back(std::move(recorder).finish());
     returns.push_back(total);
+    std::printf("  episode %3zu/%zu  return %8.1f  steps %zu\n", e + 1, episodes, total,
+                static_cast<std::size_t>(dataset.episodes.back().rewards.size()));
+    std::fflush(stdout);
   }
   return dataset;
 }

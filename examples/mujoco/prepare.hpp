@@ -20,6 +20,8 @@
 #include <hoil/env/mujoco.hpp>
 #include <hoil/process/hoil_data.hpp>
 
+#include "../expert_training.hpp"
+#include "../gail_training.hpp"
 #include "../pipeline.hpp"
 #include "../ppo_defaults.hpp"
 #include "options.hpp"
@@ -82,32 +84,23 @@ Prepared prepare(const MujocoOptions& o) {
                                 {"expert_steps", expert_steps},
                                 {"pi1_steps", pi1_steps},
                                 {"episodes", o.episodes}});
-  const Evaluations evaluations{.every = o.eval_every, .episodes = o.eval_episodes, .seed = 1'000'000 + o.data_seed};
+
+  // Cached datasets are checked (task, views, shapes, seal) before anything trains.
+  const std::filesystem::path demos_path = o.work / "demos.h5", initial_path = o.work / "initial.h5";
+  if (std::filesystem::exists(demos_path)) (void)detail::read_cached<Task>(demos_path, {View::expert});
+  if (std::filesystem::exists(initial_path)) (void)detail::read_cached<Task>(initial_path, {View::expert, View::learner});
 
   // The expert.
-  using Expert = ExpertAgent<Task>;
-  rl::PpoSettings expert_settings = ppo_defaults(Task::name);
-  expert_settings.threads = o.threads;
-  Expert expert(std::vector<FullView<Env>>(1), expert_settings, o.data_seed, expert_steps);
   const std::filesystem::path expert_dir = o.work / "expert";
   if (!std::filesystem::exists(expert_dir / "policy")) {
-    std::printf("[1/4] expert: PPO on %s's full observation for %llu steps -> %s\n", std::string(Task::name).c_str(),
-                static_cast<unsigned long long>(expert_steps), expert_dir.c_str());
-    std::filesystem::create_directories(expert_dir);
-    std::ofstream csv(expert_dir / "metrics.csv");
-    csv << "env_steps,wall_seconds,eval_return_mean,eval_return_std\n";
-    const TrainingLoop loop{.env_steps = [&] { return expert.env_steps(); },
-                            .iterate = [&] { expert.iterate(); },
-                            .evaluate = [&] { return expert.evaluate(FullView<Env>{}, evaluations.episodes, evaluations.seed); },
-                            .save_best = [&] { expert.save_policy(expert_dir / "policy"); }};
-    const TrainingResult r = loop.run(expert_steps, evaluations, csv);
-    std::printf("      expert: best eval return %.1f at %llu steps (%.0f s)\n", r.best.mean,
-                static_cast<unsigned long long>(r.best_env_steps), r.wall_seconds);
+    std::printf("[1/4] expert -> %s\n", expert_dir.c_str());
+    train_expert<Task>({.steps = expert_steps, .seed = o.data_seed, .copies = 1, .threads = o.threads,
+                        .eval_every = o.eval_every, .eval_episodes = o.eval_episodes, .out = expert_dir});
   }
+  ExpertAgent<Task> expert(std::vector<FullView<Env>>(1), ppo_defaults(Task::name), 0, 1);
   expert.load_policy(expert_dir / "policy");
 
   // The demonstrations.
-  const std::filesystem::path demos_path = o.work / "demos.h5";
   if (!std::filesystem::exists(demos_path)) {
     std::printf("[2/4] demonstrations: %zu expert episodes -> %s\n", o.episodes, demos_path.c_str());
     Rng unused(0);
@@ -119,34 +112,23 @@ Prepared prepare(const MujocoOptions& o) {
   }
   const data::Dataset demos = detail::read_cached<Task>(demos_path, {View::expert});
 
-  // pi_1: GAIL on O_E against the demonstrations.
+  // pi_1: GAIL on O_E against the demonstrations, the policy at the end of its budget rather than
+  // the best evaluated one: pi_1 is what a quarter of the training buys (paper section 5.1).
+  const std::filesystem::path pi1_dir = o.work / "pi1";
+  const std::uint64_t pi1_seed = Rng::derive(o.data_seed, 2).next();
+  if (!std::filesystem::exists(pi1_dir / "policy")) {
+    std::printf("[3/4] pi_1 -> %s\n", pi1_dir.c_str());
+    train_gail<Task, ExpertSide>({.view = "expert", .steps = pi1_steps, .seed = pi1_seed, .eval_every = o.eval_every,
+                                  .eval_episodes = o.eval_episodes, .keep_best = false, .out = pi1_dir},
+                                 process::instances(demos, View::expert));
+  }
   using Pi1 = typename GailOnView<Task, ExpertSide>::Learner;
   using Pi1Env = typename GailOnView<Task, ExpertSide>::Env;
-  const Matrix<float> demo_instances = process::instances(demos, View::expert);
-  auto pi1 = std::make_shared<Pi1>(std::vector<Pi1Env>(1), demo_instances, ppo_defaults(Task::name),
-                                   process::DiscriminatorSettings{}, Rng::derive(o.data_seed, 2).next(), pi1_steps);
-  const std::filesystem::path pi1_dir = o.work / "pi1";
-  if (!std::filesystem::exists(pi1_dir / "policy")) {
-    std::printf("[3/4] pi_1: GAIL on O_E (%zu features) for %llu steps -> %s\n", Task::expert_indices.size(),
-                static_cast<unsigned long long>(pi1_steps), pi1_dir.c_str());
-    std::filesystem::create_directories(pi1_dir);
-    std::ofstream csv(pi1_dir / "metrics.csv");
-    csv << "env_steps,wall_seconds,eval_return_mean,eval_return_std\n";
-    auto& agent = pi1->agent();
-    const TrainingLoop loop{.env_steps = [&] { return agent.env_steps(); },
-                            .iterate = [&] { pi1->iterate(); },
-                            .evaluate = [&] { return agent.evaluate(Pi1Env{}, evaluations.episodes, evaluations.seed); },
-                            .save_best = {}};
-    const TrainingResult r = loop.run(pi1_steps, evaluations, csv);
-    // The policy at the end of its budget, not the best evaluated one: pi_1 is what a quarter of
-    // the training buys (paper section 5.1).
-    agent.save_policy(pi1_dir / "policy");
-    std::printf("      pi_1: final eval return %.1f (%.0f s)\n", r.last.mean, r.wall_seconds);
-  }
+  auto pi1 = std::make_shared<Pi1>(std::vector<Pi1Env>(1), process::instances(demos, View::expert),
+                                   ppo_defaults(Task::name), process::DiscriminatorSettings{}, pi1_seed, 1);
   pi1->agent().load_policy(pi1_dir / "policy");
 
   // The initial data: pi_1's episodes with both views.
-  const std::filesystem::path initial_path = o.work / "initial.h5";
   if (!std::filesystem::exists(initial_path)) {
     std::printf("[4/4] initial data: %zu pi_1 episodes -> %s\n", o.episodes, initial_path.c_str());
     Rng unused(0);

@@ -23,3 +23,4 @@ hoil_compile_fail_test(sequential_size_mismatch "hoil::nn::Sequential: a layer's
 # compiler's own words; the expected text names our private key).
 hoil_compile_fail_test(learner_reads_expert_view "ExpertViewKey::ExpertViewKey()' is private within this context")
 hoil_compile_fail_test(learner_forges_access "hoil::CoexistenceAccess::key()' is private within this context")
+hoil_compile_fail_test(pi2_environment_hides_expert_view "has no member named 'expert_view'")

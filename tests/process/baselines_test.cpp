@@ -9,7 +9,6 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
-#include <numeric>
 #include <string>
 #include <vector>
 
@@ -17,7 +16,7 @@
 #include "hoil/algo/bc.hpp"
 #include "hoil/algo/lbc.hpp"
 #include "hoil/algo/ppo_true_reward.hpp"
-#include "hoil/process/learner.hpp"
+#include "process/toy_learner.hpp"
 #include "process/two_view_reach.hpp"
 
 namespace {
@@ -25,29 +24,18 @@ namespace {
 using namespace hoil;
 using Env = test::TwoViewReach;
 
-struct SmallNetworks {
-  using policy = nn::Mlp<float, nn::Tanh, 2, 32, 32, 1>;
-  using value = nn::Mlp<float, nn::Tanh, 2, 32, 32, 1>;
-  using head = rl::GaussianHead<float, 1>;
-};
+using test::ToyLearner;
+constexpr std::size_t copies = test::toy_copies;
+constexpr std::uint64_t per_iteration = test::toy_iteration_steps;
 
-template <typename Algorithm>
-using ToyLearner = Learner<Algorithm, Env, SmallNetworks>;
-
-constexpr std::size_t copies = 4, rollout_steps = 128;
-constexpr std::uint64_t per_iteration = copies * rollout_steps;
-
-process::LearnerSettings toy_settings() {
-  process::LearnerSettings s;
-  s.ppo = {.rollout_steps = rollout_steps, .minibatch_size = 64, .epochs = 4, .gamma = 0.95, .learning_rate = 3e-3,
-           .initial_log_std = -0.5};
-  s.policy_pretraining = {.epochs = 20, .minibatch_size = 64, .learning_rate = 1e-3};
+// The toy settings with LBC's buffer and updates (the baselines read neither the discriminators'
+// settings nor the budget).
+process::LearnerSettings baseline_settings() {
+  process::LearnerSettings s = test::toy_settings();
   s.query_buffer = 1000;  // two iterations' samples
   s.lbc = {.epochs = 20, .minibatch_size = 64, .learning_rate = 1e-3};
   return s;
 }
-
-double mean(const std::vector<double>& v) { return std::accumulate(v.begin(), v.end(), 0.0) / double(v.size()); }
 
 double seconds_since(std::chrono::steady_clock::time_point start) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
@@ -55,7 +43,7 @@ double seconds_since(std::chrono::steady_clock::time_point start) {
 
 void behaviour_cloning(const test::TwoViewReachData& toy) {
   const auto start = std::chrono::steady_clock::now();
-  const process::LearnerSettings s = toy_settings();
+  const process::LearnerSettings s = baseline_settings();
   ToyLearner<algo::BC> learner(std::vector<Env>(copies), toy.data, s, 1, 0);
   std::vector<double> losses;
   while (!learner.finished()) {
@@ -64,7 +52,7 @@ void behaviour_cloning(const test::TwoViewReachData& toy) {
     HOIL_CHECK_MSG(std::isfinite(it.ppo.policy_loss), "BC: non-finite loss in epoch " + std::to_string(losses.size()));
     HOIL_CHECK_MSG(!it.regions.has_value(), "BC reported H/O/N regions");
   }
-  const double bc = mean(learner.evaluate(Env{}, 30, 99));
+  const double bc = test::mean(learner.evaluate(Env{}, 30, 99));
   std::printf("BC: %zu epochs, loss %.4f -> %.4f, return %.2f (pi_1 %.2f), %.2f s\n", losses.size(), losses.front(),
               losses.back(), bc, toy.pi1_return, seconds_since(start));
   HOIL_CHECK_MSG(losses.size() == s.policy_pretraining.epochs,
@@ -80,8 +68,8 @@ void behaviour_cloning(const test::TwoViewReachData& toy) {
 void learning_by_cheating(const test::TwoViewReachData& toy) {
   const auto start = std::chrono::steady_clock::now();
   constexpr std::uint64_t steps = 16 * per_iteration;
-  ToyLearner<algo::LBC> learner(std::vector<Env>(copies), toy.data, toy_settings(), 1, steps);
-  const double pretrained = mean(learner.evaluate(Env{}, 30, 99));
+  ToyLearner<algo::LBC> learner(std::vector<Env>(copies), toy.data, baseline_settings(), 1, steps);
+  const double pretrained = test::mean(learner.evaluate(Env{}, 30, 99));
   std::size_t updates = 0;
   while (!learner.finished()) {
     const process::LearnerIteration it = learner.iterate();
@@ -90,7 +78,7 @@ void learning_by_cheating(const test::TwoViewReachData& toy) {
                        " samples");
     if (std::isfinite(it.ppo.policy_loss)) ++updates;
   }
-  const double lbc = mean(learner.evaluate(Env{}, 30, 99));
+  const double lbc = test::mean(learner.evaluate(Env{}, 30, 99));
   std::printf("LBC: pretrained %.2f -> %.2f (pi_1 %.2f, expert %.2f), %zu updates, %llu queries / %llu steps, %.2f s\n",
               pretrained, lbc, toy.pi1_return, toy.expert_return, updates,
               static_cast<unsigned long long>(learner.queries()), static_cast<unsigned long long>(learner.env_steps()),
@@ -98,7 +86,7 @@ void learning_by_cheating(const test::TwoViewReachData& toy) {
   HOIL_CHECK_MSG(learner.env_steps() == steps, "LBC took " + std::to_string(learner.env_steps()) + " steps, not " +
                                                    std::to_string(steps));
   HOIL_CHECK_MSG(learner.queries() == learner.env_steps(), "LBC did not query every sample's O_E view");
-  HOIL_CHECK_MSG(updates == steps / toy_settings().query_buffer,
+  HOIL_CHECK_MSG(updates == steps / baseline_settings().query_buffer,
                  "LBC trained " + std::to_string(updates) + " times on a full buffer");
   // Clearly above pi_1: at least half of the way from pi_1's return to the expert's.
   HOIL_CHECK_MSG(lbc > toy.pi1_return + 0.5 * (toy.expert_return - toy.pi1_return),
@@ -108,11 +96,11 @@ void learning_by_cheating(const test::TwoViewReachData& toy) {
 void true_reward(const test::TwoViewReachData& toy) {
   const auto start = std::chrono::steady_clock::now();
   constexpr std::uint64_t steps = 30 * per_iteration;
-  const auto fresh = [&] { return ToyLearner<algo::PPO_TrueReward>(std::vector<Env>(copies), toy.data, toy_settings(), 1, steps); };
-  const double untrained = mean(fresh().evaluate(Env{}, 30, 99));
+  const auto fresh = [&] { return ToyLearner<algo::PPO_TrueReward>(std::vector<Env>(copies), toy.data, baseline_settings(), 1, steps); };
+  const double untrained = test::mean(fresh().evaluate(Env{}, 30, 99));
   auto learner = fresh();
   while (!learner.finished()) learner.iterate();
-  const double ppo = mean(learner.evaluate(Env{}, 30, 99));
+  const double ppo = test::mean(learner.evaluate(Env{}, 30, 99));
   std::printf("PPO_TrueReward: untrained %.2f -> %.2f after %llu steps, %.2f s\n", untrained, ppo,
               static_cast<unsigned long long>(learner.env_steps()), seconds_since(start));
   HOIL_CHECK_MSG(learner.queries() == 0, "PPO_TrueReward queried O_E");
@@ -125,7 +113,7 @@ void true_reward(const test::TwoViewReachData& toy) {
 template <typename Algorithm>
 void same_seed_same_result(const test::TwoViewReachData& toy, int iterations) {
   const auto run = [&] {
-    ToyLearner<Algorithm> learner(std::vector<Env>(copies), toy.data, toy_settings(), 4, 1'000'000);
+    ToyLearner<Algorithm> learner(std::vector<Env>(copies), toy.data, baseline_settings(), 4, 1'000'000);
     for (int i = 0; i < iterations; ++i) learner.iterate();
     return std::pair(learner.evaluate(Env{}, 5, 3), learner.queries());
   };
@@ -135,18 +123,18 @@ void same_seed_same_result(const test::TwoViewReachData& toy, int iterations) {
 void refuses_bad_input(const test::TwoViewReachData& toy) {
   process::HoilData untaught = toy.data;
   untaught.auxiliary_policy = nullptr;
-  HOIL_CHECK_THROWS(invalid_argument, (ToyLearner<algo::LBC>(std::vector<Env>(1), untaught, toy_settings(), 1, 1000)),
+  HOIL_CHECK_THROWS(invalid_argument, (ToyLearner<algo::LBC>(std::vector<Env>(1), untaught, baseline_settings(), 1, 1000)),
                     "auxiliary_policy is empty; LBC needs pi_1 on O_E as its teacher");
   process::HoilData wrong = toy.data;
   wrong.initial_learner.conservativeResize(4, Eigen::NoChange);
-  HOIL_CHECK_THROWS(invalid_argument, (ToyLearner<algo::BC>(std::vector<Env>(1), wrong, toy_settings(), 1, 1000)),
+  HOIL_CHECK_THROWS(invalid_argument, (ToyLearner<algo::BC>(std::vector<Env>(1), wrong, baseline_settings(), 1, 1000)),
                     "initial data (O_L) have 4 rows");
   process::HoilData nan = toy.data;
   nan.demonstrations(0, 3) = std::nanf("");
   HOIL_CHECK_THROWS(invalid_argument,
-                    (ToyLearner<algo::PPO_TrueReward>(std::vector<Env>(1), nan, toy_settings(), 1, 1000)),
+                    (ToyLearner<algo::PPO_TrueReward>(std::vector<Env>(1), nan, baseline_settings(), 1, 1000)),
                     "demonstrations (O_E) hold a non-finite value");
-  process::LearnerSettings no_buffer = toy_settings();
+  process::LearnerSettings no_buffer = baseline_settings();
   no_buffer.query_buffer = 0;
   HOIL_CHECK_THROWS(invalid_argument, (ToyLearner<algo::LBC>(std::vector<Env>(1), toy.data, no_buffer, 1, 1000)),
                     "query_buffer and lbc.epochs must be positive");

@@ -4,14 +4,13 @@
 // channel's count stays within the budget; bad data are refused before training.
 #include <chrono>
 #include <cstdio>
-#include <numeric>
 #include <string>
 #include <vector>
 
 #include "check.hpp"
 #include "hoil/algo/gail.hpp"
 #include "hoil/algo/iwre.hpp"
-#include "hoil/process/learner.hpp"
+#include "process/toy_learner.hpp"
 #include "process/two_view_reach.hpp"
 
 namespace {
@@ -19,33 +18,14 @@ namespace {
 using namespace hoil;
 using Env = test::TwoViewReach;
 
-struct SmallNetworks {
-  using policy = nn::Mlp<float, nn::Tanh, 2, 32, 32, 1>;
-  using value = nn::Mlp<float, nn::Tanh, 2, 32, 32, 1>;
-  using head = rl::GaussianHead<float, 1>;
-  using learner_discriminator = nn::Mlp<float, nn::Tanh, 3, 32, 32, 1>;
-  using expert_discriminator = nn::Mlp<float, nn::Tanh, 3, 32, 32, 1>;
-};
-
-process::LearnerSettings toy_settings() {
-  process::LearnerSettings s;
-  s.ppo = {.rollout_steps = 128, .minibatch_size = 64, .epochs = 4, .gamma = 0.95, .learning_rate = 3e-3, .initial_log_std = -0.5};
-  s.discriminator = {.learning_rate = 3e-3, .minibatch_size = 64, .discriminator_every = 1};
-  s.budget = process::QueryBudget::ratio(0.2);
-  s.query_buffer = 500;
-  s.expert_pretraining = {.epochs = 30, .minibatch_size = 64, .learning_rate = 3e-3};
-  s.policy_pretraining = {.epochs = 20, .minibatch_size = 64, .learning_rate = 1e-3};
-  return s;
-}
-
-constexpr std::size_t copies = 4, iterations = 200;
-constexpr std::uint64_t steps = iterations * 128 * copies;
-
-double mean(const std::vector<double>& v) { return std::accumulate(v.begin(), v.end(), 0.0) / double(v.size()); }
+using test::ToyLearner;
+using test::toy_settings;
+constexpr std::size_t copies = test::toy_copies, iterations = 200;
+constexpr std::uint64_t steps = iterations * test::toy_iteration_steps;
 
 template <typename Algorithm>
 std::vector<double> train(const process::HoilData& data, std::uint64_t seed, std::uint64_t* queries = nullptr) {
-  Learner<Algorithm, Env, SmallNetworks> learner(std::vector<Env>(copies), data, toy_settings(), seed, steps);
+  ToyLearner<Algorithm> learner(std::vector<Env>(copies), data, toy_settings(), seed, steps);
   while (!learner.finished()) {
     const process::LearnerIteration it = learner.iterate();
     HOIL_CHECK_MSG(std::isfinite(it.ppo.mean_reward), std::string(Algorithm::name) + ": non-finite reward");
@@ -61,9 +41,9 @@ void iwre_beats_gail() {
   std::printf("expert %.2f, pi_1 %.2f\n", toy.expert_return, toy.pi1_return);
   const auto start = std::chrono::steady_clock::now();
   std::uint64_t queries = 0;
-  const double iwre = mean(train<algo::IWRE>(toy.data, 1, &queries));
+  const double iwre = test::mean(train<algo::IWRE>(toy.data, 1, &queries));
   const double iwre_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  const double gail = mean(train<algo::GAIL>(toy.data, 1));
+  const double gail = test::mean(train<algo::GAIL>(toy.data, 1));
   std::printf("IWRE %.2f (%llu queries, %.1f s), GAIL %.2f\n", iwre, static_cast<unsigned long long>(queries), iwre_seconds,
               gail);
   HOIL_CHECK_MSG(queries > 0, "IWRE made no queries");
@@ -75,7 +55,7 @@ void same_seed_same_result() {
   const auto toy = test::two_view_reach_data(6);
   process::LearnerSettings s = toy_settings();
   const auto run = [&] {
-    Learner<algo::IWRE, Env, SmallNetworks> learner(std::vector<Env>(copies), toy.data, s, 4, 6 * 128 * copies);
+    ToyLearner<algo::IWRE> learner(std::vector<Env>(copies), toy.data, s, 4, 6 * test::toy_iteration_steps);
     for (int i = 0; i < 6; ++i) learner.iterate();
     return std::pair(learner.evaluate(Env{}, 5, 3), learner.queries());
   };
@@ -88,17 +68,17 @@ void refuses_bad_data() {
   process::HoilData wrong = toy.data;
   wrong.demonstrations.conservativeResize(4, Eigen::NoChange);
   HOIL_CHECK_THROWS(invalid_argument,
-                    (Learner<algo::IWRE, Env, SmallNetworks>(std::vector<Env>(1), wrong, toy_settings(), 1, 1000)),
+                    (ToyLearner<algo::IWRE>(std::vector<Env>(1), wrong, toy_settings(), 1, 1000)),
                     "demonstrations (O_E) have 4 rows");
   process::HoilData nan = toy.data;
   nan.initial_learner(0, 3) = std::nanf("");
   HOIL_CHECK_THROWS(invalid_argument,
-                    (Learner<algo::GAIL, Env, SmallNetworks>(std::vector<Env>(1), nan, toy_settings(), 1, 1000)),
+                    (ToyLearner<algo::GAIL>(std::vector<Env>(1), nan, toy_settings(), 1, 1000)),
                     "initial data (O_L) hold a non-finite value");
   process::HoilData misaligned = toy.data;
   misaligned.initial_learner(2, 0) += 1;
   HOIL_CHECK_THROWS(invalid_argument,
-                    (Learner<algo::GAIL, Env, SmallNetworks>(std::vector<Env>(1), misaligned, toy_settings(), 1, 1000)),
+                    (ToyLearner<algo::GAIL>(std::vector<Env>(1), misaligned, toy_settings(), 1, 1000)),
                     "not the same samples");
 }
 

@@ -9,7 +9,6 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
-#include <numeric>
 #include <ratio>
 #include <string>
 #include <vector>
@@ -23,7 +22,7 @@
 #include "hoil/nn/gradient_reversal.hpp"
 #include "hoil/nn/mlp.hpp"
 #include "hoil/nn/sequential.hpp"
-#include "hoil/process/learner.hpp"
+#include "process/toy_learner.hpp"
 #include "process/two_view_reach.hpp"
 
 namespace {
@@ -31,35 +30,16 @@ namespace {
 using namespace hoil;
 using Env = test::TwoViewReach;
 
-struct SmallNetworks {
-  using policy = nn::Mlp<float, nn::Tanh, 2, 32, 32, 1>;
-  using value = nn::Mlp<float, nn::Tanh, 2, 32, 32, 1>;
-  using head = rl::GaussianHead<float, 1>;
-  using learner_discriminator = nn::Mlp<float, nn::Tanh, 3, 32, 32, 1>;
-  using expert_discriminator = nn::Mlp<float, nn::Tanh, 3, 32, 32, 1>;
-  using tpil_expert_input = nn::Sequential<nn::RealInput, nn::Dense<float, 3, 32, nn::Tanh>>;
-  using tpil_learner_input = nn::Sequential<nn::RealInput, nn::Dense<float, 3, 32, nn::Tanh>>;
-  using tpil_trunk = nn::Sequential<nn::RealInput, nn::Dense<float, 32, 32, nn::Tanh>>;
-  using tpil_class_head = nn::Mlp<float, nn::Tanh, 32, 1>;
-  using tpil_domain_head = nn::Sequential<nn::RealInput, nn::GradientReversal<float, 32, std::ratio<1, 5>>,
-                                          nn::Dense<float, 32, 32, nn::Tanh>, nn::Dense<float, 32, 1>>;
-  using gama_map = nn::Mlp<float, nn::Tanh, 2, 32, 32, 2>;
-  using gama_discriminator = nn::Mlp<float, nn::Tanh, 2, 32, 32, 1>;
-};
+using test::ToyLearner;
+using test::toy_settings;
+constexpr std::size_t copies = test::toy_copies;
+constexpr std::uint64_t steps_per_iteration = test::toy_iteration_steps;
 
 // Double-precision models for the finite differences (O_E instances of 3 rows, O_L of 4).
-struct DoubleNetworks {
-  using tpil_expert_input = nn::Sequential<nn::RealInput, nn::Dense<double, 3, 5, nn::Tanh>>;
-  using tpil_learner_input = nn::Sequential<nn::RealInput, nn::Dense<double, 4, 5, nn::Tanh>>;
-  using tpil_trunk = nn::Sequential<nn::RealInput, nn::Dense<double, 5, 4, nn::Tanh>>;
-  using tpil_class_head = nn::Mlp<double, nn::Tanh, 4, 1>;
-  using tpil_domain_head = nn::Sequential<nn::RealInput, nn::GradientReversal<double, 4, std::ratio<1, 5>>,
-                                          nn::Dense<double, 4, 3, nn::Tanh>, nn::Dense<double, 3, 1>>;
+struct DoubleNetworks : test::TpilNetworks<double, 3, 4, 5, 4, 3> {
   using gama_map = nn::Mlp<double, nn::Tanh, 4, 5, 3>;
   using gama_discriminator = nn::Mlp<double, nn::Tanh, 3, 4, 1>;
 };
-
-double mean(const std::vector<double>& v) { return std::accumulate(v.begin(), v.end(), 0.0) / double(v.size()); }
 
 // Central differences of `loss()` w.r.t. every parameter of `net`, against `analytic`.
 template <typename Net, typename Loss>
@@ -188,19 +168,6 @@ void gama_gradients() {
   }
 }
 
-process::LearnerSettings toy_settings() {
-  process::LearnerSettings s;
-  s.ppo = {.rollout_steps = 128, .minibatch_size = 64, .epochs = 4, .gamma = 0.95, .learning_rate = 3e-3, .initial_log_std = -0.5};
-  s.discriminator = {.learning_rate = 3e-3, .minibatch_size = 64, .discriminator_every = 1};
-  s.budget = process::QueryBudget::ratio(0.2);
-  s.query_buffer = 500;
-  s.expert_pretraining = {.epochs = 30, .minibatch_size = 64, .learning_rate = 3e-3};
-  s.policy_pretraining = {.epochs = 20, .minibatch_size = 64, .learning_rate = 1e-3};
-  return s;
-}
-
-constexpr std::size_t copies = 4, steps_per_iteration = 128 * copies;
-
 struct Run {
   std::vector<double> returns;
   std::uint64_t queries = 0;
@@ -211,7 +178,7 @@ struct Run {
 template <typename Algorithm>
 Run train(const process::HoilData& data, const process::LearnerSettings& settings, std::uint64_t seed, std::size_t iterations) {
   const auto start = std::chrono::steady_clock::now();
-  Learner<Algorithm, Env, SmallNetworks> learner(std::vector<Env>(copies), data, settings, seed, iterations * steps_per_iteration);
+  ToyLearner<Algorithm> learner(std::vector<Env>(copies), data, settings, seed, iterations * steps_per_iteration);
   const std::string name(Algorithm::name);
   std::size_t done = 0;
   while (!learner.finished()) {
@@ -249,10 +216,10 @@ double random_actions(std::size_t episodes, std::uint64_t seed) {
 // -5 over seeds, from about -60).
 void tpil_runs() {
   const auto toy = test::two_view_reach_data(5);
-  Learner<algo::TPIL, Env, SmallNetworks> pretrained(std::vector<Env>(copies), toy.data, toy_settings(), 1, 1);
-  const double before = mean(pretrained.evaluate(Env{}, 30, 99));
+  ToyLearner<algo::TPIL> pretrained(std::vector<Env>(copies), toy.data, toy_settings(), 1, 1);
+  const double before = test::mean(pretrained.evaluate(Env{}, 30, 99));
   const Run run = train<algo::TPIL>(toy.data, toy_settings(), 1, 40);
-  const double after = mean(run.returns);
+  const double after = test::mean(run.returns);
   std::printf("TPIL %.2f (%llu queries, %.1f s); pretrained %.2f, expert %.2f, pi_1 %.2f\n", after,
               static_cast<unsigned long long>(run.queries), run.seconds, before, toy.expert_return, toy.pi1_return);
   HOIL_CHECK_MSG(run.queries > 0, "TPIL made no queries");
@@ -265,10 +232,10 @@ void gama_beats_random() {
   const auto toy = test::two_view_reach_data(5);
   process::LearnerSettings s = toy_settings();
   s.policy_pretraining.epochs = 0;  // psi learns in iterate() alone
-  Learner<algo::GAMA, Env, SmallNetworks> untrained(std::vector<Env>(copies), toy.data, s, 2, steps_per_iteration);
-  const double before = mean(untrained.evaluate(Env{}, 30, 99));
+  ToyLearner<algo::GAMA> untrained(std::vector<Env>(copies), toy.data, s, 2, steps_per_iteration);
+  const double before = test::mean(untrained.evaluate(Env{}, 30, 99));
   const Run run = train<algo::GAMA>(toy.data, s, 2, 20);
-  const double random = random_actions(30, 4), after = mean(run.returns);
+  const double random = random_actions(30, 4), after = test::mean(run.returns);
   std::printf("GAMA %.2f (%llu queries, %.1f s); untrained %.2f, random actions %.2f\n", after,
               static_cast<unsigned long long>(run.queries), run.seconds, before, random);
   HOIL_CHECK_MSG(run.queries > 0, "GAMA made no queries");
@@ -280,8 +247,7 @@ template <typename Algorithm>
 void same_seed_same_result() {
   const auto toy = test::two_view_reach_data(6);
   const auto run = [&](std::uint64_t seed) {
-    Learner<Algorithm, Env, SmallNetworks> learner(std::vector<Env>(copies), toy.data, toy_settings(), seed,
-                                                   4 * steps_per_iteration);
+    ToyLearner<Algorithm> learner(std::vector<Env>(copies), toy.data, toy_settings(), seed, 4 * steps_per_iteration);
     while (!learner.finished()) learner.iterate();
     return std::pair(learner.evaluate(Env{}, 5, 3), learner.queries());
   };
@@ -295,21 +261,21 @@ void gama_needs_pi_1_and_saves_psi() {
   process::HoilData without = toy.data;
   without.auxiliary_policy = nullptr;
   HOIL_CHECK_THROWS(invalid_argument,
-                    (Learner<algo::GAMA, Env, SmallNetworks>(std::vector<Env>(1), without, toy_settings(), 1, 1000)),
+                    (ToyLearner<algo::GAMA>(std::vector<Env>(1), without, toy_settings(), 1, 1000)),
                     "HoilData::auxiliary_policy is empty; GAMA acts as pi_1(psi(o_L))");
-  HOIL_CHECK_THROWS(invalid_argument, (Learner<algo::GAMA, Env, SmallNetworks>(std::vector<Env>{}, toy.data, toy_settings(), 1, 1000)),
+  HOIL_CHECK_THROWS(invalid_argument, (ToyLearner<algo::GAMA>(std::vector<Env>{}, toy.data, toy_settings(), 1, 1000)),
                     "at least one environment copy");
   process::HoilData wrong = toy.data;
   wrong.initial_learner.conservativeResize(4, Eigen::NoChange);
-  HOIL_CHECK_THROWS(invalid_argument, (Learner<algo::TPIL, Env, SmallNetworks>(std::vector<Env>(1), wrong, toy_settings(), 1, 1000)),
+  HOIL_CHECK_THROWS(invalid_argument, (ToyLearner<algo::TPIL>(std::vector<Env>(1), wrong, toy_settings(), 1, 1000)),
                     "initial data (O_L) have 4 rows");
 
-  Learner<algo::GAMA, Env, SmallNetworks> learner(std::vector<Env>(1), toy.data, toy_settings(), 1, 1000);
+  ToyLearner<algo::GAMA> learner(std::vector<Env>(1), toy.data, toy_settings(), 1, 1000);
   const auto path = std::filesystem::temp_directory_path() / "hoil_tpil_gama_test_psi.hoil";
   learner.save_policy(path);
   const ArchiveReader reader(path);
-  HOIL_CHECK(reader.text("gama/map/signature") == SmallNetworks::gama_map::signature());
-  const auto saved = reader.values<float>("gama/map/parameters", SmallNetworks::gama_map::parameter_count);
+  HOIL_CHECK(reader.text("gama/map/signature") == test::ToyNetworks::gama_map::signature());
+  const auto saved = reader.values<float>("gama/map/parameters", test::ToyNetworks::gama_map::parameter_count);
   HOIL_CHECK(std::ranges::equal(saved, learner.model().map_network().parameters()));
   std::filesystem::remove(path);
 }

@@ -20,6 +20,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <filesystem>
+#include <numeric>
 #include <span>
 #include <type_traits>
 #include <utility>
@@ -41,9 +42,10 @@
 #include "hoil/process/labels.hpp"
 #include "hoil/process/learner_settings.hpp"
 #include "hoil/process/learner_settings_check.hpp"
+#include "hoil/process/minibatches.hpp"
+#include "hoil/process/ppo_agent.hpp"
 #include "hoil/process/reward_normalizer.hpp"
 #include "hoil/process/rollout_instances.hpp"
-#include "hoil/rl/ppo.hpp"
 
 namespace hoil::process {
 
@@ -54,7 +56,7 @@ class AdversarialLearner {
   using ExpertSpace = typename Env::expert_space;
 
 public:
-  using Agent = rl::Ppo<View, typename Networks::policy, typename Networks::value, typename Networks::head>;
+  using Agent = PpoAgent<View, Networks>;
   using T = typename Agent::T;
   static constexpr std::size_t expert_size = ExpertSpace::flat_size();
   static constexpr std::size_t learner_size = Env::learner_space::flat_size();
@@ -76,7 +78,7 @@ public:
   AdversarialLearner(std::vector<Env> environments, HoilData data, const LearnerSettings& settings, std::uint64_t seed,
                      std::uint64_t total_env_steps)
       : settings_(checked_learner_settings(settings)),
-        data_(validated(std::move(data))),
+        data_(validated(std::move(data), expert_size, learner_size, action_rows)),
         rollouts_(environments.size(), querying ? settings_.budget : QueryBudget::none()),
         agent_(rollouts_.attach(std::move(environments)), settings_.ppo, seed, total_env_steps),
         query_(make_query(settings_)),
@@ -90,23 +92,18 @@ public:
     pretrain_expert_side(Rng::derive(seed, 25));
     const Matrix<T>& z1 = d1_.forward(data_.initial_expert);
     positive_d1_logits_.assign(z1.data(), z1.data() + z1.size());
-    pretrain_policy(Rng::derive(seed, 26).next());
+    pretrain_policy(agent_, data_.initial_learner, settings_.policy_pretraining, seed);
   }
 
   LearnerIteration iterate() {
-    rollouts_.start_rollout();
-    LearnerIteration report;
-    report.ppo = agent_.iterate([this](auto& rollout) { reward(rollout); });
-    rollouts_.hand_over(std::size_t(instances_.cols()));
-    const std::uint64_t queries_before = rollouts_.channel().queries();
-    if constexpr (querying) query_and_label();
-    if (settings_.diagnostics_every != 0 && (iterations_ % settings_.diagnostics_every) == 0) {
-      report.regions = diagnose();
-    }
-    if (++iterations_ % settings_.discriminator.discriminator_every == 0) update_discriminator();
-    report.queries = rollouts_.channel().queries();
-    report.new_queries = rollouts_.channel().queries() - queries_before;
-    return report;
+    const auto learn = [this](LearnerIteration& report) {
+      if constexpr (querying) query_and_label();
+      if (settings_.diagnostics_every != 0 && (iterations_ % settings_.diagnostics_every) == 0) {
+        report.regions = diagnose();
+      }
+      if (++iterations_ % settings_.discriminator.discriminator_every == 0) update_discriminator();
+    };
+    return ppo_iteration(rollouts_, agent_, [this](auto& rollout) { reward(rollout); }, learn);
   }
 
   [[nodiscard]] bool finished() const noexcept { return agent_.env_steps() >= total_env_steps_; }
@@ -133,18 +130,6 @@ public:
   }
 
 private:
-  static HoilData validated(HoilData data) {
-    validate(data, expert_size, learner_size, action_rows);
-    return data;
-  }
-
-  // D1 and g1 standardise their inputs with the demonstrations' and the initial data's statistics together.
-  static Matrix<T> expert_reference(const HoilData& data) {
-    Matrix<T> both(data.demonstrations.rows(), data.demonstrations.cols() + data.initial_expert.cols());
-    both << data.demonstrations, data.initial_expert;
-    return both;
-  }
-
   static Query make_query(const LearnerSettings& s) {
     if constexpr (std::is_same_v<Query, RandomQuery>) {
       // Spend the budget at the rate its ratio allows (an absolute budget: as fast as it lasts).
@@ -183,13 +168,6 @@ private:
       d1_.learn(d_gradient);
       g1_.learn(g_gradient);
     }
-  }
-
-  // pi_2's behaviour cloning on the initial data's O_L view.
-  void pretrain_policy(std::uint64_t seed) {
-    if (settings_.policy_pretraining.epochs == 0) return;
-    InitialDataCloning<Agent> cloning(agent_, data_.initial_learner, settings_.policy_pretraining, seed);
-    cloning.train(agent_, settings_.policy_pretraining.epochs);
   }
 
   // The rollout's instances (O_L; executed action) become D2's negatives, and their rewards softplus(z2).
@@ -259,11 +237,11 @@ private:
     const std::size_t n = buffer_labels_.size();
     const std::size_t m = std::min(settings_.discriminator.minibatch_size, n);
     std::vector<std::size_t> order(n);
-    for (std::size_t i = 0; i < n; ++i) order[i] = i;
+    std::iota(order.begin(), order.end(), std::size_t(0));
     Matrix<T> batch(buffer_.rows(), Eigen::Index(m));
     std::vector<T> targets, d_gradient(m), g_gradient(m);
     for (std::size_t epoch = 0; epoch < settings_.query_epochs; ++epoch) {
-      for (std::size_t i = n; i > 1; --i) std::swap(order[i - 1], order[rng_.below(i)]);
+      shuffle(order, rng_);
       for (std::size_t start = 0; start + m <= n; start += m) {
         // Covered samples (H, N) first, then the observed ones (O).
         std::size_t covered = 0;
@@ -310,9 +288,7 @@ private:
     namespace hl = hoil::loss;
     const auto n = std::size_t(instances_.cols());
     const std::size_t m = std::min(settings_.discriminator.minibatch_size, n);
-    std::vector<std::size_t> order(n);
-    for (std::size_t i = 0; i < n; ++i) order[i] = i;
-    for (std::size_t i = n; i > 1; --i) std::swap(order[i - 1], order[rng_.below(i)]);
+    const std::vector<std::size_t> order = shuffled_order(n, rng_);
     Matrix<T> batch(instances_.rows(), Eigen::Index(2 * m));
     std::vector<T> d_gradient(2 * m), g_gradient(2 * m), z1(m);
     const auto pool = std::uint64_t(positives_.cols());

@@ -16,17 +16,15 @@
 #include <cstddef>
 #include <cstdint>
 #include <filesystem>
-#include <iterator>
 #include <utility>
 #include <vector>
 
 #include "hoil/core/environment.hpp"
-#include "hoil/core/random.hpp"
 #include "hoil/core/single_view.hpp"
 #include "hoil/process/hoil_data.hpp"
 #include "hoil/process/initial_data_cloning.hpp"
 #include "hoil/process/learner_settings.hpp"
-#include "hoil/rl/ppo.hpp"
+#include "hoil/process/ppo_agent.hpp"
 
 namespace hoil::process {
 
@@ -36,7 +34,7 @@ class BehaviourCloningLearner {
   using View = LearnerView<Env>;
 
 public:
-  using Agent = rl::Ppo<View, typename Networks::policy, typename Networks::value, typename Networks::head>;
+  using Agent = PpoAgent<View, Networks>;
   static constexpr std::size_t expert_size = Env::expert_space::flat_size();
   static constexpr std::size_t learner_size = Env::learner_space::flat_size();
   static constexpr std::size_t action_rows = Networks::head::action_rows;
@@ -45,10 +43,9 @@ public:
   BehaviourCloningLearner(std::vector<Env> environments, HoilData data, const LearnerSettings& settings,
                           std::uint64_t seed, std::uint64_t total_env_steps)
       : settings_(settings),
-        agent_(std::vector<View>(std::make_move_iterator(environments.begin()), std::make_move_iterator(environments.end())),
-               settings_.ppo, seed, total_env_steps),
-        // Seed stream 26, the one every learner's pretraining of pi_2 draws from.
-        cloning_(agent_, validated(data).initial_learner, settings_.policy_pretraining, Rng::derive(seed, 26).next()) {}
+        agent_(learner_views(std::move(environments)), settings_.ppo, seed, total_env_steps),
+        cloning_(agent_, validated(std::move(data), expert_size, learner_size, action_rows).initial_learner,
+                 settings_.policy_pretraining, cloning_seed(seed)) {}
 
   // One epoch of behaviour cloning. The report's ppo.policy_loss is the epoch's mean BC loss;
   // env_steps, episodes and mean_reward stay 0 (no environment, no reward) and regions stay
@@ -77,11 +74,6 @@ public:
   void save_policy(const std::filesystem::path& path) const { agent_.save_policy(path); }
 
 private:
-  static const HoilData& validated(const HoilData& data) {
-    validate(data, expert_size, learner_size, action_rows);
-    return data;
-  }
-
   LearnerSettings settings_;
   Agent agent_;
   InitialDataCloning<Agent> cloning_;

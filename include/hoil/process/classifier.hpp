@@ -7,7 +7,6 @@
 // w.r.t. those logits; learn(gradient) backpropagates it and takes one Adam step.
 #pragma once
 
-#include <cmath>
 #include <cstdint>
 #include <span>
 #include <type_traits>
@@ -16,6 +15,7 @@
 #include "hoil/core/matrix.hpp"
 #include "hoil/core/network.hpp"
 #include "hoil/nn/adam.hpp"
+#include "hoil/process/probabilities.hpp"
 #include "hoil/rl/running_normalizer.hpp"
 
 namespace hoil::process {
@@ -54,9 +54,7 @@ public:
 
   // sigmoid of the logits of `instances`.
   void probabilities(const MatrixRef<T>& instances, std::vector<float>& out) {
-    const Matrix<T>& z = forward(instances);
-    out.resize(std::size_t(z.cols()));
-    for (Eigen::Index i = 0; i < z.cols(); ++i) out[std::size_t(i)] = float(T(1) / (T(1) + std::exp(-z(0, i))));
+    sigmoid_probabilities(forward(instances), out);
   }
 
   [[nodiscard]] Net& network() noexcept { return net_; }

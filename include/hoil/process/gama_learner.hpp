@@ -26,12 +26,9 @@
 #pragma once
 
 #include <algorithm>
-#include <chrono>
 #include <cstddef>
 #include <cstdint>
 #include <filesystem>
-#include <memory>
-#include <ranges>
 #include <span>
 #include <type_traits>
 #include <utility>
@@ -42,14 +39,15 @@
 #include "hoil/core/error.hpp"
 #include "hoil/core/matrix.hpp"
 #include "hoil/core/random.hpp"
-#include "hoil/core/thread_pool.hpp"
-#include "hoil/process/coexisting_rollouts.hpp"
 #include "hoil/process/gama_model.hpp"
 #include "hoil/process/hoil_data.hpp"
 #include "hoil/process/learner_settings.hpp"
 #include "hoil/process/learner_settings_check.hpp"
+#include "hoil/process/minibatches.hpp"
+#include "hoil/process/policy_rollout.hpp"
 #include "hoil/process/query_strategies.hpp"
 #include "hoil/process/rollout_instances.hpp"
+#include "hoil/rl/evaluate.hpp"
 
 namespace hoil::process {
 
@@ -58,9 +56,9 @@ class GamaLearner {
   static_assert(check_heterogeneous_environment<Env>());
   static_assert(std::is_floating_point_v<typename Env::action_space::element_type>,
                 "hoil::process::GamaLearner: continuous actions only (the paper omits GAMA on Atari)");
-  using Rollouts = CoexistingRollouts<Env>;
-  using View = typename Rollouts::View;
   using Model = GamaModel<Networks>;
+  using Rollout = PolicyRollout<Env, typename Model::T>;
+  using View = typename Rollout::View;
   using Action = typename Env::action_space::value_type;
   static constexpr auto learner_rows = Eigen::Index(Env::learner_space::flat_size());
   static constexpr auto expert_rows = Eigen::Index(Env::expert_space::flat_size());
@@ -70,7 +68,6 @@ public:
   static constexpr std::size_t expert_size = Env::expert_space::flat_size();
   static constexpr std::size_t learner_size = Env::learner_space::flat_size();
   static constexpr std::size_t action_rows = Env::action_space::flat_size();
-  static constexpr std::size_t max_episode_steps = 100000;  // evaluation, as rl::Ppo::evaluate
   static_assert(std::is_same_v<T, float>, "hoil::process::GamaLearner: networks in float");
   static_assert(Model::learner_size == learner_size && Model::expert_size == expert_size,
                 "hoil::process::GamaLearner: psi maps the task's O_L observations to its O_E observations");
@@ -80,71 +77,51 @@ public:
               std::uint64_t total_env_steps)
       : settings_(checked(settings, environments.size())),
         data_(validated(std::move(data))),
-        rollouts_(environments.size(), settings_.budget),
-        views_(rollouts_.attach(std::move(environments))),
-        pool_(std::make_unique<ThreadPool>(settings_.ppo.threads)),
+        rollout_(std::move(environments), settings_.budget, settings_.ppo.threads, Rng::derive(seed, 43).next()),
         model_(Rng::derive(seed, 40).next(), settings_.discriminator.learning_rate,
                data_.initial_learner.topRows(learner_rows), data_.initial_expert.topRows(expert_rows)),
         query_{.threshold = settings_.query_threshold},
         rng_(Rng::derive(seed, 41)),
         total_env_steps_(total_env_steps),
         paired_learner_(data_.initial_learner.topRows(learner_rows)),
-        paired_expert_(data_.initial_expert.topRows(expert_rows)),
-        episode_returns_(views_.size(), 0.0),
-        actions_now_(views_.size()),
-        results_(views_.size()) {
+        paired_expert_(data_.initial_expert.topRows(expert_rows)) {
     pretrain_map(Rng::derive(seed, 42));
-    // Copy n's episodes are seeded from stream n of the learner's episode seed.
-    const std::uint64_t episodes = Rng::derive(seed, 43).next();
-    for (std::size_t n = 0; n < views_.size(); ++n) {
-      copy_rngs_.push_back(Rng::derive(episodes, n));
-      views_[n].reset(copy_rngs_[n].next());
-    }
   }
 
+  // pi_1(psi(.)) collects the rollout (actions_ keeps its actions for the queried instances); then
+  // the queries, and psi's pass (with D's every discriminator_every iterations).
   LearnerIteration iterate() {
-    const auto start = std::chrono::steady_clock::now();
-    LearnerIteration report;
-    rollouts_.start_rollout();
-    collect(report.ppo);
-    rollouts_.hand_over(std::size_t(observations_.cols()));
-    const std::uint64_t queries_before = rollouts_.channel().queries();
-    query_pairs();
-    report.ppo.policy_loss = update(++iterations_ % settings_.discriminator.discriminator_every == 0);
-    env_steps_ += std::uint64_t(observations_.cols());
-    wall_seconds_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    report.ppo.iteration = iterations_;
-    report.ppo.env_steps = env_steps_;
-    report.ppo.wall_seconds = wall_seconds_;
-    report.ppo.learning_rate = settings_.discriminator.learning_rate;
-    report.queries = rollouts_.channel().queries();
-    report.new_queries = report.queries - queries_before;
-    return report;
+    const std::size_t steps = settings_.ppo.rollout_steps;
+    actions_.resize(Eigen::Index(action_rows), Eigen::Index(steps * rollout_.copies()));
+    return rollout_.iterate(
+        steps,
+        [this](Eigen::Index first, const Matrix<T>& observations, const auto&, std::vector<Action>& actions) {
+          act(observations, step_actions_);
+          actions_.middleCols(first, step_actions_.cols()) = step_actions_;
+          for (std::size_t n = 0; n < actions.size(); ++n) actions[n] = to_action(step_actions_, Eigen::Index(n));
+        },
+        [this](rl::PpoIteration& report) {
+          query_pairs();
+          const std::uint64_t iteration = rollout_.iterations() + 1;  // this one
+          report.policy_loss = update(iteration % settings_.discriminator.discriminator_every == 0);
+          report.learning_rate = settings_.discriminator.learning_rate;
+        });
   }
 
-  [[nodiscard]] bool finished() const noexcept { return env_steps_ >= total_env_steps_; }
-  [[nodiscard]] std::uint64_t env_steps() const noexcept { return env_steps_; }
-  [[nodiscard]] std::uint64_t queries() const noexcept { return rollouts_.channel().queries(); }
+  [[nodiscard]] bool finished() const noexcept { return rollout_.env_steps() >= total_env_steps_; }
+  [[nodiscard]] std::uint64_t env_steps() const noexcept { return rollout_.env_steps(); }
+  [[nodiscard]] std::uint64_t queries() const noexcept { return rollout_.channel().queries(); }
   [[nodiscard]] Model& model() noexcept { return model_; }
 
   // pi_1(psi(o_L)) on `episodes` episodes of `environment` seeded from `seed`: each episode's return.
   std::vector<double> evaluate(Env environment, std::size_t episodes, std::uint64_t seed) {
     View view(std::move(environment));
     Matrix<T> observation(learner_rows, 1), action;
-    std::vector<double> returns;
-    for (std::size_t e = 0; e < episodes; ++e) {
-      view.reset(Rng::derive(seed, e).next());
-      double total = 0;
-      for (std::size_t t = 0; t < max_episode_steps; ++t) {
-        write_observation(view, observation, 0);
-        act(observation, action);
-        const StepResult r = view.step(to_action(action, 0));
-        total += r.reward;
-        if (r.terminated || r.truncated) break;
-      }
-      returns.push_back(total);
-    }
-    return returns;
+    return rl::episode_returns(view, episodes, seed, [&](const View& v) {
+      copy_observation(v.observation(), observation, 0);
+      act(observation, action);
+      return to_action(action, 0);
+    });
   }
 
   // psi and its standardisations (pi_1, a function given by the caller, is not saved).
@@ -178,29 +155,9 @@ private:
   // Supervised shuffled passes over the initial data's pairs.
   void pretrain_map(Rng rng) {
     const auto& s = settings_.policy_pretraining;
-    const auto n = std::size_t(paired_learner_.cols());
-    const std::size_t m = std::min(s.minibatch_size, n);
-    std::vector<std::size_t> order(n);
-    for (std::size_t i = 0; i < n; ++i) order[i] = i;
     const Matrix<T> none(learner_rows, 0);
-    Matrix<T> learner(learner_rows, Eigen::Index(m)), expert(expert_rows, Eigen::Index(m));
-    for (std::size_t epoch = 0; epoch < s.epochs; ++epoch) {
-      for (std::size_t i = n; i > 1; --i) std::swap(order[i - 1], order[rng.below(i)]);
-      for (std::size_t start = 0; start + m <= n; start += m) {
-        for (std::size_t k = 0; k < m; ++k) {
-          learner.col(Eigen::Index(k)) = paired_learner_.col(Eigen::Index(order[start + k]));
-          expert.col(Eigen::Index(k)) = paired_expert_.col(Eigen::Index(order[start + k]));
-        }
-        model_.learn_map(none, learner, expert);
-      }
-    }
-  }
-
-  template <typename V>
-  static void write_observation(const V& view, Matrix<T>& observations, Eigen::Index column) {
-    const auto observation = view.observation();
-    require_size("GAMA learner: observation size", std::ranges::size(observation), learner_size);
-    std::ranges::copy(observation, observations.col(column).data());
+    paired_epochs(paired_learner_, paired_expert_, s.epochs, s.minibatch_size, rng,
+                  [&](const Matrix<T>& learner, const Matrix<T>& expert) { model_.learn_map(none, learner, expert); });
   }
 
   // pi_1(psi(o_L)) for a batch of O_L observations, clipped to [-action_clip, action_clip].
@@ -220,55 +177,21 @@ private:
     return a;
   }
 
-  // pi_1(psi(.)) for rollout_steps steps on every copy; column t * copies + n of observations_
-  // and actions_ is copy n at step t (the channel's sample order).
-  void collect(rl::PpoIteration& report) {
-    const std::size_t copies = views_.size(), steps = settings_.ppo.rollout_steps;
-    observations_.resize(learner_rows, Eigen::Index(steps * copies));
-    actions_.resize(Eigen::Index(action_rows), Eigen::Index(steps * copies));
-    step_observations_.resize(learner_rows, Eigen::Index(copies));
-    double reward_sum = 0, finished_return_sum = 0;
-    for (std::size_t t = 0; t < steps; ++t) {
-      for (std::size_t n = 0; n < copies; ++n) write_observation(views_[n], step_observations_, Eigen::Index(n));
-      act(step_observations_, step_actions_);
-      observations_.middleCols(Eigen::Index(t * copies), Eigen::Index(copies)) = step_observations_;
-      actions_.middleCols(Eigen::Index(t * copies), Eigen::Index(copies)) = step_actions_;
-      for (std::size_t n = 0; n < copies; ++n) actions_now_[n] = to_action(step_actions_, Eigen::Index(n));
-      // Each copy steps (recording its O_E view onto its own tape) and, at an episode's end,
-      // resets from its own stream: the same results for any number of threads.
-      pool_->for_each_index(copies, [&](std::size_t n) {
-        results_[n] = views_[n].step(actions_now_[n]);
-        if (results_[n].terminated || results_[n].truncated) views_[n].reset(copy_rngs_[n].next());
-      });
-      for (std::size_t n = 0; n < copies; ++n) {
-        const StepResult& r = results_[n];
-        reward_sum += r.reward;
-        episode_returns_[n] += r.reward;
-        if (r.terminated || r.truncated) {
-          finished_return_sum += episode_returns_[n];
-          ++report.episodes_finished;
-          episode_returns_[n] = 0;
-        }
-      }
-    }
-    report.mean_reward = reward_sum / double(steps * copies);
-    if (report.episodes_finished > 0) report.episode_return_mean = finished_return_sum / double(report.episodes_finished);
-  }
-
   // Appendix: query O_E when D's output exceeds the threshold (D sees through psi), as TPIL; the
   // answers join the pairs, and so D's real views.
   void query_pairs() {
-    model_.mapped_probabilities(observations_, mapped_probability_);
-    const auto budget = std::size_t(std::min<std::uint64_t>(rollouts_.channel().remaining(), observations_.cols()));
+    const Matrix<T>& observations = rollout_.observations();
+    model_.mapped_probabilities(observations, mapped_probability_);
+    const auto budget = std::size_t(std::min<std::uint64_t>(rollout_.channel().remaining(), observations.cols()));
     query_.select(QueryScores{.discriminator = mapped_probability_, .coverage = {}}, budget, rng_, chosen_);
     if (chosen_.empty()) return;
     const std::size_t answered =
-        query_instances(rollouts_, std::span<const std::size_t>(chosen_), MatrixRef<T>(actions_), queried_);
+        query_instances(rollout_.rollouts(), std::span<const std::size_t>(chosen_), MatrixRef<T>(actions_), queried_);
     const Eigen::Index old = paired_learner_.cols();
     paired_learner_.conservativeResize(Eigen::NoChange, old + Eigen::Index(answered));
     paired_expert_.conservativeResize(Eigen::NoChange, old + Eigen::Index(answered));
     for (std::size_t k = 0; k < answered; ++k) {
-      paired_learner_.col(old + Eigen::Index(k)) = observations_.col(Eigen::Index(chosen_[k]));
+      paired_learner_.col(old + Eigen::Index(k)) = observations.col(Eigen::Index(chosen_[k]));
       paired_expert_.col(old + Eigen::Index(k)) = queried_.col(Eigen::Index(k)).head(expert_rows);
     }
   }
@@ -276,12 +199,11 @@ private:
   // One pass of psi over the rollout (and of D before each of psi's steps when `discriminator`);
   // returns psi's mean loss.
   double update(bool discriminator) {
-    const auto n = std::size_t(observations_.cols());
+    const Matrix<T>& observations = rollout_.observations();
+    const auto n = std::size_t(observations.cols());
     const std::size_t m = std::min(settings_.discriminator.minibatch_size, n);
     const auto pairs = std::uint64_t(paired_learner_.cols());
-    std::vector<std::size_t> order(n);
-    for (std::size_t i = 0; i < n; ++i) order[i] = i;
-    for (std::size_t i = n; i > 1; --i) std::swap(order[i - 1], order[rng_.below(i)]);
+    const std::vector<std::size_t> order = shuffled_order(n, rng_);
     Matrix<T> unpaired(learner_rows, Eigen::Index(m)), learner(learner_rows, Eigen::Index(m)), expert(expert_rows, Eigen::Index(m)),
         real(expert_rows, Eigen::Index(m));
     double loss_sum = 0;
@@ -289,7 +211,7 @@ private:
     for (std::size_t start = 0; start + m <= n; start += m, ++steps) {
       for (std::size_t k = 0; k < m; ++k) {
         const auto j = Eigen::Index(rng_.below(pairs));
-        unpaired.col(Eigen::Index(k)) = observations_.col(Eigen::Index(order[start + k]));
+        unpaired.col(Eigen::Index(k)) = observations.col(Eigen::Index(order[start + k]));
         learner.col(Eigen::Index(k)) = paired_learner_.col(j);
         expert.col(Eigen::Index(k)) = paired_expert_.col(j);
       }
@@ -305,23 +227,14 @@ private:
 
   LearnerSettings settings_;
   HoilData data_;
-  Rollouts rollouts_;  // the copies' O_E tapes and the channel they hand over to
-  std::vector<View> views_;
-  std::unique_ptr<ThreadPool> pool_;
+  Rollout rollout_;  // pi_2's copies, their O_E tapes and the channel they hand over to
   Model model_;
   ThresholdQuery query_;
   Rng rng_;
   std::uint64_t total_env_steps_;
-  std::uint64_t env_steps_ = 0;
-  std::uint64_t iterations_ = 0;
-  double wall_seconds_ = 0;
   Matrix<T> paired_learner_, paired_expert_;  // O_L and O_E observations of the pairs: initial data, then answers
-  std::vector<Rng> copy_rngs_;
-  std::vector<double> episode_returns_;
-  std::vector<Action> actions_now_;
-  std::vector<StepResult> results_;
-  Matrix<T> observations_, actions_;  // the last rollout's O_L and actions, column i = sample i
-  Matrix<T> step_observations_, step_actions_, expert_views_, queried_;
+  Matrix<T> actions_;                         // the last rollout's actions, column i = sample i
+  Matrix<T> step_actions_, expert_views_, queried_;
   std::vector<float> mapped_probability_;
   std::vector<std::size_t> chosen_;
 };

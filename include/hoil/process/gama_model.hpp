@@ -36,6 +36,7 @@
 #include "hoil/loss/objectives.hpp"
 #include "hoil/nn/adam.hpp"
 #include "hoil/nn/serialize.hpp"
+#include "hoil/process/probabilities.hpp"
 #include "hoil/rl/running_normalizer.hpp"
 
 namespace hoil::process {
@@ -95,9 +96,7 @@ public:
 
   // sigmoid(D(psi(o_L))).
   void mapped_probabilities(const MatrixRef<T>& learner_observations, std::vector<float>& out) {
-    const Matrix<T>& z = discriminator_.forward(map(learner_observations));
-    out.resize(std::size_t(z.cols()));
-    for (Eigen::Index i = 0; i < z.cols(); ++i) out[std::size_t(i)] = float(T(1) / (T(1) + std::exp(-z(0, i))));
+    sigmoid_probabilities(discriminator_.forward(map(learner_observations)), out);
   }
 
   // D's gradient (replacing its own) for psi's views of `learner_observations` against the real

@@ -76,4 +76,19 @@ inline void validate(const HoilData& data, std::size_t expert_size, std::size_t 
   }
 }
 
+// `data` itself once validate() has accepted it, for a learner's member initialisers.
+[[nodiscard]] inline HoilData validated(HoilData data, std::size_t expert_size, std::size_t learner_size,
+                                       std::size_t action_rows) {
+  validate(data, expert_size, learner_size, action_rows);
+  return data;
+}
+
+// Every O_E instance of `data`, the demonstrations then the initial data: the reference whose
+// statistics D1, g1 and TPIL's O_E input layer standardise their inputs with.
+[[nodiscard]] inline Matrix<float> expert_reference(const HoilData& data) {
+  Matrix<float> both(data.demonstrations.rows(), data.demonstrations.cols() + data.initial_expert.cols());
+  both << data.demonstrations, data.initial_expert;
+  return both;
+}
+
 }  // namespace hoil::process

@@ -8,6 +8,7 @@
 #include <cstdint>
 
 #include "hoil/core/matrix.hpp"
+#include "hoil/core/random.hpp"
 #include "hoil/process/behaviour_cloning.hpp"
 
 namespace hoil::process {
@@ -35,5 +36,20 @@ private:
   Matrix<T> actions_;
   BehaviourCloning<Agent> cloning_;
 };
+
+// The seed of pi_2's behaviour cloning in every learner: stream 26 of the learner's seed.
+[[nodiscard]] inline std::uint64_t cloning_seed(std::uint64_t learner_seed) noexcept {
+  return Rng::derive(learner_seed, 26).next();
+}
+
+// pi_2's pretraining in the learners that go on to train it (the adversarial family, TPIL, LBC):
+// settings.epochs epochs on the initial data; none when that is 0.
+template <typename Agent>
+void pretrain_policy(Agent& agent, const Matrix<float>& initial_learner, const SupervisedSettings& settings,
+                     std::uint64_t learner_seed) {
+  if (settings.epochs == 0) return;
+  InitialDataCloning<Agent> cloning(agent, initial_learner, settings, cloning_seed(learner_seed));
+  cloning.train(agent, settings.epochs);
+}
 
 }  // namespace hoil::process

@@ -27,13 +27,11 @@
 #pragma once
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
 #include <filesystem>
 #include <limits>
-#include <memory>
 #include <ranges>
 #include <span>
 #include <type_traits>
@@ -45,14 +43,13 @@
 #include "hoil/core/matrix.hpp"
 #include "hoil/core/random.hpp"
 #include "hoil/core/single_view.hpp"
-#include "hoil/core/thread_pool.hpp"
 #include "hoil/process/behaviour_cloning.hpp"
-#include "hoil/process/coexisting_rollouts.hpp"
 #include "hoil/process/hoil_data.hpp"
 #include "hoil/process/initial_data_cloning.hpp"
 #include "hoil/process/learner_settings.hpp"
+#include "hoil/process/policy_rollout.hpp"
+#include "hoil/process/ppo_agent.hpp"
 #include "hoil/process/query_budget.hpp"
-#include "hoil/rl/ppo.hpp"
 
 namespace hoil::process {
 
@@ -60,12 +57,11 @@ template <typename Env, typename Networks>
 class LbcLearner {
   static_assert(check_heterogeneous_environment<Env>());
   using View = LearnerView<Env>;
-  using Observation = typename Env::learner_space::value_type;
   using Action = typename Env::action_space::value_type;
   using Teacher = decltype(HoilData::auxiliary_policy);
 
 public:
-  using Agent = rl::Ppo<View, typename Networks::policy, typename Networks::value, typename Networks::head>;
+  using Agent = PpoAgent<View, Networks>;
   using T = typename Agent::T;
   using Input = typename Agent::Input;
   static constexpr std::size_t expert_size = Env::expert_space::flat_size();
@@ -80,55 +76,35 @@ public:
              std::uint64_t total_env_steps)
       : settings_(checked(settings)),
         teacher_(teacher_of(data)),
-        rollouts_(environments.size(), QueryBudget::absolute(std::numeric_limits<std::uint64_t>::max())),
-        agent_(std::vector<View>(environments.begin(), environments.end()), settings_.ppo, seed, total_env_steps),
-        views_(rollouts_.attach(std::move(environments))),
-        pool_(std::make_unique<ThreadPool>(settings_.ppo.threads)),
+        agent_(learner_views(environments), settings_.ppo, seed, total_env_steps),
+        rollout_(std::move(environments), QueryBudget::absolute(std::numeric_limits<std::uint64_t>::max()),
+                 settings_.ppo.threads, Rng::derive(seed, 32).next()),
         rng_(Rng::derive(seed, 30)),
         teaching_(settings_.lbc, Rng::derive(seed, 31).next()),
         total_env_steps_(total_env_steps),
         buffer_observations_(Eigen::Index(learner_size), Eigen::Index(settings_.query_buffer)),
-        buffer_actions_(Eigen::Index(action_rows), Eigen::Index(settings_.query_buffer)),
-        episode_returns_(views_.size(), 0.0),
-        observations_now_(views_.size()),
-        actions_now_(views_.size()),
-        results_(views_.size()) {
-    if (settings_.policy_pretraining.epochs != 0) {
-      InitialDataCloning<Agent> cloning(agent_, data.initial_learner, settings_.policy_pretraining,
-                                        Rng::derive(seed, 26).next());
-      cloning.train(agent_, settings_.policy_pretraining.epochs);
-    }
-    // Copy n's episodes are seeded from stream n of the learner's episode seed.
-    const std::uint64_t episodes = Rng::derive(seed, 32).next();
-    for (std::size_t n = 0; n < views_.size(); ++n) {
-      copy_rngs_.push_back(Rng::derive(episodes, n));
-      views_[n].reset(copy_rngs_[n].next());
-    }
+        buffer_actions_(Eigen::Index(action_rows), Eigen::Index(settings_.query_buffer)) {
+    pretrain_policy(agent_, data.initial_learner, settings_.policy_pretraining, seed);
   }
 
+  // pi_2's stochastic policy collects the rollout; pi_1 labels it, and pi_2 learns when the buffer fills.
   LearnerIteration iterate() {
-    const auto start = std::chrono::steady_clock::now();
-    LearnerIteration report;
-    rollouts_.start_rollout();
-    collect(report.ppo);
-    rollouts_.hand_over(std::size_t(observations_.cols()));
-    const std::uint64_t queries_before = rollouts_.channel().queries();
-    teacher_labels();
-    report.ppo.policy_loss = learn();
-    env_steps_ += std::uint64_t(observations_.cols());
-    wall_seconds_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    report.ppo.iteration = ++iterations_;
-    report.ppo.env_steps = env_steps_;
-    report.ppo.wall_seconds = wall_seconds_;
-    report.ppo.learning_rate = settings_.lbc.learning_rate;
-    report.queries = rollouts_.channel().queries();
-    report.new_queries = report.queries - queries_before;
-    return report;
+    return rollout_.iterate(
+        settings_.ppo.rollout_steps,
+        [this](Eigen::Index, const Matrix<Input>& observations, const auto& each, std::vector<Action>& actions) {
+          agent_.observe(observations);  // the normaliser follows pi_2's states, as in PPO's collection
+          for (std::size_t n = 0; n < actions.size(); ++n) actions[n] = agent_.act(each[n], false, rng_);
+        },
+        [this](rl::PpoIteration& report) {
+          teacher_labels();
+          report.policy_loss = learn();
+          report.learning_rate = settings_.lbc.learning_rate;
+        });
   }
 
-  [[nodiscard]] bool finished() const noexcept { return env_steps_ >= total_env_steps_; }
-  [[nodiscard]] std::uint64_t env_steps() const noexcept { return env_steps_; }
-  [[nodiscard]] std::uint64_t queries() const noexcept { return rollouts_.channel().queries(); }
+  [[nodiscard]] bool finished() const noexcept { return rollout_.env_steps() >= total_env_steps_; }
+  [[nodiscard]] std::uint64_t env_steps() const noexcept { return rollout_.env_steps(); }
+  [[nodiscard]] std::uint64_t queries() const noexcept { return rollout_.channel().queries(); }
   [[nodiscard]] Agent& agent() noexcept { return agent_; }
 
   // pi_2's deterministic policy on O_L: each episode's environment return.
@@ -154,48 +130,12 @@ private:
     return data.auxiliary_policy;
   }
 
-  // pi_2's stochastic policy for rollout_steps steps on every copy; observations_ column
-  // t * copies + n is copy n's O_L at step t (the channel's sample order).
-  void collect(rl::PpoIteration& report) {
-    const std::size_t copies = views_.size(), steps = settings_.ppo.rollout_steps;
-    observations_.resize(Eigen::Index(learner_size), Eigen::Index(steps * copies));
-    Matrix<Input> step_observations(static_cast<Eigen::Index>(learner_size), static_cast<Eigen::Index>(copies));
-    double reward_sum = 0, finished_return_sum = 0;
-    for (std::size_t t = 0; t < steps; ++t) {
-      for (std::size_t n = 0; n < copies; ++n) {
-        observations_now_[n] = views_[n].observation();
-        require_size("LBC learner: observation size", std::ranges::size(observations_now_[n]), learner_size);
-        std::ranges::copy(observations_now_[n], step_observations.col(Eigen::Index(n)).data());
-      }
-      agent_.observe(step_observations);  // the normaliser follows pi_2's states, as in PPO's collection
-      observations_.middleCols(Eigen::Index(t * copies), Eigen::Index(copies)) = step_observations;
-      for (std::size_t n = 0; n < copies; ++n) actions_now_[n] = agent_.act(observations_now_[n], false, rng_);
-      // Each copy steps (recording its O_E view onto its own tape) and, at an episode's end,
-      // resets from its own stream: the same results for any number of threads.
-      pool_->for_each_index(copies, [&](std::size_t n) {
-        results_[n] = views_[n].step(actions_now_[n]);
-        if (results_[n].terminated || results_[n].truncated) views_[n].reset(copy_rngs_[n].next());
-      });
-      for (std::size_t n = 0; n < copies; ++n) {
-        const StepResult& r = results_[n];
-        reward_sum += r.reward;
-        episode_returns_[n] += r.reward;
-        if (r.terminated || r.truncated) {
-          finished_return_sum += episode_returns_[n];
-          ++report.episodes_finished;
-          episode_returns_[n] = 0;
-        }
-      }
-    }
-    report.mean_reward = reward_sum / double(steps * copies);
-    if (report.episodes_finished > 0) report.episode_return_mean = finished_return_sum / double(report.episodes_finished);
-  }
-
   // Every sample's O_E view through the channel, and pi_1's action on it.
   void teacher_labels() {
-    const std::vector<ExpertViewHandle>& handles = rollouts_.handles();
+    auto& rollouts = rollout_.rollouts();
+    const std::vector<ExpertViewHandle>& handles = rollouts.handles();
     answers_.clear();
-    const std::size_t answered = rollouts_.channel().query(std::span<const ExpertViewHandle>(handles), answers_);
+    const std::size_t answered = rollouts.channel().query(std::span<const ExpertViewHandle>(handles), answers_);
     require_size("LBC learner: O_E views answered by the channel", answered, handles.size());
     expert_observations_.resize(Eigen::Index(expert_size), Eigen::Index(answered));
     for (std::size_t i = 0; i < answered; ++i) std::ranges::copy(answers_[i], expert_observations_.col(Eigen::Index(i)).data());
@@ -208,12 +148,13 @@ private:
   // The labelled samples into the buffer; each time it is full pi_2 trains on it. The last
   // update's loss, NaN if none.
   double learn() {
-    const auto samples = std::size_t(observations_.cols()), capacity = settings_.query_buffer;
+    const Matrix<Input>& observations = rollout_.observations();
+    const auto samples = std::size_t(observations.cols()), capacity = settings_.query_buffer;
     double loss = std::nan("");
     for (std::size_t i = 0; i < samples;) {
       const std::size_t take = std::min(samples - i, capacity - filled_);
       buffer_observations_.middleCols(Eigen::Index(filled_), Eigen::Index(take)) =
-          observations_.middleCols(Eigen::Index(i), Eigen::Index(take));
+          observations.middleCols(Eigen::Index(i), Eigen::Index(take));
       buffer_actions_.middleCols(Eigen::Index(filled_), Eigen::Index(take)) =
           teacher_actions_.middleCols(Eigen::Index(i), Eigen::Index(take));
       filled_ += take;
@@ -228,25 +169,14 @@ private:
 
   LearnerSettings settings_;
   Teacher teacher_;  // pi_1 on O_E
-  CoexistingRollouts<Env> rollouts_;  // the copies' O_E tapes and the (unlimited) channel
-  Agent agent_;                       // holds pi_2: policy, head, observation normaliser
-  std::vector<CoexistingView<Env>> views_;
-  std::unique_ptr<ThreadPool> pool_;
+  Agent agent_;      // holds pi_2: policy, head, observation normaliser
+  PolicyRollout<Env, Input> rollout_;  // pi_2's copies, their O_E tapes and the (unlimited) channel
   Rng rng_;  // pi_2's action samples
   BehaviourCloning<Agent> teaching_;
-  std::vector<Rng> copy_rngs_;
   std::uint64_t total_env_steps_;
-  std::uint64_t env_steps_ = 0;
-  std::uint64_t iterations_ = 0;
-  double wall_seconds_ = 0;
   Matrix<Input> buffer_observations_;  // O_L of the buffer's samples
   Matrix<T> buffer_actions_;           // pi_1's actions on their O_E views
   std::size_t filled_ = 0;
-  std::vector<double> episode_returns_;
-  std::vector<Observation> observations_now_;
-  std::vector<Action> actions_now_;
-  std::vector<StepResult> results_;
-  Matrix<Input> observations_;  // the last rollout's O_L, column i = sample i
   std::vector<typename Env::expert_space::value_type> answers_;
   Matrix<float> expert_observations_, teacher_actions_;
 };

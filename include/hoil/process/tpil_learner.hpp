@@ -48,11 +48,12 @@
 #include "hoil/process/initial_data_cloning.hpp"
 #include "hoil/process/learner_settings.hpp"
 #include "hoil/process/learner_settings_check.hpp"
+#include "hoil/process/minibatches.hpp"
+#include "hoil/process/ppo_agent.hpp"
 #include "hoil/process/query_strategies.hpp"
 #include "hoil/process/reward_normalizer.hpp"
 #include "hoil/process/rollout_instances.hpp"
 #include "hoil/process/tpil_model.hpp"
-#include "hoil/rl/ppo.hpp"
 
 namespace hoil::process {
 
@@ -64,7 +65,7 @@ class TpilLearner {
   using Model = TpilModel<Networks>;
 
 public:
-  using Agent = rl::Ppo<View, typename Networks::policy, typename Networks::value, typename Networks::head>;
+  using Agent = PpoAgent<View, Networks>;
   using T = typename Agent::T;
   static constexpr std::size_t expert_size = Env::expert_space::flat_size();
   static constexpr std::size_t learner_size = Env::learner_space::flat_size();
@@ -79,7 +80,7 @@ public:
   TpilLearner(std::vector<Env> environments, HoilData data, const LearnerSettings& settings, std::uint64_t seed,
               std::uint64_t total_env_steps)
       : settings_(checked(settings)),
-        data_(validated(std::move(data))),
+        data_(validated(std::move(data), expert_size, learner_size, action_rows)),
         rollouts_(environments.size(), settings_.budget),
         agent_(rollouts_.attach(std::move(environments)), settings_.ppo, seed, total_env_steps),
         model_(Rng::derive(seed, 40).next(), settings_.discriminator.learning_rate, expert_reference(data_),
@@ -90,24 +91,15 @@ public:
         buffer_learner_(data_.initial_learner.rows(), Eigen::Index(settings_.query_buffer)),
         buffer_expert_(data_.initial_expert.rows(), Eigen::Index(settings_.query_buffer)) {
     pretrain_model(Rng::derive(seed, 42));
-    if (settings_.policy_pretraining.epochs != 0) {
-      InitialDataCloning<Agent> cloning(agent_, data_.initial_learner, settings_.policy_pretraining,
-                                        Rng::derive(seed, 26).next());
-      cloning.train(agent_, settings_.policy_pretraining.epochs);
-    }
+    pretrain_policy(agent_, data_.initial_learner, settings_.policy_pretraining, seed);
   }
 
   LearnerIteration iterate() {
-    rollouts_.start_rollout();
-    LearnerIteration report;
-    report.ppo = agent_.iterate([this](auto& rollout) { reward(rollout); });
-    rollouts_.hand_over(std::size_t(instances_.cols()));
-    const std::uint64_t queries_before = rollouts_.channel().queries();
-    query_pairs();
-    if (++iterations_ % settings_.discriminator.discriminator_every == 0) update_model();
-    report.queries = rollouts_.channel().queries();
-    report.new_queries = report.queries - queries_before;
-    return report;
+    const auto learn = [this](LearnerIteration&) {
+      query_pairs();
+      if (++iterations_ % settings_.discriminator.discriminator_every == 0) update_model();
+    };
+    return ppo_iteration(rollouts_, agent_, [this](auto& rollout) { reward(rollout); }, learn);
   }
 
   [[nodiscard]] bool finished() const noexcept { return agent_.env_steps() >= total_env_steps_; }
@@ -127,18 +119,6 @@ private:
       throw invalid_argument("TPIL learner: expert_pretraining.minibatch_size must be positive (the encoder's pretraining)");
     }
     return checked_learner_settings(settings);
-  }
-
-  static HoilData validated(HoilData data) {
-    validate(data, expert_size, learner_size, action_rows);
-    return data;
-  }
-
-  // E_E's inputs are standardised with the demonstrations' and the initial data's statistics together.
-  static Matrix<T> expert_reference(const HoilData& data) {
-    Matrix<T> both(data.demonstrations.rows(), data.demonstrations.cols() + data.initial_expert.cols());
-    both << data.demonstrations, data.initial_expert;
-    return both;
   }
 
   // Minibatches of m demonstrations and m initial samples (both views of the same samples) for
@@ -194,20 +174,8 @@ private:
 
   // settings.query_epochs shuffled passes of alignment steps over the full buffer.
   void align_buffer() {
-    const std::size_t n = settings_.query_buffer, m = std::min(settings_.discriminator.minibatch_size, n);
-    std::vector<std::size_t> order(n);
-    for (std::size_t i = 0; i < n; ++i) order[i] = i;
-    Matrix<T> learner(buffer_learner_.rows(), Eigen::Index(m)), expert(buffer_expert_.rows(), Eigen::Index(m));
-    for (std::size_t epoch = 0; epoch < settings_.query_epochs; ++epoch) {
-      for (std::size_t i = n; i > 1; --i) std::swap(order[i - 1], order[rng_.below(i)]);
-      for (std::size_t start = 0; start + m <= n; start += m) {
-        for (std::size_t k = 0; k < m; ++k) {
-          learner.col(Eigen::Index(k)) = buffer_learner_.col(Eigen::Index(order[start + k]));
-          expert.col(Eigen::Index(k)) = buffer_expert_.col(Eigen::Index(order[start + k]));
-        }
-        model_.align(learner, expert);
-      }
-    }
+    paired_epochs(buffer_learner_, buffer_expert_, settings_.query_epochs, settings_.discriminator.minibatch_size, rng_,
+                  [this](const Matrix<T>& learner, const Matrix<T>& expert) { model_.align(learner, expert); });
   }
 
   // One pass over the rollout: each minibatch of m of pi_2's samples with m demonstrations and m
@@ -216,9 +184,7 @@ private:
     const auto n = std::size_t(instances_.cols());
     const std::size_t m = std::min(settings_.discriminator.minibatch_size, n);
     const auto demos = std::uint64_t(data_.demonstrations.cols()), initial = std::uint64_t(data_.initial_expert.cols());
-    std::vector<std::size_t> order(n);
-    for (std::size_t i = 0; i < n; ++i) order[i] = i;
-    for (std::size_t i = n; i > 1; --i) std::swap(order[i - 1], order[rng_.below(i)]);
+    const std::vector<std::size_t> order = shuffled_order(n, rng_);
     Matrix<T> expert(data_.initial_expert.rows(), Eigen::Index(2 * m)), learner(instances_.rows(), Eigen::Index(2 * m));
     for (std::size_t start = 0; start + m <= n; start += m) {
       for (std::size_t k = 0; k < m; ++k) {

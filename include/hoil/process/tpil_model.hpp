@@ -26,7 +26,6 @@
 // the term cannot pull both views onto one point), and the O_L input layer learns to reach it.
 #pragma once
 
-#include <cmath>
 #include <cstddef>
 #include <cstdint>
 #include <span>
@@ -41,6 +40,7 @@
 #include "hoil/nn/adam.hpp"
 #include "hoil/nn/gradient_reversal.hpp"
 #include "hoil/nn/sequential.hpp"
+#include "hoil/process/probabilities.hpp"
 #include "hoil/rl/running_normalizer.hpp"
 
 namespace hoil::process {
@@ -109,9 +109,7 @@ public:
 
   // sigmoid of the domain logits of O_L instances.
   void domain_probabilities(const MatrixRef<T>& learner_instances, std::vector<float>& out) {
-    const Matrix<T>& z = domain_head_.forward(learner_features(learner_instances));
-    out.resize(std::size_t(z.cols()));
-    for (Eigen::Index i = 0; i < z.cols(); ++i) out[std::size_t(i)] = float(T(1) / (T(1) + std::exp(-z(0, i))));
+    sigmoid_probabilities(domain_head_.forward(learner_features(learner_instances)), out);
   }
 
   // The gradients of the class and domain losses (replacing every network's) for `expert_instances`

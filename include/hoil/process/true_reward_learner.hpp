@@ -8,7 +8,6 @@
 #include <cstddef>
 #include <cstdint>
 #include <filesystem>
-#include <iterator>
 #include <utility>
 #include <vector>
 
@@ -16,7 +15,7 @@
 #include "hoil/core/single_view.hpp"
 #include "hoil/process/hoil_data.hpp"
 #include "hoil/process/learner_settings.hpp"
-#include "hoil/rl/ppo.hpp"
+#include "hoil/process/ppo_agent.hpp"
 
 namespace hoil::process {
 
@@ -26,7 +25,7 @@ class TrueRewardLearner {
   using View = LearnerView<Env>;
 
 public:
-  using Agent = rl::Ppo<View, typename Networks::policy, typename Networks::value, typename Networks::head>;
+  using Agent = PpoAgent<View, Networks>;
   static constexpr std::size_t expert_size = Env::expert_space::flat_size();
   static constexpr std::size_t learner_size = Env::learner_space::flat_size();
   static constexpr std::size_t action_rows = Networks::head::action_rows;
@@ -35,8 +34,7 @@ public:
   // `total_env_steps` sizes the learning-rate schedule and finished().
   TrueRewardLearner(std::vector<Env> environments, HoilData data, const LearnerSettings& settings, std::uint64_t seed,
                     std::uint64_t total_env_steps)
-      : agent_(std::vector<View>(std::make_move_iterator(environments.begin()), std::make_move_iterator(environments.end())),
-               settings.ppo, seed, total_env_steps),
+      : agent_(learner_views(std::move(environments)), settings.ppo, seed, total_env_steps),
         total_env_steps_(total_env_steps) {
     validate(data, expert_size, learner_size, action_rows);
   }

@@ -36,6 +36,7 @@
 #include "hoil/nn/adam.hpp"
 #include "hoil/nn/learning_rate.hpp"
 #include "hoil/nn/serialize.hpp"
+#include "hoil/rl/evaluate.hpp"
 #include "hoil/rl/gae.hpp"
 #include "hoil/rl/gradient_clipping.hpp"
 #include "hoil/rl/policy_head.hpp"
@@ -187,20 +188,10 @@ public:
 
   // The deterministic policy on `episodes` episodes of `env`, seeded from `seed`: each
   // episode's environment return.
-  std::vector<double> evaluate(Env env, std::size_t episodes, std::uint64_t seed, std::size_t max_steps = 100000) {
-    std::vector<double> returns;
+  std::vector<double> evaluate(Env env, std::size_t episodes, std::uint64_t seed,
+                               std::size_t max_steps = max_evaluation_steps) {
     Rng unused(0);
-    for (std::size_t e = 0; e < episodes; ++e) {
-      env.reset(Rng::derive(seed, e).next());
-      double total = 0;
-      for (std::size_t t = 0; t < max_steps; ++t) {
-        const StepResult r = env.step(act(env.observation(), true, unused));
-        total += r.reward;
-        if (r.terminated || r.truncated) break;
-      }
-      returns.push_back(total);
-    }
-    return returns;
+    return episode_returns(env, episodes, seed, [&](const Env& e) { return act(e.observation(), true, unused); }, max_steps);
   }
 
   // The policy network, head and observation normaliser: what acting needs.

@@ -1,0 +1,76 @@
+// Training GAIL on one view of a MuJoCo task from demonstration instances (observation in that
+// view; action): hoil-gail's run, and how hoil-mujoco's preparation trains pi_1 on O_E (paper
+// section 3.2). The policy never sees the environment's reward; evaluations report it. Writes
+// DIR/policy (the best evaluated policy, or the final one: pi_1 is what its step budget buys,
+// paper section 5.1), DIR/metrics.csv (env_steps, wall_seconds, eval_return_mean,
+// eval_return_std, mean_reward) and DIR/summary.json.
+#pragma once
+
+#include <nlohmann/json.hpp>
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <string>
+#include <vector>
+
+#include <hoil/core/single_view.hpp>
+#include <hoil/env/mujoco.hpp>
+
+#include "pipeline.hpp"
+#include "ppo_defaults.hpp"
+
+namespace hoil::examples {
+
+struct GailRun {
+  std::string view = "expert";  // for the summary: expert, learner or full
+  std::uint64_t steps = 1'000'000;
+  std::uint64_t seed = 1;
+  std::uint64_t eval_every = 50'000;
+  std::size_t eval_episodes = 10;
+  bool keep_best = true;  // DIR/policy: the best evaluated policy (true) or the final one
+  std::filesystem::path out;
+};
+
+template <typename Task, typename Side>
+TrainingResult train_gail(const GailRun& o, const Matrix<float>& positives) {
+  using Env = typename GailOnView<Task, Side>::Env;
+  using Learner = typename GailOnView<Task, Side>::Learner;
+  std::printf("GAIL on %s, %s view (%zu features), %lld demonstration steps, %llu steps, seed %llu\n",
+              std::string(Task::name).c_str(), o.view.c_str(), Env::observation_space::flat_size(),
+              static_cast<long long>(positives.cols()), static_cast<unsigned long long>(o.steps),
+              static_cast<unsigned long long>(o.seed));
+  Learner learner(std::vector<Env>(1), positives, ppo_defaults(Task::name), {}, o.seed, o.steps);
+  auto& agent = learner.agent();
+  std::filesystem::create_directories(o.out);
+  std::ofstream csv(o.out / "metrics.csv");
+  csv << "env_steps,wall_seconds,eval_return_mean,eval_return_std,mean_reward\n";
+  double mean_reward = std::nan("");
+  const Evaluations evaluations{.every = o.eval_every, .episodes = o.eval_episodes, .seed = 1'000'000 + o.seed};
+  const TrainingLoop loop{.env_steps = [&] { return agent.env_steps(); },
+                          .iterate = [&] { mean_reward = learner.iterate().mean_reward; },
+                          .evaluate = [&] { return agent.evaluate(Env{}, evaluations.episodes, evaluations.seed); },
+                          .save_best = [&] { if (o.keep_best) agent.save_policy(o.out / "policy"); },
+                          .extra = [&] { return csv_number(mean_reward); }};
+  const TrainingResult r = loop.run(o.steps, evaluations, csv);
+  if (!o.keep_best) agent.save_policy(o.out / "policy");
+  const nlohmann::json summary = {{"task", Task::name},
+                                  {"learner", "gail"},
+                                  {"view", o.view},
+                                  {"seed", o.seed},
+                                  {"demonstration_steps", positives.cols()},
+                                  {"env_steps", agent.env_steps()},
+                                  {"wall_seconds", r.wall_seconds},
+                                  {"env_steps_per_second", double(agent.env_steps()) / r.wall_seconds},
+                                  {"final_return_mean", r.last.mean},
+                                  {"final_return_std", r.last.std},
+                                  {"best_eval_return_mean", r.best.mean},
+                                  {"policy", o.keep_best ? "best evaluated" : "final"}};
+  std::ofstream(o.out / "summary.json") << summary.dump(2) << '\n';
+  std::printf("done: final eval return %.1f +- %.1f (best %.1f); wrote %s\n", r.last.mean, r.last.std, r.best.mean,
+              o.out.c_str());
+  return r;
+}
+
+}  // namespace hoil::examples
