@@ -47,6 +47,8 @@ int main(int argc, char** argv) {
   app.add_option("--eval-every", o.eval_every, "environment steps between evaluations")->check(CLI::PositiveNumber);
   app.add_option("--eval-episodes", o.eval_episodes, "episodes per evaluation")->check(CLI::PositiveNumber);
   app.add_option("--threads", o.threads, "threads stepping environment copies")->check(CLI::PositiveNumber);
+  app.add_option("--adopt-latent", o.adopt_latent_demonstrations,
+                 "IWRE: queried samples labelled H also join D2's positives (1) or teach D2 only through the query buffer (0, default)");
   CLI11_PARSE(app, argc, argv);
   for (int i = 0; i < argc; ++i) o.command_line += (i ? " " : "") + std::string(argv[i]);
   if (o.work.empty()) o.work = o.out;

@@ -23,6 +23,7 @@ struct MujocoOptions {
   std::uint64_t eval_every = 50'000;
   std::size_t eval_episodes = 10;
   std::size_t threads = 1;
+  bool adopt_latent_demonstrations = false;  // IWRE: LearnerSettings::adopt_latent_demonstrations
   std::string command_line;
 };
 

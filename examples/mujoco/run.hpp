@@ -26,6 +26,7 @@ inline process::LearnerSettings learner_settings(const MujocoOptions& o) {
   s.ppo = ppo_defaults(o.task);
   s.ppo.threads = o.threads;
   s.budget = process::QueryBudget::ratio(o.budget);
+  s.adopt_latent_demonstrations = o.adopt_latent_demonstrations;
   return s;
 }
 
@@ -45,7 +46,8 @@ inline nlohmann::json settings_json(const process::LearnerSettings& s) {
           {"policy_pretraining_epochs", s.policy_pretraining.epochs},
           {"query_buffer", s.query_buffer},
           {"query_epochs", s.query_epochs},
-          {"query_threshold", s.query_threshold}};
+          {"query_threshold", s.query_threshold},
+          {"adopt_latent_demonstrations", s.adopt_latent_demonstrations}};
 }
 
 template <typename Task, typename Algorithm>

@@ -12,7 +12,8 @@
 // D2's and g2's scores, the channel answers within the budget, and D1/g1 label the answers (see
 // algorithm_policies.hpp for what each algorithm does with them); every `discriminator_every`
 // iterations D2 (and g2) make one pass over the rollout against the positives: the initial data,
-// weighted or not, plus the queried samples GAIL-Rand/IW-Rand adopt.
+// weighted or not, plus the queried samples GAIL-Rand/IW-Rand adopt and the latent
+// demonstrations IWRE adopts (LearnerSettings::adopt_latent_demonstrations).
 #pragma once
 
 #include <algorithm>
@@ -220,7 +221,7 @@ private:
       buffer_.conservativeResize(instances_.rows(), column + 1);
       buffer_.col(column) = instances_.col(Eigen::Index(chosen_[k]));
       buffer_labels_.push_back(label);
-      if (label == Region::latent) adopt(chosen_[k], logit);
+      if (label == Region::latent && settings_.adopt_latent_demonstrations) adopt(chosen_[k], logit);
     }
     if (buffer_labels_.size() >= settings_.query_buffer) {
       learn_from_labels();

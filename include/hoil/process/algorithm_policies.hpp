@@ -7,8 +7,8 @@
 //              NoLabels                nothing is queried;
 //              ExpertLikePositives     D1 > 0.5 on it makes it one of D2's positives (GAIL-Rand, IW-Rand);
 //              RegionLabels            its H/O/N label from D1 and g1 goes to the query buffer, from which
-//                                      D2 and g2 learn when it is full, and an H sample joins D2's
-//                                      positives (IWRE).
+//                                      D2 and g2 learn when it is full (IWRE); optionally an H sample
+//                                      also joins D2's positives (LearnerSettings::adopt_latent_demonstrations).
 #pragma once
 
 #include "hoil/process/query_strategies.hpp"
