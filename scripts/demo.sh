@@ -4,8 +4,8 @@
 # comparison table (expert, pi_1, GAIL, IWRE, query ratio, wall time) and draws the learning
 # curves. hoil-mujoco trains the expert (PPO, full observation, 2M steps), records 20
 # demonstrations, trains pi_1 (GAIL on O_E, a quarter of pi_2's steps) and records 20 episodes of
-# initial data once, in out/demo/hopper; the second learner reuses them. About 8 minutes on this
-# 2-core machine.
+# initial data once, in out/demo/hopper; the second learner reuses them. A 5-minute build, then
+# about 6 minutes of training on this 2-core machine.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 jobs=${HOIL_JOBS:-$(nproc)}
