@@ -45,9 +45,9 @@ struct LearnerSettings {
   // IWRE: when on, a queried sample labelled H (latent demonstration) also joins D2's positives,
   // so that D2's regular updates, which see it among pi_2's negatives, do not undo its label.
   // Off (the default, algorithm 2 line 7 read literally): the label reaches D2 and g2 only
-  // through the query buffer's updates. Measured at 1M steps, 3 seeds: on raised Hopper's mean
-  // final return from 794 to 1016, but sank Reacher from -26.5 to -75, where D1 calls pi_2's
-  // out-of-support samples expert-like and the adopted positives feed that back.
+  // through the query buffer's updates. Measured at 1M steps: on raised Hopper's mean final
+  // return over 3 seeds from 794 to 1016; on Reacher, seed 1, it fell from -26.5 to -75 (D1
+  // calls pi_2's out-of-support samples expert-like and the adopted positives feed that back).
   bool adopt_latent_demonstrations = false;
   // H/O/N figures every this many iterations (0: never). They read the hidden O_E view through
   // the evaluation-only path and cost four discriminator passes over the rollout.
