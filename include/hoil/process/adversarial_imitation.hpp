@@ -23,6 +23,7 @@
 #include "hoil/core/random.hpp"
 #include "hoil/loss/objectives.hpp"
 #include "hoil/nn/adam.hpp"
+#include "hoil/process/minibatches.hpp"
 #include "hoil/process/learner_settings.hpp"
 #include "hoil/process/reward_normalizer.hpp"
 #include "hoil/rl/ppo.hpp"
@@ -112,9 +113,7 @@ private:
     namespace hl = hoil::loss;
     const auto n = static_cast<std::size_t>(instances_.cols());
     const std::size_t m = std::min(settings_.minibatch_size, n);
-    std::vector<std::size_t> order(n);
-    for (std::size_t i = 0; i < n; ++i) order[i] = i;
-    for (std::size_t i = n; i > 1; --i) std::swap(order[i - 1], order[rng_.below(i)]);
+    const std::vector<std::size_t> order = shuffled_order(n, rng_);
     // Positives in columns [0, m), the policy's samples in [m, 2m): one forward and one backward
     // pass of D serve both halves of the GAIL objective.
     Matrix<T> batch(instances_.rows(), Eigen::Index(2 * m));

@@ -195,34 +195,43 @@ private:
   // positive of D2 (its importance weight from the same D1 logit).
   void adopt_expert_like(std::size_t answered) {
     const Matrix<T>& z1 = d1_.forward(queried_);
+    adopted_.clear();
     for (std::size_t k = 0; k < answered; ++k) {
-      if (z1(0, Eigen::Index(k)) > 0) adopt(chosen_[k], z1(0, Eigen::Index(k)));  // sigmoid(z1) > 0.5
+      if (z1(0, Eigen::Index(k)) > 0) adopted_.push_back(k);  // sigmoid(z1) > 0.5
     }
+    adopt(z1);
   }
 
-  void adopt(std::size_t sample, T d1_logit) {
-    positives_.conservativeResize(Eigen::NoChange, positives_.cols() + 1);
-    positives_.col(positives_.cols() - 1) = instances_.col(Eigen::Index(sample));
-    positive_d1_logits_.push_back(d1_logit);
+  // The queried samples adopted_ (indices into chosen_ and into `d1_logits`' columns) join D2's
+  // positives, growing the pool once per call rather than once per sample.
+  void adopt(const Matrix<T>& d1_logits) {
+    const Eigen::Index first = positives_.cols();
+    positives_.conservativeResize(Eigen::NoChange, first + Eigen::Index(adopted_.size()));
+    for (std::size_t j = 0; j < adopted_.size(); ++j) {
+      positives_.col(first + Eigen::Index(j)) = instances_.col(Eigen::Index(chosen_[adopted_[j]]));
+      positive_d1_logits_.push_back(d1_logits(0, Eigen::Index(adopted_[j])));
+    }
   }
 
   // IWRE (algorithm 2, lines 6-7): the label <I(D1), g1> of the O_E view goes to the query
-  // buffer with the O_L instance; a full buffer trains D2 and g2 (learn_from_labels). A latent
-  // demonstration (H) is an expert-like instance on D2's side too, so it also joins D2's
-  // positives, weighted by its D1 logit: otherwise the next updates, which see it among pi_2's
-  // samples (negatives), would undo what its label taught D2.
+  // buffer with the O_L instance; a full buffer trains D2 and g2 (learn_from_labels). With
+  // settings.adopt_latent_demonstrations, a latent demonstration (H) also joins D2's positives,
+  // weighted by its D1 logit, so that the next updates, which see it among pi_2's samples
+  // (negatives), do not undo what its label taught D2.
   void label_regions(std::size_t answered) {
     const Matrix<T>& z1 = d1_.forward(queried_);
     g1_.probabilities(queried_, g1_probability_);
+    const Eigen::Index first = buffer_.cols();
+    buffer_.conservativeResize(instances_.rows(), first + Eigen::Index(answered));
+    adopted_.clear();
     for (std::size_t k = 0; k < answered; ++k) {
-      const T logit = z1(0, Eigen::Index(k));
-      const Region label = region_of(1 / (1 + std::exp(-double(logit))), g1_probability_[k]);
-      const auto column = buffer_.cols();
-      buffer_.conservativeResize(instances_.rows(), column + 1);
-      buffer_.col(column) = instances_.col(Eigen::Index(chosen_[k]));
+      const double d1 = 1 / (1 + std::exp(-double(z1(0, Eigen::Index(k)))));
+      const Region label = region_of(d1, g1_probability_[k]);
+      buffer_.col(first + Eigen::Index(k)) = instances_.col(Eigen::Index(chosen_[k]));
       buffer_labels_.push_back(label);
-      if (label == Region::latent && settings_.adopt_latent_demonstrations) adopt(chosen_[k], logit);
+      if (label == Region::latent && settings_.adopt_latent_demonstrations) adopted_.push_back(k);
     }
+    adopt(z1);
     if (buffer_labels_.size() >= settings_.query_buffer) {
       learn_from_labels();
       buffer_.resize(instances_.rows(), 0);
@@ -362,6 +371,7 @@ private:
   std::vector<Region> buffer_labels_;
   std::vector<float> d1_probability_, g1_probability_, d2_probability_, g2_probability_;
   std::vector<std::size_t> chosen_;
+  std::vector<std::size_t> adopted_;  // of chosen_, the samples joining D2's positives this iteration
   Matrix<T> queried_, hidden_;
   std::vector<Region> expert_regions_, learner_regions_;
 };

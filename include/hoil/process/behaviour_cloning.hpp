@@ -16,6 +16,7 @@
 #include "hoil/core/matrix.hpp"
 #include "hoil/core/random.hpp"
 #include "hoil/nn/adam.hpp"
+#include "hoil/process/minibatches.hpp"
 
 namespace hoil::process {
 
@@ -56,7 +57,7 @@ public:
     Matrix<T> targets(actions.rows(), Eigen::Index(m)), gradient;
     double epoch_loss = 0;
     for (std::size_t epoch = 0; epoch < epochs; ++epoch) {
-      for (std::size_t i = n; i > 1; --i) std::swap(order[i - 1], order[rng_.below(i)]);
+      shuffle(order, rng_);
       epoch_loss = 0;
       std::size_t batches = 0;
       for (std::size_t start = 0; start + m <= n; start += m, ++batches) {
