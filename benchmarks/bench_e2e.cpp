@@ -35,7 +35,7 @@ void BM_IwreHopper(benchmark::State& state) {
   // capped by the budget).
   const hoil::process::HoilData data = hoil::test::random_hoil_data<Env>(1);
   hoil::process::LearnerSettings settings;
-  settings.ppo = hoil::examples::ppo_defaults(Task::name);
+  settings.ppo = hoil::examples::learner_ppo_defaults(Task::name);
   settings.diagnostics_every = std::size_t(state.range(0));
   hoil::Learner<hoil::algo::IWRE, Env> learner(std::vector<Env>(1), data, settings, 1, 1'000'000);
   for (auto _ : state) {

@@ -79,3 +79,38 @@ if(HOIL_BUILD_TESTS)
   add_test(NAME example_mujoco_bad_budget COMMAND hoil-mujoco --task Hopper --algo iwre --budget 1.5 --out ${CMAKE_CURRENT_BINARY_DIR}/unused)
   set_tests_properties(example_mujoco_bad_budget PROPERTIES PASS_REGULAR_EXPRESSION "query budget ratio 1.5 is outside \\(0, 1\\]")
 endif()
+if(HOIL_BUILD_TESTS)
+  # The reproduction runner and its plots (examples/sweep; Debian's Python with python3-matplotlib):
+  # a grid of two brief cells, run again (everything skipped), plotted; bad tables are refused.
+  set(HOIL_PYTHON /usr/bin/python3 CACHE FILEPATH "Python with matplotlib and numpy, for examples/sweep")
+  set(sweep_dir ${CMAKE_CURRENT_BINARY_DIR}/example_sweep)
+  set(sweep_tiny ${HOIL_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/sweep/hoil_sweep.py --binary $<TARGET_FILE:hoil-mujoco>
+                 --results ${sweep_dir} --tasks Reacher --algos iwre,gail --seeds 1 --steps 4096 --jobs 2
+                 -- --expert-steps 4096 --pi1-steps 2048 --episodes 3 --eval-every 2048 --eval-episodes 2)
+  add_test(NAME example_sweep_fresh COMMAND ${CMAKE_COMMAND} -E rm -rf ${sweep_dir})
+  set_tests_properties(example_sweep_fresh PROPERTIES FIXTURES_SETUP sweep_fresh)
+  add_test(NAME example_sweep_tiny COMMAND ${sweep_tiny})
+  set_tests_properties(example_sweep_tiny PROPERTIES FIXTURES_REQUIRED sweep_fresh FIXTURES_SETUP sweep_done
+                       PASS_REGULAR_EXPRESSION "2 of 2 cells finished; wrote .*results.csv")
+  add_test(NAME example_sweep_resumes COMMAND ${sweep_tiny})
+  set_tests_properties(example_sweep_resumes PROPERTIES FIXTURES_REQUIRED sweep_done FIXTURES_SETUP sweep_resumed
+                       PASS_REGULAR_EXPRESSION "2 finished already \\(skipped\\), 0 to run"
+                       FAIL_REGULAR_EXPRESSION "\\[1/")
+  add_test(NAME example_plot COMMAND ${HOIL_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/sweep/hoil_plot.py --results ${sweep_dir})
+  set_tests_properties(example_plot PROPERTIES FIXTURES_REQUIRED sweep_resumed FIXTURES_SETUP sweep_plotted
+                       PASS_REGULAR_EXPRESSION "\\| Reacher \\| gail \\| 0.1 \\| 1 \\|.*wrote .*table.md and 3 PNG files: curves-Reacher-budget-0.1.png, hon-Reacher-gail-budget-0.1.png, hon-Reacher-iwre-budget-0.1.png")
+  add_test(NAME example_plot_png COMMAND ${CMAKE_COMMAND} -E md5sum ${sweep_dir}/plots/curves-Reacher-budget-0.1.png)
+  set_tests_properties(example_plot_png PROPERTIES FIXTURES_REQUIRED sweep_plotted)
+  add_test(NAME example_plot_missing_csv
+           COMMAND ${HOIL_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/sweep/hoil_plot.py --results ${CMAKE_CURRENT_BINARY_DIR}/no_results)
+  set_tests_properties(example_plot_missing_csv PROPERTIES PASS_REGULAR_EXPRESSION "hoil-plot: .*no_results/results.csv: no such file")
+  add_test(NAME example_plot_malformed_csv
+           COMMAND ${HOIL_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/sweep/hoil_plot.py --results ${PROJECT_SOURCE_DIR}/tests/sweep/malformed
+                   --out ${CMAKE_CURRENT_BINARY_DIR}/malformed_plots)
+  set_tests_properties(example_plot_malformed_csv PROPERTIES
+                       PASS_REGULAR_EXPRESSION "results.csv: line 2: column 'final_return_mean' is 'abc', not a number")
+  add_test(NAME example_sweep_bad_budget
+           COMMAND ${HOIL_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/sweep/hoil_sweep.py --binary $<TARGET_FILE:hoil-mujoco>
+                   --results ${CMAKE_CURRENT_BINARY_DIR}/unused --tasks Reacher --algos iwre --budgets 0.1,2)
+  set_tests_properties(example_sweep_bad_budget PROPERTIES PASS_REGULAR_EXPRESSION "--budgets: 2 is outside \\(0, 1\\]")
+endif()

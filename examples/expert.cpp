@@ -29,6 +29,8 @@ int main(int argc, char** argv) {
       ->check(CLI::PositiveNumber);
   app.add_option("--eval-every", o.eval_every, "environment steps between evaluations")->check(CLI::PositiveNumber);
   app.add_option("--eval-episodes", o.eval_episodes, "episodes per evaluation")->check(CLI::PositiveNumber);
+  app.add_option("--normalize-rewards", o.normalize_rewards,
+                 "1: scale rewards by the running std of the discounted return, 0: do not (default: the task's)");
   app.add_option("--out", o.out, "output folder")->required();
   CLI11_PARSE(app, argc, argv);
   try {

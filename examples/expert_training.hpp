@@ -12,6 +12,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -30,6 +31,7 @@ struct ExpertRun {
   std::size_t threads = 1;
   std::uint64_t eval_every = 50'000;
   std::size_t eval_episodes = 10;
+  std::optional<bool> normalize_rewards;  // the task's default (ppo_defaults) when empty
   std::filesystem::path out;
 };
 
@@ -40,6 +42,7 @@ TrainingResult train_expert(const ExpertRun& o) {
   constexpr std::size_t n = Task::observation_size, a = Task::action_size;
   rl::PpoSettings settings = ppo_defaults(Task::name);
   settings.threads = o.threads;
+  if (o.normalize_rewards) settings.normalize_rewards = *o.normalize_rewards;
   Agent agent(std::vector<Env>(o.copies), settings, o.seed, o.steps);
 
   std::filesystem::create_directories(o.out);
@@ -84,7 +87,9 @@ TrainingResult train_expert(const ExpertRun& o) {
         {"clip", settings.clip},
         {"learning_rate", settings.learning_rate},
         {"entropy_coefficient", settings.entropy_coefficient},
-        {"max_gradient_norm", settings.max_gradient_norm}}}};
+        {"max_gradient_norm", settings.max_gradient_norm},
+        {"normalize_observations", settings.normalize_observations},
+        {"normalize_rewards", settings.normalize_rewards}}}};
   std::ofstream(o.out / "summary.json") << summary.dump(2) << '\n';
   std::printf("done: final eval return %.1f +- %.1f, best %.1f +- %.1f at %llu steps, %.0f steps/s;\n"
               "wrote %s/{policy (best),policy_final,metrics.csv,summary.json}\n",

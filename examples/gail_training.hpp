@@ -41,7 +41,7 @@ TrainingResult train_gail(const GailRun& o, const Matrix<float>& positives) {
               std::string(Task::name).c_str(), o.view.c_str(), Env::observation_space::flat_size(),
               static_cast<long long>(positives.cols()), static_cast<unsigned long long>(o.steps),
               static_cast<unsigned long long>(o.seed));
-  Learner learner(std::vector<Env>(1), positives, ppo_defaults(Task::name), {}, o.seed, o.steps);
+  Learner learner(std::vector<Env>(1), positives, learner_ppo_defaults(Task::name), {}, o.seed, o.steps);
   auto& agent = learner.agent();
   std::filesystem::create_directories(o.out);
   std::ofstream csv(o.out / "metrics.csv");

@@ -19,10 +19,23 @@ inline rl::PpoSettings ppo_defaults(std::string_view task) {
                     .clip = 0.2, .value_coefficient = 0.5, .entropy_coefficient = 0.0, .learning_rate = 3e-4,
                     .decay_learning_rate = true, .max_gradient_norm = 0.5, .normalize_advantages = true,
                     .normalize_observations = true, .action_clip = 1.0, .initial_log_std = 0.0};
+  // Hopper: rl-baselines3-zoo's tuned PPO for Hopper normalises rewards as well as observations
+  // (VecNormalize, "normalize: true"). Measured here (hoil-expert, 2M steps, seeds 1-3, final
+  // deterministic return over 10 episodes): 1501 / 2496 / 1280 without it, 3804 / 3084 / 3102
+  // with it.
+  if (task == "Hopper") s.normalize_rewards = true;
   // Swimmer rewards long horizons: rl-baselines3-zoo's tuned PPO for Swimmer uses gamma 0.9999.
   if (task == "Swimmer") s.gamma = 0.9999;
   // Humanoid's actions are gear-scaled torques in [-0.4, 0.4] (its control range).
   if (task == "Humanoid") s.action_clip = 0.4;
+  return s;
+}
+
+// PPO inside the imitation learners (pi_1, pi_2, hoil-gail): the same, but on the learners' own
+// rewards, which the appendix normalises into [0, 1]; they are not rescaled again.
+inline rl::PpoSettings learner_ppo_defaults(std::string_view task) {
+  rl::PpoSettings s = ppo_defaults(task);
+  s.normalize_rewards = false;
   return s;
 }
 

@@ -12,6 +12,7 @@ packages=(
   libhdf5-dev pkgconf       # demonstration datasets (HDF5, found through pkg-config)
   libcli11-dev              # command lines of the examples
   nlohmann-json3-dev        # the examples' summary.json
+  python3-matplotlib python3-numpy  # examples/sweep: the plots of a sweep (Debian's /usr/bin/python3)
 )
 
 missing=()

@@ -95,7 +95,8 @@ Prepared prepare(const MujocoOptions& o) {
   if (!std::filesystem::exists(expert_dir / "policy")) {
     std::printf("[1/4] expert -> %s\n", expert_dir.c_str());
     train_expert<Task>({.steps = expert_steps, .seed = o.data_seed, .copies = 1, .threads = o.threads,
-                        .eval_every = o.eval_every, .eval_episodes = o.eval_episodes, .out = expert_dir});
+                        .eval_every = o.eval_every, .eval_episodes = o.eval_episodes, .normalize_rewards = {},
+                        .out = expert_dir});
   }
   ExpertAgent<Task> expert(std::vector<FullView<Env>>(1), ppo_defaults(Task::name), 0, 1);
   expert.load_policy(expert_dir / "policy");
@@ -125,7 +126,7 @@ Prepared prepare(const MujocoOptions& o) {
   using Pi1 = typename GailOnView<Task, ExpertSide>::Learner;
   using Pi1Env = typename GailOnView<Task, ExpertSide>::Env;
   auto pi1 = std::make_shared<Pi1>(std::vector<Pi1Env>(1), process::instances(demos, View::expert),
-                                   ppo_defaults(Task::name), process::DiscriminatorSettings{}, pi1_seed, 1);
+                                   learner_ppo_defaults(Task::name), process::DiscriminatorSettings{}, pi1_seed, 1);
   pi1->agent().load_policy(pi1_dir / "policy");
 
   // The initial data: pi_1's episodes with both views.

@@ -23,7 +23,7 @@ namespace hoil::examples {
 
 inline process::LearnerSettings learner_settings(const MujocoOptions& o) {
   process::LearnerSettings s;
-  s.ppo = ppo_defaults(o.task);
+  s.ppo = learner_ppo_defaults(o.task);
   s.ppo.threads = o.threads;
   s.budget = process::QueryBudget::ratio(o.budget);
   s.adopt_latent_demonstrations = o.adopt_latent_demonstrations;

@@ -1,3 +1,4 @@
 hoil_add_test(test_rl_gae gae_test.cpp)
 hoil_add_test(test_rl_normalizer normalizer_test.cpp)
 hoil_add_test(test_rl_ppo_learning ppo_learning_test.cpp)
+hoil_add_test(test_rl_gradient_clipping gradient_clipping_test.cpp)

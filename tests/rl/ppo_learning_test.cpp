@@ -55,6 +55,19 @@ void reach_goal() {
               static_cast<unsigned long long>(agent.env_steps()), seconds);
   HOIL_CHECK_MSG(trained > random / 3, "PPO on ReachGoal: " + std::to_string(trained) + " vs random " + std::to_string(random));
 
+  // With rewards scaled by the running std of the discounted return, it learns as well; the
+  // scaling changes the training (the rewards here are far from unit scale).
+  rl::PpoSettings scaled = small;
+  scaled.normalize_rewards = true;
+  Agent normalized(std::vector<test::ReachGoal>(4), scaled, 1, 40 * 512);
+  train(normalized, 40);
+  const double trained_normalized = mean(normalized.evaluate(test::ReachGoal{}, 20, 7));
+  std::printf("reach goal, rewards normalised: PPO %.2f\n", trained_normalized);
+  HOIL_CHECK_MSG(trained_normalized > random / 3, "PPO with normalize_rewards on ReachGoal: " +
+                                                      std::to_string(trained_normalized) + " vs random " +
+                                                      std::to_string(random));
+  HOIL_CHECK(!std::ranges::equal(agent.policy().parameters(), normalized.policy().parameters()));
+
   // Save, reload into another agent, act identically.
   const auto file = std::filesystem::temp_directory_path() / "hoil_ppo_test_policy.hoil";
   agent.save_policy(file);

@@ -28,8 +28,8 @@ struct scalar_label {
     Eigen::Index size = 0;
 
     evaluator(const scalar_label& l, evaluation_context<T>&) noexcept : y(l.y) {}
-    void load(const block_range& r) noexcept { size = r.size; }
-    [[nodiscard]] auto values() const noexcept { return block_array<T>::Constant(size, y); }
+    HOIL_LOSS_INLINE void load(const block_range& r) noexcept { size = r.size; }
+    HOIL_LOSS_INLINE [[nodiscard]] auto values() const noexcept { return block_array<T>::Constant(size, y); }
   };
 };
 
@@ -49,14 +49,14 @@ struct bce_node : elementwise_base {
     block_array<scalar> e;  // exp(-|z|) of the current block
 
     evaluator(const bce_node& n, evaluation_context<scalar>& context) : z(n.z, context), y(n.y, context) {}
-    void load(const block_range& r) {
+    HOIL_LOSS_INLINE void load(const block_range& r) {
       z.load(r);
       y.load(r);
       e = (-z.values().abs()).exp();
     }
-    [[nodiscard]] auto values() const { return detail::bce_values(z.values(), e, y.values()); }
+    HOIL_LOSS_INLINE [[nodiscard]] auto values() const { return detail::bce_values(z.values(), e, y.values()); }
     template <typename Up, typename Sink>
-    void backprop(const Eigen::ArrayBase<Up>& upstream, Sink& sink) const {
+    HOIL_LOSS_INLINE void backprop(const Eigen::ArrayBase<Up>& upstream, Sink& sink) const {
       z.backprop(upstream * (detail::logistic(z.values(), e) - y.values()), sink);
     }
   };

@@ -29,6 +29,17 @@
 #define HOIL_LOSS_FLATTEN
 #endif
 
+// Marks the evaluators' per-block members (load, values, backprop, the gradient sink's add): small
+// calls nested several levels deep that must disappear into the block loop, while Eigen's packet
+// functions (exp, log1p) stay out of line as the compiler chooses, as in a hand-written loop.
+// Against that loop (hoil_bench_losses, A/B in one session) it took IWRE's loss at 256 samples
+// from about 1.065 to about 1.045 of the hand-written time.
+#if defined(__GNUC__)
+#define HOIL_LOSS_INLINE [[gnu::always_inline]]
+#else
+#define HOIL_LOSS_INLINE
+#endif
+
 namespace hoil::loss {
 
 // Samples per block: 256 floats are 1 KiB, so the dozen buffers a composite term keeps alive at
@@ -123,7 +134,7 @@ struct gradient_sink {
   std::uint64_t written = 0;
 
   template <std::size_t Slot, typename Up>
-  void add(const Eigen::ArrayBase<Up>& upstream) {
+  HOIL_LOSS_INLINE void add(const Eigen::ArrayBase<Up>& upstream) {
     gradient_view<T> out(buffers[Slot] + block.begin, block.size);
     constexpr std::uint64_t bit = std::uint64_t{1} << Slot;
     if ((written & bit) != 0) {

@@ -27,6 +27,7 @@
 
 #include "hoil/core/error.hpp"
 #include "hoil/loss/block.hpp"
+#include "hoil/loss/evaluator_pack.hpp"
 #include "hoil/loss/importance_weights.hpp"
 #include "hoil/loss/leaves.hpp"
 #include "hoil/loss/weighting.hpp"
@@ -230,34 +231,34 @@ public:
     using L = detail::layout<Terms...>;
     const auto gradients = detail::bind_slots<scalar, L::slot_count>(terms_);
     evaluation_context<scalar> context;
-    // Built in place, left to right (the order of a braced list), so that a weight normalisation
-    // that two terms share is computed by the first and found in the context by the second.
-    std::tuple<typename Terms::evaluator...> work = std::apply(
-        [&](const auto&... t) { return std::tuple<typename Terms::evaluator...>{typename Terms::evaluator(t, context)...}; },
-        terms_);
-    std::apply([](auto&... t) { (t.reduce(), ...); }, work);
+    // Built in place, left to right, so that a weight normalisation that two terms share is
+    // computed by the first and found in the context by the second.
+    evaluators work = std::apply([&](const auto&... t) { return evaluators(context, t...); }, terms_);
+    work.apply([](auto&... t) { (t.reduce(), ...); });
     [&]<std::size_t... C>(std::index_sequence<C...>) {
       (run_component<C>(work, gradients), ...);
     }(std::make_index_sequence<L::count>{});
-    const scalar value = std::apply([](const auto&... t) { return (t.value() + ...); }, work);
+    const scalar value = work.apply([](const auto&... t) { return (t.value() + ...); });
     if (!std::isfinite(value)) detail::diagnose(terms_);
     return value;
   }
 
 private:
+  using evaluators = detail::evaluator_pack<typename Terms::evaluator...>;
+
   template <std::size_t C>
-  static void run_component(std::tuple<typename Terms::evaluator...>& work,
+  static void run_component(evaluators& work,
                             const std::array<scalar*, detail::layout<Terms...>::slot_count>& gradients) {
     using L = detail::layout<Terms...>;
     if constexpr (L::component[C] == C) {
-      const std::size_t n = std::get<L::term_of[C]>(work).template segment_size<L::segment_of[C]>();
+      const std::size_t n = work.template get<L::term_of[C]>().template segment_size<L::segment_of[C]>();
       detail::for_each_block(n, [&](const block_range& r) {
         detail::gradient_sink<scalar, L::slot_count> sink{gradients, r};
         [&]<std::size_t... G>(std::index_sequence<G...>) {
           (
               [&] {
                 if constexpr (L::component[G] == C) {
-                  std::get<L::term_of[G]>(work).template step<L::segment_of[G]>(r, sink);
+                  work.template get<L::term_of[G]>().template step<L::segment_of[G]>(r, sink);
                 }
               }(),
               ...);

@@ -70,10 +70,10 @@ struct importance_weights_node : elementwise_base {
         : z1(n.d1_logits.input.data()), log_bound(n.log_bound) {
       normalise(n.d1_logits, context);
     }
-    void load(const block_range& r) { w = (batch_view<T>(z1 + r.begin, r.size).min(log_bound) - shift).exp() * scale; }
-    [[nodiscard]] const block_array<T>& values() const noexcept { return w; }
+    HOIL_LOSS_INLINE void load(const block_range& r) { w = (batch_view<T>(z1 + r.begin, r.size).min(log_bound) - shift).exp() * scale; }
+    HOIL_LOSS_INLINE [[nodiscard]] const block_array<T>& values() const noexcept { return w; }
     template <typename Up, typename Sink>
-    void backprop(const Eigen::ArrayBase<Up>&, Sink&) const noexcept {}
+    HOIL_LOSS_INLINE void backprop(const Eigen::ArrayBase<Up>&, Sink&) const noexcept {}
 
   private:
     void normalise(const constant_leaf<T>& d1_logits, evaluation_context<T>& context) {

@@ -104,10 +104,10 @@ struct logits_leaf : elementwise_base {
     block_range current{};  // the block being evaluated
 
     evaluator(const logits_leaf& l, evaluation_context<T>&) noexcept : data(l.input.data()) {}
-    void load(const block_range& r) noexcept { current = r; }
-    [[nodiscard]] batch_view<T> values() const noexcept { return {data + current.begin, current.size}; }
+    HOIL_LOSS_INLINE void load(const block_range& r) noexcept { current = r; }
+    HOIL_LOSS_INLINE [[nodiscard]] batch_view<T> values() const noexcept { return {data + current.begin, current.size}; }
     template <typename Up, typename Sink>
-    void backprop(const Eigen::ArrayBase<Up>& upstream, Sink& sink) const {
+    HOIL_LOSS_INLINE void backprop(const Eigen::ArrayBase<Up>& upstream, Sink& sink) const {
       sink.template add<Slot>(upstream);
     }
   };
@@ -136,10 +136,10 @@ struct constant_leaf : elementwise_base {
     block_range current{};
 
     evaluator(const constant_leaf& l, evaluation_context<T>&) noexcept : data(l.input.data()) {}
-    void load(const block_range& r) noexcept { current = r; }
-    [[nodiscard]] batch_view<T> values() const noexcept { return {data + current.begin, current.size}; }
+    HOIL_LOSS_INLINE void load(const block_range& r) noexcept { current = r; }
+    HOIL_LOSS_INLINE [[nodiscard]] batch_view<T> values() const noexcept { return {data + current.begin, current.size}; }
     template <typename Up, typename Sink>
-    void backprop(const Eigen::ArrayBase<Up>&, Sink&) const noexcept {}
+    HOIL_LOSS_INLINE void backprop(const Eigen::ArrayBase<Up>&, Sink&) const noexcept {}
   };
 
   template <typename F>

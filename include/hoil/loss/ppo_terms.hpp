@@ -40,7 +40,7 @@ struct ppo_surrogate_node : elementwise_base {
 
     evaluator(const ppo_surrogate_node& n, evaluation_context<scalar>& context)
         : new_logp(n.new_logp, context), old_logp(n.old_logp, context), advantages(n.advantages, context), epsilon(n.epsilon) {}
-    void load(const block_range& r) {
+    HOIL_LOSS_INLINE void load(const block_range& r) {
       new_logp.load(r);
       old_logp.load(r);
       advantages.load(r);
@@ -61,9 +61,9 @@ struct ppo_surrogate_node : elementwise_base {
         slope[i] = unclipped_is_min ? -unclipped : scalar(0);
       }
     }
-    [[nodiscard]] const block_array<scalar>& values() const noexcept { return loss; }
+    HOIL_LOSS_INLINE [[nodiscard]] const block_array<scalar>& values() const noexcept { return loss; }
     template <typename Up, typename Sink>
-    void backprop(const Eigen::ArrayBase<Up>& upstream, Sink& sink) const {
+    HOIL_LOSS_INLINE void backprop(const Eigen::ArrayBase<Up>& upstream, Sink& sink) const {
       new_logp.backprop(upstream * slope, sink);
     }
   };
@@ -107,13 +107,13 @@ struct value_error_node : elementwise_base {
 
     evaluator(const value_error_node& n, evaluation_context<scalar>& context)
         : predictions(n.predictions, context), returns(n.returns, context) {}
-    void load(const block_range& r) {
+    HOIL_LOSS_INLINE void load(const block_range& r) {
       predictions.load(r);
       returns.load(r);
     }
-    [[nodiscard]] auto values() const { return scalar(0.5) * (predictions.values() - returns.values()).square(); }
+    HOIL_LOSS_INLINE [[nodiscard]] auto values() const { return scalar(0.5) * (predictions.values() - returns.values()).square(); }
     template <typename Up, typename Sink>
-    void backprop(const Eigen::ArrayBase<Up>& upstream, Sink& sink) const {
+    HOIL_LOSS_INLINE void backprop(const Eigen::ArrayBase<Up>& upstream, Sink& sink) const {
       predictions.backprop(upstream * (predictions.values() - returns.values()), sink);
     }
   };
@@ -146,10 +146,10 @@ struct entropy_loss_node : elementwise_base {
     typename H::evaluator entropies;
 
     evaluator(const entropy_loss_node& n, evaluation_context<scalar>& context) : entropies(n.entropies, context) {}
-    void load(const block_range& r) { entropies.load(r); }
-    [[nodiscard]] auto values() const { return -entropies.values(); }
+    HOIL_LOSS_INLINE void load(const block_range& r) { entropies.load(r); }
+    HOIL_LOSS_INLINE [[nodiscard]] auto values() const { return -entropies.values(); }
     template <typename Up, typename Sink>
-    void backprop(const Eigen::ArrayBase<Up>& upstream, Sink& sink) const {
+    HOIL_LOSS_INLINE void backprop(const Eigen::ArrayBase<Up>& upstream, Sink& sink) const {
       entropies.backprop(-upstream, sink);
     }
   };

@@ -25,6 +25,7 @@
 
 #include "hoil/core/error.hpp"
 #include "hoil/loss/block.hpp"
+#include "hoil/loss/evaluator_pack.hpp"
 #include "hoil/loss/expression.hpp"
 #include "hoil/loss/leaves.hpp"
 
@@ -74,10 +75,10 @@ struct zero_loss : elementwise_base {
     Eigen::Index current = 0;
 
     evaluator(const zero_loss&, evaluation_context<T>&) noexcept {}
-    void load(const block_range& r) noexcept { current = r.size; }
-    [[nodiscard]] auto values() const noexcept { return block_array<T>::Zero(current); }
+    HOIL_LOSS_INLINE void load(const block_range& r) noexcept { current = r.size; }
+    HOIL_LOSS_INLINE [[nodiscard]] auto values() const noexcept { return block_array<T>::Zero(current); }
     template <typename Up, typename Sink>
-    void backprop(const Eigen::ArrayBase<Up>&, Sink&) const noexcept {}
+    HOIL_LOSS_INLINE void backprop(const Eigen::ArrayBase<Up>&, Sink&) const noexcept {}
   };
 
   template <typename F>
@@ -105,9 +106,7 @@ struct rejection_term {
   public:
     evaluator(const rejection_term& t, evaluation_context<scalar>& context)
         : term_(t),
-          segments_(std::apply(
-              [&](const auto&... s) { return std::tuple<segment_evaluator<Segments>...>{segment_evaluator<Segments>(s, context)...}; },
-              t.segments)) {}
+          segments_(std::apply([&](const auto&... s) { return segment_evaluators(context, s...); }, t.segments)) {}
 
     // Flattened (block.hpp): left out of line, the segment evaluators' calls spill each block's
     // Eigen expressions to the stack, about 10% of a 256-sample evaluation. A hand-written loop
@@ -118,7 +117,7 @@ struct rejection_term {
       acc_t g_sum = 0;
       acc_t lg_sum = 0;
       std::size_t m = 0;
-      std::apply(
+      segments_.apply(
           [&](auto&... s) {
             (
                 [&] {
@@ -135,8 +134,7 @@ struct rejection_term {
                   });
                 }(),
                 ...);
-          },
-          segments_);
+          });
       const acc_t mm = static_cast<acc_t>(m);
       const acc_t short_by = static_cast<acc_t>(options.coverage) - g_sum / mm;
       // Not std::max: a NaN coverage must stay NaN so that the bad input is reported.
@@ -163,22 +161,21 @@ struct rejection_term {
       b_ = term_.penalty ? static_cast<scalar>(scale * 2 * lambda * h / mm) : scalar(0);
       result_ = static_cast<scalar>(scale * value);
       std::size_t k = 0;
-      std::apply(
+      segments_.apply(
           [&](const auto&... s) {
             ((mean_upstream_[k++] = term_.scale * term_.mean_weight / static_cast<scalar>(s.node.logits.size())), ...);
-          },
-          segments_);
+          });
       mean_sums_.fill(0);
     }
 
     template <std::size_t S>
     [[nodiscard]] std::size_t segment_size() const noexcept {
-      return std::get<S>(segments_).node.logits.size();
+      return segments_.template get<S>().node.logits.size();
     }
 
     template <std::size_t S, typename Sink>
     HOIL_LOSS_FLATTEN void step(const block_range& r, Sink& sink) {  // flattened: see reduce()
-      auto& s = std::get<S>(segments_);
+      auto& s = segments_.template get<S>();
       s.loss.load(r);
       s.logits.load(r);
       const auto logits = s.logits.values();
@@ -199,11 +196,10 @@ struct rejection_term {
       if (term_.mean_weight == 0) return result_;
       detail::accumulator_t means = 0;
       std::size_t k = 0;
-      std::apply(
+      segments_.apply(
           [&](const auto&... s) {
             ((means += mean_sums_[k++] / static_cast<detail::accumulator_t>(s.node.logits.size())), ...);
-          },
-          segments_);
+          });
       return static_cast<scalar>(result_ + term_.scale * term_.mean_weight * means);
     }
 
@@ -225,7 +221,7 @@ struct rejection_term {
       shift_ = -std::numeric_limits<scalar>::infinity();
       g_sum = 0;
       lg_sum = 0;
-      std::apply(
+      segments_.apply(
           [&](auto&... s) {
             (detail::for_each_block(s.node.logits.size(),
                                     [&](const block_range& r) {
@@ -243,12 +239,12 @@ struct rejection_term {
                                       lg_sum += (e * s.loss.values()).sum();
                                     }),
              ...);
-          },
-          segments_);
+          });
     }
 
     const rejection_term& term_;
-    std::tuple<segment_evaluator<Segments>...> segments_;
+    using segment_evaluators = detail::evaluator_pack<segment_evaluator<Segments>...>;
+    segment_evaluators segments_;
     // dL/dl_i = g_i a, dL/dg_i = (l_i - offset) a - b, all times the term's scale. When nearly
     // everything is rejected (mean g below sqrt of the smallest normal number: every s_i below
     // about -40 in float), 1/G overflows and g_i underflows; then g_i / G is computed as

@@ -30,13 +30,13 @@ struct weighted_node : elementwise_base {
 
     evaluator(const weighted_node& n, evaluation_context<scalar>& context)
         : weights(n.weights, context), term(n.term, context) {}
-    void load(const block_range& r) {
+    HOIL_LOSS_INLINE void load(const block_range& r) {
       weights.load(r);
       term.load(r);
     }
-    [[nodiscard]] auto values() const { return weights.values() * term.values(); }
+    HOIL_LOSS_INLINE [[nodiscard]] auto values() const { return weights.values() * term.values(); }
     template <typename Up, typename Sink>
-    void backprop(const Eigen::ArrayBase<Up>& upstream, Sink& sink) const {
+    HOIL_LOSS_INLINE void backprop(const Eigen::ArrayBase<Up>& upstream, Sink& sink) const {
       term.backprop(upstream * weights.values(), sink);
     }
   };
@@ -63,10 +63,10 @@ struct scaled_node : elementwise_base {
     typename E::evaluator term;
 
     evaluator(const scaled_node& n, evaluation_context<scalar>& context) : k(n.k), term(n.term, context) {}
-    void load(const block_range& r) { term.load(r); }
-    [[nodiscard]] auto values() const { return k * term.values(); }
+    HOIL_LOSS_INLINE void load(const block_range& r) { term.load(r); }
+    HOIL_LOSS_INLINE [[nodiscard]] auto values() const { return k * term.values(); }
     template <typename Up, typename Sink>
-    void backprop(const Eigen::ArrayBase<Up>& upstream, Sink& sink) const {
+    HOIL_LOSS_INLINE void backprop(const Eigen::ArrayBase<Up>& upstream, Sink& sink) const {
       term.backprop(upstream * k, sink);
     }
   };

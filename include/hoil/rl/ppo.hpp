@@ -58,6 +58,9 @@ struct PpoSettings {
   double max_gradient_norm = 0.5;
   bool normalize_advantages = true;
   bool normalize_observations = true;  // floating-point observations only
+  // Rewards divided by the running standard deviation of the discounted return and clipped to
+  // +-10 (SB3's VecNormalize with norm_reward); applied after any reward model.
+  bool normalize_rewards = false;
   double action_clip = 1.0;            // Gaussian actions are clipped to [-clip, clip] when stepping
   double initial_log_std = 0.0;
   std::size_t threads = 1;  // environment copies are stepped in parallel; results do not depend on it
@@ -132,7 +135,8 @@ public:
                         schedule(total_env_steps)),
         value_optimizer_(ValueNet::parameter_count, {.learning_rate = settings_.learning_rate}, schedule(total_env_steps)),
         pool_(std::make_unique<ThreadPool>(settings_.threads)),
-        episode_returns_(environments_.size(), 0.0) {
+        episode_returns_(environments_.size(), 0.0),
+        discounted_returns_(environments_.size(), 0.0) {
     for (std::size_t n = 0; n < environments_.size(); ++n) {
       copy_rngs_.push_back(Rng::derive(seed, 100 + n));
       environments_[n].reset(copy_rngs_[n].next());
@@ -163,6 +167,7 @@ public:
       }
     }
     report.mean_reward = std::accumulate(rewards_.begin(), rewards_.end(), 0.0) / double(rewards_.size());
+    if (settings_.normalize_rewards) scale_rewards();
     advantages_and_returns();
     update(report);
     env_steps_ += rewards_.size();
@@ -339,6 +344,25 @@ private:
     if (report.episodes_finished > 0) report.episode_return_mean = finished_return_sum / double(report.episodes_finished);
   }
 
+  // r / sqrt(var(R) + eps), clipped, with R = gamma R + r the discounted return of each copy,
+  // carried across iterations and restarted at episode ends; the statistics take this rollout's
+  // returns before the rewards are scaled.
+  void scale_rewards() {
+    const std::size_t copies = environments_.size();
+    const auto total = Eigen::Index(rewards_.size());
+    Matrix<T> returns(1, total);
+    for (std::size_t i = 0; i < rewards_.size(); ++i) {
+      double& R = discounted_returns_[i % copies];
+      R = settings_.gamma * R + double(rewards_[i]);
+      returns(0, Eigen::Index(i)) = T(R);
+      if (terminated_[i] || truncated_[i]) R = 0;
+    }
+    return_statistics_.update(returns);
+    const double scale = 1.0 / std::sqrt(return_statistics_.variance(0) + 1e-8);
+    constexpr double clip = 10.0;
+    for (T& r : rewards_) r = T(std::clamp(double(r) * scale, -clip, clip));
+  }
+
   void advantages_and_returns() {
     const GaeInputs<T> in{.steps = settings_.rollout_steps,
                           .copies = environments_.size(),
@@ -422,6 +446,7 @@ private:
   ValueNet value_;
   Head head_;
   RunningNormalizer<T> normalizer_;
+  RunningNormalizer<T> return_statistics_{1};  // of the discounted returns, for normalize_rewards
   Rng rng_;
   nn::Adam<T, Schedule> policy_optimizer_, head_optimizer_, value_optimizer_;
   std::unique_ptr<ThreadPool> pool_;
@@ -429,6 +454,7 @@ private:
   std::vector<StepResult> step_results_;
   Matrix<Input> final_observations_;
   std::vector<double> episode_returns_;
+  std::vector<double> discounted_returns_;  // per copy, for normalize_rewards
 
   Matrix<Input> raw_observations_;
   Matrix<Input> normalized_;

@@ -1,0 +1,208 @@
+#!/usr/bin/python3
+"""hoil-plot: figures and a table from a hoil-sweep results tree.
+
+  hoil_plot.py --results results [--out results/plots]
+
+reads RESULTS/results.csv (one row per run) and RESULTS/curves.csv (every evaluation of every
+run), both written by hoil_sweep.py, and writes PNG files into --out:
+  curves-TASK-budget-B.png  eval return against env steps, mean +- std over seeds per algorithm
+                            (paper figure 4), with the expert's and pi_1's returns as lines;
+  budget-TASK.png           final return against the query budget ratio per algorithm, when the
+                            sweep has more than one budget (appendix, budget figure);
+  hon-TASK-ALGO.png         Accuracy_H/O/N and Ratio_H/O/N against env steps, mean over seeds, for
+                            the algorithms that log them (appendix, H/O/N figure).
+It prints the results as a Markdown table (final return mean +- std over seeds, share of the
+expert's return, query ratio, wall time) and writes it to OUT/table.md. A missing or malformed
+CSV file stops it with a message naming the file, the line and the column (exit status 2).
+Needs Debian's python3-matplotlib and python3-numpy (/usr/bin/python3).
+"""
+import argparse
+import csv
+import math
+import sys
+from collections import defaultdict
+from pathlib import Path
+
+RESULT_COLUMNS = ["task", "algo", "budget", "seed", "final_return_mean", "final_return_std", "expert_return_mean",
+                  "pi1_return_mean", "query_ratio", "wall_seconds"]
+CURVE_COLUMNS = ["task", "algo", "budget", "seed", "env_steps", "eval_return_mean"]
+HON = ["H", "O", "N"]
+
+
+class InputError(Exception):
+    pass
+
+
+def read_table(path, required, numeric):
+    """Rows of a CSV file as dicts; numeric columns as floats (NaN for an empty cell)."""
+    if not path.is_file():
+        raise InputError(f"{path}: no such file (run hoil_sweep.py first)")
+    with open(path, newline="") as f:
+        reader = csv.reader(f)
+        header = next(reader, None)
+        if header is None:
+            raise InputError(f"{path}: empty file, expected a header line")
+        missing = [c for c in required if c not in header]
+        if missing:
+            raise InputError(f"{path}: line 1: missing column(s) {', '.join(missing)}")
+        rows = []
+        for number, fields in enumerate(reader, start=2):
+            if len(fields) != len(header):
+                raise InputError(f"{path}: line {number}: {len(fields)} fields, the header has {len(header)}")
+            row = dict(zip(header, fields))
+            for column in numeric:
+                if column not in row:
+                    continue
+                text = row[column].strip()
+                try:
+                    row[column] = float(text) if text else math.nan
+                except ValueError:
+                    raise InputError(f"{path}: line {number}: column '{column}' is '{text}', not a number")
+            rows.append(row)
+    if not rows:
+        raise InputError(f"{path}: no rows")
+    return rows
+
+
+def mean_std(values):
+    values = [v for v in values if not math.isnan(v)]
+    if not values:
+        return math.nan, math.nan
+    m = sum(values) / len(values)
+    return m, math.sqrt(sum((v - m) ** 2 for v in values) / len(values))
+
+
+def table(results):
+    groups = defaultdict(list)
+    for r in results:
+        groups[(r["task"], r["algo"], r["budget"])].append(r)
+    lines = ["| task | algo | budget | seeds | final return (mean ± std) | % expert | query ratio | wall s |",
+             "|---|---|---|---|---|---|---|---|"]
+    for (task, algo, budget), rows in sorted(groups.items()):
+        final, spread = mean_std([r["final_return_mean"] for r in rows])
+        expert, _ = mean_std([r["expert_return_mean"] for r in rows])
+        # A share of the expert's return means something only where returns are positive (not Reacher).
+        share = f"{100 * final / expert:.1f}" if expert > 0 and final >= 0 else "n/a"
+        ratio, _ = mean_std([r["query_ratio"] for r in rows])
+        wall, _ = mean_std([r["wall_seconds"] for r in rows])
+        lines.append(f"| {task} | {algo} | {budget} | {len(rows)} | {final:.1f} ± {spread:.1f} | {share} | "
+                     f"{ratio:.3f} | {wall:.0f} |")
+    return "\n".join(lines) + "\n"
+
+
+def seed_curves(curves, task, budget, algo, column):
+    """{seed: (steps, values)} for one algorithm, in step order, rows with a value only."""
+    by_seed = defaultdict(list)
+    for c in curves:
+        if c["task"] == task and c["budget"] == budget and c["algo"] == algo and not math.isnan(c.get(column, math.nan)):
+            by_seed[c["seed"]].append((c["env_steps"], c[column]))
+    return {s: tuple(zip(*sorted(points))) for s, points in by_seed.items()}
+
+
+def band(np, per_seed):
+    """Mean and std over seeds on a common grid of steps covered by every seed (interpolated)."""
+    end = min(max(steps) for steps, _ in per_seed.values())
+    grid = np.array(sorted({x for steps, _ in per_seed.values() for x in steps if x <= end}))
+    stacked = np.array([np.interp(grid, steps, values) for steps, values in per_seed.values()])
+    return grid, stacked.mean(axis=0), stacked.std(axis=0)
+
+
+def save(plt, fig, path, written):
+    fig.tight_layout()
+    fig.savefig(path, dpi=120)
+    plt.close(fig)
+    written.append(path)
+
+
+def plot_curves(plt, np, results, curves, out):
+    written = []
+    for task, budget in sorted({(c["task"], c["budget"]) for c in curves}):
+        fig, ax = plt.subplots(figsize=(7, 4.5))
+        for algo in sorted({c["algo"] for c in curves if c["task"] == task and c["budget"] == budget}):
+            per_seed = seed_curves(curves, task, budget, algo, "eval_return_mean")
+            if not per_seed:
+                continue
+            grid, mean, std = band(np, per_seed)
+            line, = ax.plot(grid, mean, label=f"{algo} ({len(per_seed)} seeds)")
+            ax.fill_between(grid, mean - std, mean + std, color=line.get_color(), alpha=0.2)
+        rows = [r for r in results if r["task"] == task]
+        for column, label, style in [("expert_return_mean", "expert", "--"), ("pi1_return_mean", "π1", ":")]:
+            value, _ = mean_std([r[column] for r in rows])
+            if not math.isnan(value):
+                ax.axhline(value, color="black", linestyle=style, linewidth=1, label=label)
+        ax.set(title=f"{task}, query budget {budget}", xlabel="π2's environment steps",
+               ylabel="evaluation return (mean ± std over seeds)")
+        ax.legend(fontsize=8)
+        save(plt, fig, out / f"curves-{task}-budget-{budget}.png", written)
+    return written
+
+
+def plot_budgets(plt, results, out):
+    written = []
+    for task in sorted({r["task"] for r in results}):
+        rows = [r for r in results if r["task"] == task]
+        if len({r["budget"] for r in rows}) < 2:
+            continue
+        fig, ax = plt.subplots(figsize=(6, 4))
+        for algo in sorted({r["algo"] for r in rows}):
+            points = []
+            for budget in sorted({r["budget"] for r in rows if r["algo"] == algo}, key=float):
+                m, s = mean_std([r["final_return_mean"] for r in rows if r["algo"] == algo and r["budget"] == budget])
+                points.append((float(budget), m, s))
+            xs, ms, ss = zip(*points)
+            ax.errorbar(xs, ms, yerr=ss, marker="o", capsize=3, label=algo)
+        ax.set(title=f"{task}: final return against query budget", xlabel="query budget (ratio of π2's samples)",
+               ylabel="final return (mean ± std over seeds)")
+        ax.legend(fontsize=8)
+        save(plt, fig, out / f"budget-{task}.png", written)
+    return written
+
+
+def plot_hon(plt, np, curves, out):
+    written = []
+    for task, algo, budget in sorted({(c["task"], c["algo"], c["budget"]) for c in curves}):
+        if not seed_curves(curves, task, budget, algo, "accuracy_H"):
+            continue
+        fig, axes = plt.subplots(1, 2, figsize=(10, 4))
+        for ax, kind in zip(axes, ["accuracy", "ratio"]):
+            for region in HON:
+                per_seed = seed_curves(curves, task, budget, algo, f"{kind}_{region}")
+                if per_seed:
+                    grid, mean, _ = band(np, per_seed)
+                    ax.plot(grid, mean, label=region)
+            ax.set(title=f"{task}, {algo}, budget {budget}: {kind.capitalize()}_H/O/N", xlabel="π2's environment steps",
+                   ylim=(0, 1))
+            ax.legend(fontsize=8)
+        save(plt, fig, out / f"hon-{task}-{algo}-budget-{budget}.png", written)
+    return written
+
+
+def main():
+    p = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    p.add_argument("--results", required=True, type=Path, help="the results tree of hoil_sweep.py")
+    p.add_argument("--out", type=Path, help="where the PNG files go (default RESULTS/plots)")
+    a = p.parse_args()
+    out = a.out or a.results / "plots"
+    try:
+        results = read_table(a.results / "results.csv", RESULT_COLUMNS,
+                             [c for c in RESULT_COLUMNS if c not in ("task", "algo", "budget", "seed")])
+        curves = read_table(a.results / "curves.csv", CURVE_COLUMNS,
+                            ["env_steps", "eval_return_mean"] + [f"{k}_{r}" for k in ("accuracy", "ratio") for r in HON])
+    except InputError as e:
+        print(f"hoil-plot: {e}", file=sys.stderr)
+        return 2
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    import numpy as np
+    out.mkdir(parents=True, exist_ok=True)
+    text = table(results)
+    (out / "table.md").write_text(text)
+    print(text, end="")
+    written = plot_curves(plt, np, results, curves, out) + plot_budgets(plt, results, out) + plot_hon(plt, np, curves, out)
+    print(f"hoil-plot: wrote {out / 'table.md'} and {len(written)} PNG files: " + ", ".join(p.name for p in written))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
