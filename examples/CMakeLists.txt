@@ -101,16 +101,26 @@ if(HOIL_BUILD_TESTS)
                        PASS_REGULAR_EXPRESSION "\\| Reacher \\| gail \\| 0.1 \\| 1 \\|.*wrote .*table.md and 3 PNG files: curves-Reacher-budget-0.1.png, hon-Reacher-gail-budget-0.1.png, hon-Reacher-iwre-budget-0.1.png")
   add_test(NAME example_plot_png COMMAND ${CMAKE_COMMAND} -E md5sum ${sweep_dir}/plots/curves-Reacher-budget-0.1.png)
   set_tests_properties(example_plot_png PROPERTIES FIXTURES_REQUIRED sweep_plotted)
-  add_test(NAME example_plot_missing_csv
-           COMMAND ${HOIL_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/sweep/hoil_plot.py --results ${CMAKE_CURRENT_BINARY_DIR}/no_results)
-  set_tests_properties(example_plot_missing_csv PROPERTIES PASS_REGULAR_EXPRESSION "hoil-plot: .*no_results/results.csv: no such file")
-  add_test(NAME example_plot_malformed_csv
-           COMMAND ${HOIL_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/sweep/hoil_plot.py --results ${PROJECT_SOURCE_DIR}/tests/sweep/malformed
-                   --out ${CMAKE_CURRENT_BINARY_DIR}/malformed_plots)
-  set_tests_properties(example_plot_malformed_csv PROPERTIES
-                       PASS_REGULAR_EXPRESSION "results.csv: line 2: column 'final_return_mean' is 'abc', not a number")
-  add_test(NAME example_sweep_bad_budget
-           COMMAND ${HOIL_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/sweep/hoil_sweep.py --binary $<TARGET_FILE:hoil-mujoco>
-                   --results ${CMAKE_CURRENT_BINARY_DIR}/unused --tasks Reacher --algos iwre --budgets 0.1,2)
-  set_tests_properties(example_sweep_bad_budget PROPERTIES PASS_REGULAR_EXPRESSION "--budgets: 2 is outside \\(0, 1\\]")
+  # A refusal: the message (PASS_REGULAR_EXPRESSION ignores the exit status) and, as NAME_status,
+  # a non-zero exit status.
+  function(hoil_refusal_test name message)
+    add_test(NAME ${name} COMMAND ${ARGN})
+    set_tests_properties(${name} PROPERTIES PASS_REGULAR_EXPRESSION "${message}")
+    add_test(NAME ${name}_status COMMAND ${ARGN})
+    set_tests_properties(${name}_status PROPERTIES WILL_FAIL TRUE)
+  endfunction()
+  set(plot ${HOIL_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/sweep/hoil_plot.py --out ${CMAKE_CURRENT_BINARY_DIR}/refused_plots)
+  hoil_refusal_test(example_plot_missing_csv "hoil-plot: .*no_results/results.csv: no such file"
+                    ${plot} --results ${CMAKE_CURRENT_BINARY_DIR}/no_results)
+  hoil_refusal_test(example_plot_malformed_csv "results.csv: line 2: column 'final_return_mean' is 'abc', not a number"
+                    ${plot} --results ${PROJECT_SOURCE_DIR}/tests/sweep/malformed)
+  hoil_refusal_test(example_plot_bad_curves "curves.csv: line 1: missing column\\(s\\) eval_return_mean"
+                    ${plot} --results ${PROJECT_SOURCE_DIR}/tests/sweep/bad_curves)
+  hoil_refusal_test(example_sweep_bad_budget "--budgets: 2 is outside \\(0, 1\\]"
+                    ${HOIL_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/sweep/hoil_sweep.py --binary $<TARGET_FILE:hoil-mujoco>
+                    --results ${CMAKE_CURRENT_BINARY_DIR}/unused --tasks Reacher --algos iwre --budgets 0.1,2)
+  hoil_refusal_test(example_sweep_other_settings "finished with other settings .*use another --results folder"
+                    ${sweep_tiny} --eval-every 4096)
+  set_tests_properties(example_sweep_other_settings example_sweep_other_settings_status PROPERTIES
+                       FIXTURES_REQUIRED sweep_resumed)
 endif()

@@ -82,6 +82,7 @@ Prepared prepare(const MujocoOptions& o) {
   detail::check_work_folder(o, {{"task", Task::name},
                                 {"data_seed", o.data_seed},
                                 {"expert_steps", expert_steps},
+                                {"expert_reward_scaling", ppo_defaults(Task::name).normalize_rewards},
                                 {"pi1_steps", pi1_steps},
                                 {"episodes", o.episodes}});
 

@@ -33,8 +33,9 @@ class InputError(Exception):
     pass
 
 
-def read_table(path, required, numeric):
-    """Rows of a CSV file as dicts; numeric columns as floats (NaN for an empty cell)."""
+def read_table(path, required, numeric, present):
+    """Rows of a CSV file as dicts; numeric columns as floats (NaN for an empty cell, which the
+    `present` columns may not have)."""
     if not path.is_file():
         raise InputError(f"{path}: no such file (run hoil_sweep.py first)")
     with open(path, newline="") as f:
@@ -54,6 +55,8 @@ def read_table(path, required, numeric):
                 if column not in row:
                     continue
                 text = row[column].strip()
+                if not text and column in present:
+                    raise InputError(f"{path}: line {number}: column '{column}' is empty")
                 try:
                     row[column] = float(text) if text else math.nan
                 except ValueError:
@@ -85,7 +88,7 @@ def table(results):
         share = f"{100 * final / expert:.1f}" if expert > 0 and final >= 0 else "n/a"
         ratio, _ = mean_std([r["query_ratio"] for r in rows])
         wall, _ = mean_std([r["wall_seconds"] for r in rows])
-        lines.append(f"| {task} | {algo} | {budget} | {len(rows)} | {final:.1f} ± {spread:.1f} | {share} | "
+        lines.append(f"| {task} | {algo} | {budget:g} | {len(rows)} | {final:.1f} ± {spread:.1f} | {share} | "
                      f"{ratio:.3f} | {wall:.0f} |")
     return "\n".join(lines) + "\n"
 
@@ -101,8 +104,9 @@ def seed_curves(curves, task, budget, algo, column):
 
 def band(np, per_seed):
     """Mean and std over seeds on a common grid of steps covered by every seed (interpolated)."""
+    start = max(min(steps) for steps, _ in per_seed.values())
     end = min(max(steps) for steps, _ in per_seed.values())
-    grid = np.array(sorted({x for steps, _ in per_seed.values() for x in steps if x <= end}))
+    grid = np.array(sorted({x for steps, _ in per_seed.values() for x in steps if start <= x <= end}))
     stacked = np.array([np.interp(grid, steps, values) for steps, values in per_seed.values()])
     return grid, stacked.mean(axis=0), stacked.std(axis=0)
 
@@ -130,10 +134,10 @@ def plot_curves(plt, np, results, curves, out):
             value, _ = mean_std([r[column] for r in rows])
             if not math.isnan(value):
                 ax.axhline(value, color="black", linestyle=style, linewidth=1, label=label)
-        ax.set(title=f"{task}, query budget {budget}", xlabel="π2's environment steps",
+        ax.set(title=f"{task}, query budget {budget:g}", xlabel="π2's environment steps",
                ylabel="evaluation return (mean ± std over seeds)")
         ax.legend(fontsize=8)
-        save(plt, fig, out / f"curves-{task}-budget-{budget}.png", written)
+        save(plt, fig, out / f"curves-{task}-budget-{budget:g}.png", written)
     return written
 
 
@@ -170,10 +174,10 @@ def plot_hon(plt, np, curves, out):
                 if per_seed:
                     grid, mean, _ = band(np, per_seed)
                     ax.plot(grid, mean, label=region)
-            ax.set(title=f"{task}, {algo}, budget {budget}: {kind.capitalize()}_H/O/N", xlabel="π2's environment steps",
+            ax.set(title=f"{task}, {algo}, budget {budget:g}: {kind.capitalize()}_H/O/N", xlabel="π2's environment steps",
                    ylim=(0, 1))
             ax.legend(fontsize=8)
-        save(plt, fig, out / f"hon-{task}-{algo}-budget-{budget}.png", written)
+        save(plt, fig, out / f"hon-{task}-{algo}-budget-{budget:g}.png", written)
     return written
 
 
@@ -185,9 +189,10 @@ def main():
     out = a.out or a.results / "plots"
     try:
         results = read_table(a.results / "results.csv", RESULT_COLUMNS,
-                             [c for c in RESULT_COLUMNS if c not in ("task", "algo", "budget", "seed")])
+                             [c for c in RESULT_COLUMNS if c not in ("task", "algo", "seed")], ["budget"])
         curves = read_table(a.results / "curves.csv", CURVE_COLUMNS,
-                            ["env_steps", "eval_return_mean"] + [f"{k}_{r}" for k in ("accuracy", "ratio") for r in HON])
+                            ["budget", "env_steps", "eval_return_mean"] +
+                            [f"{k}_{r}" for k in ("accuracy", "ratio") for r in HON], ["budget", "env_steps"])
     except InputError as e:
         print(f"hoil-plot: {e}", file=sys.stderr)
         return 2

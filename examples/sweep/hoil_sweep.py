@@ -9,8 +9,9 @@ Each cell runs `hoil-mujoco --task T --algo A --seed S --budget B --steps N --ou
 with CELL = RESULTS/T/A/budget-B/seed-S and WORK = RESULTS/T/work (the task's cached expert,
 demonstrations, pi_1 and initial data, shared by its cells). A cell is finished when its
 summary.json holds a final return; finished cells are skipped, so an interrupted sweep resumes
-where it stopped. At most --jobs cells run at once (default: the number of cores); the first cell
-of a task runs alone, because it prepares the task's work folder that the others then read.
+where it stopped (a finished cell whose recorded command differs from this sweep's stops it
+before anything runs). At most --jobs cells run at once (default: the number of cores); while a
+task's work folder is not prepared, one of its cells prepares it before the others start.
 Each cell's output goes to CELL/log.txt. At the end RESULTS/results.csv holds one row per
 finished cell (its summary) and RESULTS/curves.csv every evaluation of every finished cell (its
 metrics.csv), both with the cell's task, algo, budget and seed first; hoil_plot.py draws them.
@@ -63,6 +64,10 @@ class Cell:
     def name(self):
         return f"{self.task}/{self.algo}/{budget_name(self.budget)}/seed-{self.seed}"
 
+    def prepared(self):
+        # initial.h5 is the last thing hoil-mujoco prepares (prepare.json comes first).
+        return (self.work / "initial.h5").exists()
+
     def summary(self):
         """The cell's summary if it finished, else None (missing, partly written or foreign)."""
         try:
@@ -74,6 +79,12 @@ class Cell:
         if summary.get("task") != self.task or summary.get("algo") != self.algo:
             return None
         return summary
+
+    def settings_differ(self, binary, steps, extra):
+        """For a finished cell: its recorded command line, when it differs from this sweep's."""
+        recorded = str(self.summary().get("command_line", ""))
+        wanted = " ".join(self.command(binary, steps, extra)[1:])
+        return None if recorded.split(" ", 1)[1:] == [wanted] else recorded
 
     def command(self, binary, steps, extra):
         return [str(binary), "--task", self.task, "--algo", self.algo, "--seed", str(self.seed), "--budget",
@@ -87,7 +98,7 @@ def run_cell(cell, binary, steps, extra, progress):
         code = subprocess.call(cell.command(binary, steps, extra), stdout=log, stderr=subprocess.STDOUT)
     seconds = time.monotonic() - start
     ok = code == 0 and cell.summary() is not None
-    progress(cell, ok, seconds, code)
+    progress(cell, ok, seconds, f"exit {code}; see {cell.folder / 'log.txt'}")
     return ok
 
 
@@ -149,49 +160,56 @@ def main():
     for b in budgets:
         if not 0 < b <= 1:
             fail(f"--budgets: {b:g} is outside (0, 1]")
-    extra = a.extra[1:] if a.extra[:1] == ["--"] else a.extra
+    if a.extra and a.extra[0] != "--":
+        fail(f"unexpected argument '{a.extra[0]}'; options for hoil-mujoco go after --")
+    extra = a.extra[1:]
     for option in ["--task", "--algo", "--seed", "--budget", "--steps", "--out", "--work"]:
-        if option in extra:
+        if any(token == option or token.startswith(option + "=") for token in extra):
             fail(f"{option} is set by the sweep for each cell; do not pass it after --")
 
     a.results.mkdir(parents=True, exist_ok=True)
-    cells = [Cell(t, al, b, s, a.results) for t in tasks for al in algos for b in budgets for s in seeds]
+    results = a.results.resolve()  # cells' --out and --work, as recorded in their summaries
+    binary = a.binary.resolve()
+    cells = [Cell(t, al, b, s, results) for t in tasks for al in algos for b in budgets for s in seeds]
+    for c in cells:
+        if c.summary() is not None and c.settings_differ(binary, a.steps, extra):
+            fail(f"{c.name()} finished with other settings ({c.settings_differ(binary, a.steps, extra)}); "
+                 f"use another --results folder, or remove {c.folder} to run it again")
     pending = [c for c in cells if c.summary() is None]
     print(f"hoil-sweep: {len(cells)} cells, {len(cells) - len(pending)} finished already (skipped), "
-          f"{len(pending)} to run, {a.jobs} at a time -> {a.results}", flush=True)
+          f"{len(pending)} to run, {a.jobs} at a time -> {results}", flush=True)
 
     lock = threading.Lock()
     done = [0]
     failed = []
 
-    def progress(cell, ok, seconds, code):
+    def progress(cell, ok, seconds, failure):
         with lock:
             done[0] += 1
-            status = "done" if ok else f"FAILED (exit {code}; see {cell.folder / 'log.txt'})"
+            status = "done" if ok else f"FAILED ({failure})"
             print(f"  [{done[0]}/{len(pending)}] {cell.name()}: {status} in {seconds:.0f} s", flush=True)
             if not ok:
                 failed.append(cell)
 
-    # The first pending cell of each task prepares its work folder (unless already prepared);
-    # those run first, in parallel across tasks, then everything else.
+    # The first pending cell of each task whose work folder is not prepared yet prepares it; those
+    # run first, in parallel across tasks, then everything else.
     first, rest, seen = [], [], set()
     for c in pending:
-        prepared = (c.work / "prepare.json").exists()
-        (rest if prepared or c.task in seen else first).append(c)
+        (rest if c.prepared() or c.task in seen else first).append(c)
         seen.add(c.task)
+    run = lambda c: run_cell(c, binary, a.steps, extra, progress)
     with concurrent.futures.ThreadPoolExecutor(max_workers=a.jobs) as pool:
-        list(pool.map(lambda c: run_cell(c, a.binary, a.steps, extra, progress), first))
-        # A task whose preparation failed is not prepared again by every one of its cells.
-        unprepared = {c.task for c in first if c in failed}
+        list(pool.map(run, first))
+        # A task whose preparation failed is not prepared again by every one of its cells at once.
+        preparers = {c.task: c for c in first}
         for c in rest:
-            if c.task in unprepared:
-                progress(c, False, 0, "none: the task's first cell failed")
-        ready = [c for c in rest if c.task not in unprepared]
-        list(pool.map(lambda c: run_cell(c, a.binary, a.steps, extra, progress), ready))
+            if not c.prepared():
+                progress(c, False, 0, f"not run: {c.task} was not prepared; see {preparers[c.task].folder / 'log.txt'}")
+        list(pool.map(run, [c for c in rest if c.prepared()]))
 
-    finished = write_combined(a.results, cells)
-    print(f"hoil-sweep: {finished} of {len(cells)} cells finished; wrote {a.results / 'results.csv'} and "
-          f"{a.results / 'curves.csv'}", flush=True)
+    finished = write_combined(results, cells)
+    print(f"hoil-sweep: {finished} of {len(cells)} cells finished; wrote {results / 'results.csv'} and "
+          f"{results / 'curves.csv'}", flush=True)
     if failed:
         print("hoil-sweep: failed cells: " + ", ".join(c.name() for c in failed), file=sys.stderr)
         return 1

@@ -24,6 +24,7 @@ class evaluator_pack_base<std::index_sequence<I...>, E...> : private pack_elemen
 public:
   // E_k(node_k, context) for each k; a prvalue initialises its element without a copy.
   template <typename Context, typename... Nodes>
+    requires(sizeof...(Nodes) == sizeof...(E))
   evaluator_pack_base(Context& context, const Nodes&... nodes) : pack_element<I, E>{E(nodes, context)}... {}
 
   template <std::size_t K>
