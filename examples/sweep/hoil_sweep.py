@@ -80,9 +80,9 @@ class Cell:
             return None
         return summary
 
-    def settings_differ(self, binary, steps, extra):
-        """For a finished cell: its recorded command line, when it differs from this sweep's."""
-        recorded = str(self.summary().get("command_line", ""))
+    def other_settings(self, summary, binary, steps, extra):
+        """The command line recorded in a finished cell's summary, when its options differ from this sweep's."""
+        recorded = str(summary.get("command_line", ""))
         wanted = " ".join(self.command(binary, steps, extra)[1:])
         return None if recorded.split(" ", 1)[1:] == [wanted] else recorded
 
@@ -171,11 +171,14 @@ def main():
     results = a.results.resolve()  # cells' --out and --work, as recorded in their summaries
     binary = a.binary.resolve()
     cells = [Cell(t, al, b, s, results) for t in tasks for al in algos for b in budgets for s in seeds]
+    pending = []
     for c in cells:
-        if c.summary() is not None and c.settings_differ(binary, a.steps, extra):
-            fail(f"{c.name()} finished with other settings ({c.settings_differ(binary, a.steps, extra)}); "
+        summary = c.summary()
+        if summary is None:
+            pending.append(c)
+        elif recorded := c.other_settings(summary, binary, a.steps, extra):
+            fail(f"{c.name()} finished with other settings ({recorded}); "
                  f"use another --results folder, or remove {c.folder} to run it again")
-    pending = [c for c in cells if c.summary() is None]
     print(f"hoil-sweep: {len(cells)} cells, {len(cells) - len(pending)} finished already (skipped), "
           f"{len(pending)} to run, {a.jobs} at a time -> {results}", flush=True)
 
@@ -197,7 +200,9 @@ def main():
     for c in pending:
         (rest if c.prepared() or c.task in seen else first).append(c)
         seen.add(c.task)
-    run = lambda c: run_cell(c, binary, a.steps, extra, progress)
+    def run(cell):
+        return run_cell(cell, binary, a.steps, extra, progress)
+
     with concurrent.futures.ThreadPoolExecutor(max_workers=a.jobs) as pool:
         list(pool.map(run, first))
         # A task whose preparation failed is not prepared again by every one of its cells at once.
