@@ -12,3 +12,4 @@ hoil_benchmark(hoil_bench_losses bench_losses.cpp)
 hoil_benchmark(hoil_bench_env bench_env.cpp)
 # PPO end to end, in the same binary as the environment benchmarks (BM_RawMjStep is its floor).
 hoil_benchmark(hoil_bench_e2e bench_e2e.cpp bench_env.cpp)
+hoil_benchmark(hoil_bench_arcade bench_arcade.cpp)

@@ -41,6 +41,33 @@ if(HOIL_BUILD_TESTS)
   set_tests_properties(example_unknown_task PROPERTIES PASS_REGULAR_EXPRESSION "unknown MuJoCo task 'Cheetah'")
 endif()
 
+# hoil-atari: the pixel -> RAM setting on the built-in arcade games.
+hoil_example(hoil-atari atari/main.cpp)
+target_link_libraries(hoil-atari PRIVATE nlohmann_json::nlohmann_json)
+if(HOIL_BUILD_TESTS)
+  set(atari_dir ${CMAKE_CURRENT_BINARY_DIR}/example_atari)
+  add_test(NAME example_atari_list_games COMMAND hoil-atari --list-games)
+  set_tests_properties(example_atari_list_games PROPERTIES PASS_REGULAR_EXPRESSION "^bricks\ndodge\nclimb\n$")
+  add_test(NAME example_atari_expert COMMAND hoil-atari --game dodge --algo expert --eval-episodes 2 --out ${atari_dir}/expert)
+  set_tests_properties(example_atari_expert PROPERTIES PASS_REGULAR_EXPRESSION "dodge: expert .* random .* over 2 games")
+  add_test(NAME example_atari_ppo
+           COMMAND hoil-atari --game bricks --algo ppo --steps 8192 --eval-every 8192 --eval-episodes 1 --out ${atari_dir}/ppo)
+  set_tests_properties(example_atari_ppo PROPERTIES PASS_REGULAR_EXPRESSION "done: ppo on bricks, final eval score")
+  add_test(NAME example_atari_unknown_game COMMAND hoil-atari --game pong --algo ppo --out ${atari_dir}/unused)
+  set_tests_properties(example_atari_unknown_game PROPERTIES PASS_REGULAR_EXPRESSION "unknown built-in game 'pong'; the games are bricks, dodge, climb")
+  add_test(NAME example_atari_tpil_not_offered COMMAND hoil-atari --game climb --algo tpil --out ${atari_dir}/unused)
+  set_tests_properties(example_atari_tpil_not_offered PROPERTIES PASS_REGULAR_EXPRESSION "--algo tpil is not available on the arcade games")
+  # The HOIL process, briefly: data, D1/g1 on the screens, pi_2 on the RAM.
+  add_test(NAME example_atari_iwre
+           COMMAND hoil-atari --game dodge --algo iwre --steps 4096 --episodes 2 --pretrain-epochs 1 --eval-every 4096
+                   --eval-episodes 1 --out ${atari_dir}/iwre)
+  set_tests_properties(example_atari_iwre PROPERTIES PASS_REGULAR_EXPRESSION "done: iwre on dodge, final eval score")
+  add_test(NAME example_atari_bad_epsilon COMMAND hoil-atari --game climb --algo iwre --pi1-epsilon 1.5 --out ${atari_dir}/unused)
+  set_tests_properties(example_atari_bad_epsilon PROPERTIES PASS_REGULAR_EXPRESSION "--pi1-epsilon 1.5 is outside \\[0, 1\\]")
+  add_test(NAME example_atari_unknown_algo COMMAND hoil-atari --game climb --algo dagger --out ${atari_dir}/unused)
+  set_tests_properties(example_atari_unknown_algo PROPERTIES PASS_REGULAR_EXPRESSION "unknown algorithm 'dagger'")
+endif()
+
 # hoil-mujoco: the HOIL process with any algorithm on any MuJoCo task (one unit per task).
 hoil_executable(hoil-mujoco mujoco/main.cpp mujoco/task_hopper.cpp mujoco/task_walker2d.cpp mujoco/task_swimmer.cpp
                 mujoco/task_reacher.cpp mujoco/task_humanoid.cpp)

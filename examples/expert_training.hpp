@@ -45,51 +45,19 @@ TrainingResult train_expert(const ExpertRun& o) {
   if (o.normalize_rewards) settings.normalize_rewards = *o.normalize_rewards;
   Agent agent(std::vector<Env>(o.copies), settings, o.seed, o.steps);
 
-  std::filesystem::create_directories(o.out);
-  std::ofstream csv(o.out / "metrics.csv");
-  csv << "env_steps,wall_seconds,eval_return_mean,eval_return_std,train_return_mean\n";
   std::printf("expert: PPO on %s (full observation %zu, actions %zu), %llu steps, seed %llu, %zu copies\n",
               std::string(Task::name).c_str(), n, a, static_cast<unsigned long long>(o.steps),
               static_cast<unsigned long long>(o.seed), o.copies);
-  double train_return = std::nan("");
   const Evaluations evaluations{.every = o.eval_every, .episodes = o.eval_episodes, .seed = 1'000'000 + o.seed};
-  const TrainingLoop loop{.env_steps = [&] { return agent.env_steps(); },
-                          .iterate =
-                              [&] {
-                                const rl::PpoIteration it = agent.iterate();
-                                if (it.episodes_finished > 0) train_return = it.episode_return_mean;
-                              },
-                          .evaluate = [&] { return agent.evaluate(Env{}, evaluations.episodes, evaluations.seed); },
-                          .save_best = [&] { agent.save_policy(o.out / "policy"); },
-                          .extra = [&] { return csv_number(train_return); }};
-  const TrainingResult r = loop.run(o.steps, evaluations, csv);
-  agent.save_policy(o.out / "policy_final");
-  const nlohmann::json summary = {
+  const TrainingResult r = train_ppo(
+      agent, o.steps, evaluations, [&] { return agent.evaluate(Env{}, evaluations.episodes, evaluations.seed); }, o.out);
+  nlohmann::json summary = training_summary(r, agent.env_steps(), o.eval_episodes);
+  summary.update({
       {"task", Task::name},
       {"seed", o.seed},
-      {"env_steps", agent.env_steps()},
-      {"wall_seconds", r.wall_seconds},
-      {"env_steps_per_second", double(agent.env_steps()) / r.wall_seconds},
-      {"eval_return_mean", r.last.mean},
-      {"eval_return_std", r.last.std},
-      {"eval_episodes", o.eval_episodes},
-      {"best_eval_return_mean", r.best.mean},
-      {"best_eval_return_std", r.best.std},
-      {"best_env_steps", r.best_env_steps},
       {"copies", o.copies},
       {"threads", o.threads},
-      {"ppo",
-       {{"rollout_steps", settings.rollout_steps},
-        {"minibatch_size", settings.minibatch_size},
-        {"epochs", settings.epochs},
-        {"gamma", settings.gamma},
-        {"gae_lambda", settings.gae_lambda},
-        {"clip", settings.clip},
-        {"learning_rate", settings.learning_rate},
-        {"entropy_coefficient", settings.entropy_coefficient},
-        {"max_gradient_norm", settings.max_gradient_norm},
-        {"normalize_observations", settings.normalize_observations},
-        {"normalize_rewards", settings.normalize_rewards}}}};
+      {"ppo", ppo_settings_json(settings)}});
   std::ofstream(o.out / "summary.json") << summary.dump(2) << '\n';
   std::printf("done: final eval return %.1f +- %.1f, best %.1f +- %.1f at %llu steps, %.0f steps/s;\n"
               "wrote %s/{policy (best),policy_final,metrics.csv,summary.json}\n",

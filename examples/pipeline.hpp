@@ -15,6 +15,7 @@
 #include <functional>
 #include <limits>
 #include <numeric>
+#include <optional>
 #include <span>
 #include <string>
 #include <vector>
@@ -25,6 +26,7 @@
 #include <hoil/nn/mlp.hpp>
 #include <hoil/process/adversarial_imitation.hpp>
 #include <hoil/process/hoil_data.hpp>
+#include <hoil/process/learner_settings.hpp>
 
 #include "ppo_defaults.hpp"
 
@@ -147,6 +149,93 @@ data::Dataset record_episodes(Act&& act, std::size_t episodes, std::uint64_t see
     std::fflush(stdout);
   }
   return dataset;
+}
+
+// PPO trained with periodic deterministic evaluations (`evaluate()`: each episode's return), as
+// hoil-expert and hoil-atari's PPO-RAM train: DIR/metrics.csv (env_steps, wall_seconds,
+// eval_return_mean, eval_return_std, train_return_mean), DIR/policy (the best evaluated) and
+// DIR/policy_final.
+template <typename Agent, typename Evaluate>
+TrainingResult train_ppo(Agent& agent, std::uint64_t steps, const Evaluations& evaluations, Evaluate&& evaluate,
+                         const std::filesystem::path& out) {
+  std::filesystem::create_directories(out);
+  std::ofstream csv(out / "metrics.csv");
+  csv << "env_steps,wall_seconds,eval_return_mean,eval_return_std,train_return_mean\n";
+  double train_return = std::nan("");
+  const TrainingLoop loop{.env_steps = [&] { return agent.env_steps(); },
+                          .iterate =
+                              [&] {
+                                const rl::PpoIteration it = agent.iterate();
+                                if (it.episodes_finished > 0) train_return = it.episode_return_mean;
+                              },
+                          .evaluate = evaluate,
+                          .save_best = [&] { agent.save_policy(out / "policy"); },
+                          .extra = [&] { return csv_number(train_return); }};
+  const TrainingResult r = loop.run(steps, evaluations, csv);
+  agent.save_policy(out / "policy_final");
+  return r;
+}
+
+// The fields every training summary.json has.
+inline nlohmann::json training_summary(const TrainingResult& r, std::uint64_t env_steps, std::size_t eval_episodes) {
+  return {{"env_steps", env_steps},
+          {"wall_seconds", r.wall_seconds},
+          {"env_steps_per_second", double(env_steps) / r.wall_seconds},
+          {"eval_return_mean", r.last.mean},
+          {"eval_return_std", r.last.std},
+          {"eval_episodes", eval_episodes},
+          {"best_eval_return_mean", r.best.mean},
+          {"best_eval_return_std", r.best.std},
+          {"best_env_steps", r.best_env_steps}};
+}
+
+// The metrics.csv of a HOIL learner: the TrainingLoop's columns, then the queries so far and
+// the last H/O/N figures (accuracy and ratio of each region; empty until diagnostics ran).
+inline constexpr const char* learner_metrics_header =
+    "env_steps,wall_seconds,eval_return_mean,eval_return_std,queries,accuracy_H,accuracy_O,accuracy_N,ratio_H,"
+    "ratio_O,ratio_N\n";
+
+inline std::string learner_metrics_columns(std::uint64_t queries, const std::optional<process::RegionFigures>& regions) {
+  std::string row = std::to_string(queries);
+  for (std::size_t k = 0; k < 3; ++k) row += ',' + csv_number(regions ? regions->accuracy[k] : std::nan(""));
+  for (std::size_t k = 0; k < 3; ++k) row += ',' + csv_number(regions ? regions->ratio[k] : std::nan(""));
+  return row;
+}
+
+// What a summary.json records of PPO's settings and of a HOIL learner's.
+inline nlohmann::json ppo_settings_json(const rl::PpoSettings& s) {
+  return {{"rollout_steps", s.rollout_steps},
+          {"minibatch_size", s.minibatch_size},
+          {"epochs", s.epochs},
+          {"gamma", s.gamma},
+          {"gae_lambda", s.gae_lambda},
+          {"clip", s.clip},
+          {"value_coefficient", s.value_coefficient},
+          {"entropy_coefficient", s.entropy_coefficient},
+          {"learning_rate", s.learning_rate},
+          {"decay_learning_rate", s.decay_learning_rate},
+          {"max_gradient_norm", s.max_gradient_norm},
+          {"normalize_observations", s.normalize_observations},
+          {"normalize_rewards", s.normalize_rewards},
+          {"threads", s.threads}};
+}
+
+inline nlohmann::json learner_settings_json(const process::LearnerSettings& s) {
+  return {{"ppo", ppo_settings_json(s.ppo)},
+          {"discriminator",
+           {{"learning_rate", s.discriminator.learning_rate}, {"minibatch_size", s.discriminator.minibatch_size},
+            {"discriminator_every", s.discriminator.discriminator_every}}},
+          {"budget", s.budget.describe()},
+          {"weight_bound", s.weight_bound},
+          {"coverage_target", s.rejection.coverage},
+          {"coverage_lambda", s.rejection.lambda},
+          {"expert_pretraining_epochs", s.expert_pretraining.epochs},
+          {"policy_pretraining_epochs", s.policy_pretraining.epochs},
+          {"query_buffer", s.query_buffer},
+          {"query_epochs", s.query_epochs},
+          {"query_threshold", s.query_threshold},
+          {"adopt_latent_demonstrations", s.adopt_latent_demonstrations},
+          {"diagnostics_every", s.diagnostics_every}};
 }
 
 // GAIL on one view of a MuJoCo task: how the HOIL process trains pi_1 on O_E (paper section 3.2),

@@ -5,6 +5,7 @@ set -euo pipefail
 
 packages=(
   g++ cmake make            # the toolchain
+  clang libclang-rt-14-dev  # the fuzz targets (tests/fuzz): clang 14 and its libFuzzer and sanitizer runtimes
   libeigen3-dev             # Eigen 3.4
   libmujoco-dev             # MuJoCo 2.2
   libqhull-dev libgl-dev    # named by Debian's MuJoCo CMake config (include dir, OpenGL)

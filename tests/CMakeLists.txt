@@ -11,6 +11,22 @@ function(hoil_add_test name source)
   endif()
 endfunction()
 
+# The optional ALE adapter (hoil/env/ale.hpp) is tested only where ALE's C++ library is installed
+# (e.g. -DCMAKE_PREFIX_PATH=<ALE prefix>). Its config exports <prefix>/include/ale while its headers
+# include "ale/...", so hoil_test_ale adds <prefix>/include too.
+find_package(ale CONFIG QUIET)
+if(ale_FOUND)
+  get_target_property(ale_include_dirs ale::ale-lib INTERFACE_INCLUDE_DIRECTORIES)
+  set(ale_include_parents)
+  foreach(dir IN LISTS ale_include_dirs)
+    cmake_path(GET dir PARENT_PATH parent)
+    list(APPEND ale_include_parents ${parent})
+  endforeach()
+  add_library(hoil_test_ale INTERFACE)
+  target_link_libraries(hoil_test_ale INTERFACE ale::ale-lib)
+  target_include_directories(hoil_test_ale SYSTEM INTERFACE ${ale_include_parents})
+endif()
+
 add_subdirectory(core)
 add_subdirectory(nn)
 add_subdirectory(loss)
@@ -21,8 +37,22 @@ add_subdirectory(process)
 add_subdirectory(compile_fail)
 add_subdirectory(package)
 
+# libFuzzer targets of the file loaders (tests/fuzz), for clang only: GCC has no libFuzzer.
+option(HOIL_BUILD_FUZZERS "Build the libFuzzer targets of the file loaders (needs clang)" OFF)
+if(HOIL_BUILD_FUZZERS)
+  if(CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    add_subdirectory(fuzz)
+  else()
+    message(WARNING "HOIL_BUILD_FUZZERS is ignored: the fuzz targets need clang, the compiler is "
+                    "${CMAKE_CXX_COMPILER_ID} (configure with CXX=clang++)")
+  endif()
+endif()
+
 # Every public header compiles on its own (and twice in one unit: its include guard works).
 file(GLOB_RECURSE public_headers CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/include/hoil/*.hpp)
+if(NOT ale_FOUND)
+  list(FILTER public_headers EXCLUDE REGEX "/include/hoil/env/ale\\.hpp$")
+endif()
 set(header_units)
 foreach(header IN LISTS public_headers)
   file(RELATIVE_PATH relative ${PROJECT_SOURCE_DIR}/include ${header})
@@ -32,7 +62,7 @@ foreach(header IN LISTS public_headers)
   list(APPEND header_units ${unit_file})
 endforeach()
 add_library(hoil_header_units OBJECT EXCLUDE_FROM_ALL ${header_units})
-target_link_libraries(hoil_header_units PRIVATE hoil::hoil)
+target_link_libraries(hoil_header_units PRIVATE hoil::hoil $<TARGET_NAME_IF_EXISTS:hoil_test_ale>)
 target_compile_options(hoil_header_units PRIVATE ${HOIL_WARNINGS})
 add_test(NAME headers_compile_alone
          COMMAND ${CMAKE_COMMAND} --build ${PROJECT_BINARY_DIR} --target hoil_header_units)

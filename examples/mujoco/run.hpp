@@ -30,25 +30,6 @@ inline process::LearnerSettings learner_settings(const MujocoOptions& o) {
   return s;
 }
 
-inline nlohmann::json settings_json(const process::LearnerSettings& s) {
-  return {{"ppo",
-           {{"rollout_steps", s.ppo.rollout_steps}, {"minibatch_size", s.ppo.minibatch_size}, {"epochs", s.ppo.epochs},
-            {"gamma", s.ppo.gamma}, {"gae_lambda", s.ppo.gae_lambda}, {"clip", s.ppo.clip},
-            {"learning_rate", s.ppo.learning_rate}, {"threads", s.ppo.threads}}},
-          {"discriminator",
-           {{"learning_rate", s.discriminator.learning_rate}, {"minibatch_size", s.discriminator.minibatch_size},
-            {"discriminator_every", s.discriminator.discriminator_every}}},
-          {"budget", s.budget.describe()},
-          {"weight_bound", s.weight_bound},
-          {"coverage_target", s.rejection.coverage},
-          {"coverage_lambda", s.rejection.lambda},
-          {"expert_pretraining_epochs", s.expert_pretraining.epochs},
-          {"policy_pretraining_epochs", s.policy_pretraining.epochs},
-          {"query_buffer", s.query_buffer},
-          {"query_epochs", s.query_epochs},
-          {"query_threshold", s.query_threshold},
-          {"adopt_latent_demonstrations", s.adopt_latent_demonstrations}};
-}
 
 template <typename Task, typename Algorithm>
 int run_learner(const MujocoOptions& o, const Prepared& prepared) {
@@ -62,8 +43,7 @@ int run_learner(const MujocoOptions& o, const Prepared& prepared) {
 
   std::filesystem::create_directories(o.out);
   std::ofstream csv(o.out / "metrics.csv");
-  csv << "env_steps,wall_seconds,eval_return_mean,eval_return_std,queries,accuracy_H,accuracy_O,accuracy_N,ratio_H,"
-         "ratio_O,ratio_N\n";
+  csv << learner_metrics_header;
   std::optional<process::RegionFigures> regions;
   const Evaluations evaluations{.every = o.eval_every, .episodes = o.eval_episodes, .seed = 2'000'000};
   const TrainingLoop loop{
@@ -75,13 +55,7 @@ int run_learner(const MujocoOptions& o, const Prepared& prepared) {
           },
       .evaluate = [&] { return learner.evaluate(Env{}, evaluations.episodes, evaluations.seed); },
       .save_best = {},
-      .extra =
-          [&] {
-            std::string row = std::to_string(learner.queries());
-            for (std::size_t k = 0; k < 3; ++k) row += ',' + csv_number(regions ? regions->accuracy[k] : std::nan(""));
-            for (std::size_t k = 0; k < 3; ++k) row += ',' + csv_number(regions ? regions->ratio[k] : std::nan(""));
-            return row;
-          }};
+      .extra = [&] { return learner_metrics_columns(learner.queries(), regions); }};
   const TrainingResult r = loop.run(o.steps, evaluations, csv, [&] { return learner.finished(); });
   learner.save_policy(o.out / "policy");
 
@@ -101,7 +75,7 @@ int run_learner(const MujocoOptions& o, const Prepared& prepared) {
                                   {"eval_episodes", o.eval_episodes},
                                   {"queries", learner.queries()},
                                   {"query_ratio", steps > 0 ? double(learner.queries()) / steps : 0.0},
-                                  {"settings", settings_json(settings)},
+                                  {"settings", learner_settings_json(settings)},
                                   {"command_line", o.command_line}};
   std::ofstream(o.out / "summary.json") << summary.dump(2) << '\n';
   std::printf("done: %s on %s, final eval return %.1f +- %.1f (expert %.1f, pi_1 %.1f), %llu queries, %.0f s; wrote %s\n",

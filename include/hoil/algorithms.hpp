@@ -51,6 +51,12 @@ using all_algorithms = algorithm_list<algo::IWRE, algo::GAIL, algo::IW, algo::GA
                                       algo::GAMA, algo::BC, algo::LBC, algo::PPO_TrueReward>;
 }  // namespace detail
 
+// A run-time choice among some of the algorithms, for a program whose environment not every
+// learner supports: AlgorithmList<algo::IWRE, algo::GAIL>::dispatch(name, f) as with_algorithm,
+// and ::names.
+template <typename... Algorithms>
+using AlgorithmList = detail::algorithm_list<Algorithms...>;
+
 // The names the algorithms answer to ("iwre", "gail", ...), in the paper's order.
 inline constexpr auto algorithm_names = detail::all_algorithms::names;
 

@@ -1,9 +1,14 @@
 // The archive format on its own: every element type round-trips, fields are looked up by name,
 // type and length, and each kind of damage gives its own message naming the file.
 #include <cstdint>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
+#include <limits>
+#include <span>
 #include <string>
+#include <string_view>
 #include <unistd.h>
 #include <vector>
 
@@ -92,6 +97,124 @@ void version_and_byte_order() {
   HOIL_CHECK_THROWS(file_error, ArchiveReader{file}, "format version 99, this build reads version 1");
 }
 
+std::vector<std::byte> file_bytes(const fs::path& file) {
+  std::ifstream in(file, std::ios::binary);
+  const std::vector<char> chars((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const auto bytes = std::as_bytes(std::span(chars));
+  return {bytes.begin(), bytes.end()};
+}
+
+// An archive of `body` (entries as the writer lays them out), with a correct header and CRC.
+std::vector<std::byte> framed(const std::vector<std::byte>& body, std::uint32_t entries) {
+  std::vector<std::byte> bytes;
+  const auto append = [&](const auto& value) {
+    const auto* p = reinterpret_cast<const std::byte*>(&value);
+    bytes.insert(bytes.end(), p, p + sizeof value);
+  };
+  for (const char c : detail::archive_magic) bytes.push_back(static_cast<std::byte>(c));
+  append(detail::archive_version);
+  append(detail::archive_byte_order);
+  append(static_cast<std::uint64_t>(body.size()));
+  append(entries);
+  bytes.insert(bytes.end(), body.begin(), body.end());
+  append(crc32(bytes));
+  return bytes;
+}
+
+// The same archive from memory and from its file: the same fields, the same refusals, and the
+// name given in place of the path.
+void from_bytes() {
+  ArchiveWriter writer;
+  writer.add<float>("f", std::vector<float>{1.5f, -2.0f});
+  writer.add_text("note", "seed 7");
+  const fs::path file = scratch("bytes.hoil");
+  writer.write(file);
+  const std::vector<std::byte> bytes = file_bytes(file);
+  const ArchiveReader reader(bytes, "in-memory.hoil");
+  HOIL_CHECK(reader.path() == "in-memory.hoil");
+  HOIL_CHECK(reader.values<float>("f") == (std::vector<float>{1.5f, -2.0f}));
+  HOIL_CHECK(reader.text("note") == "seed 7");
+  HOIL_CHECK_THROWS(file_error, (void)reader.values<float>("g"), "'in-memory.hoil': field 'g' is missing");
+  std::vector<std::byte> flipped = bytes;
+  flipped[40] ^= std::byte{1};
+  HOIL_CHECK_THROWS(file_error, (ArchiveReader{flipped, "in-memory.hoil"}), "cannot load 'in-memory.hoil': checksum");
+  HOIL_CHECK_THROWS(file_error, (ArchiveReader{std::span(bytes).first(10), "cut.hoil"}), "'cut.hoil': truncated");
+  HOIL_CHECK_THROWS(file_error, (ArchiveReader{std::span<const std::byte>{}, "none.hoil"}), "the file is empty");
+}
+
+// Regression: a directory was opened as a file, its size read as -1, and loading it threw
+// std::bad_alloc instead of a file_error.
+void directory_is_refused() {
+  const fs::path folder = scratch("a-folder.hoil");
+  fs::create_directories(folder);
+  HOIL_CHECK_THROWS(file_error, ArchiveReader{folder}, "a-folder.hoil': not a regular file");
+  HOIL_CHECK_THROWS(file_error, ArchiveReader{scratch("absent.hoil")}, "cannot open the file (No such file");
+}
+
+// Regression: header + trailer + a declared body length near 2^64 wrapped around, and the
+// message called a truncated file one with trailing bytes "of 16 bytes".
+void body_length_near_two_to_the_64() {
+  ArchiveWriter writer;
+  writer.add_text("x", "y");
+  const fs::path file = scratch("length.hoil");
+  writer.write(file);
+  std::vector<std::byte> bytes = file_bytes(file);
+  const std::uint64_t huge = ~std::uint64_t{0} - 15;  // 32 + huge wraps to 16
+  std::memcpy(bytes.data() + 16, &huge, sizeof huge);
+  HOIL_CHECK_THROWS(file_error, (ArchiveReader{bytes, "length.hoil"}),
+                    "truncated: the header declares a body of 18446744073709551600 bytes");
+  const std::uint64_t longer = bytes.size();  // declares more than the file has: truncated
+  std::memcpy(bytes.data() + 16, &longer, sizeof longer);
+  HOIL_CHECK_THROWS(file_error, (ArchiveReader{bytes, "length.hoil"}), "truncated: the header declares");
+  const std::uint64_t shorter = 1;
+  std::memcpy(bytes.data() + 16, &shorter, sizeof shorter);
+  HOIL_CHECK_THROWS(file_error, (ArchiveReader{bytes, "length.hoil"}), "trailing bytes: the header declares 33 bytes");
+}
+
+// Entries the writer cannot make are refused even under a valid checksum.
+void malformed_entries() {
+  const auto entry = [](std::uint16_t name_length, std::string_view name, std::uint8_t type, std::uint64_t count) {
+    std::vector<std::byte> body;
+    const auto append = [&](const auto& value) {
+      const auto* p = reinterpret_cast<const std::byte*>(&value);
+      body.insert(body.end(), p, p + sizeof value);
+    };
+    append(name_length);
+    for (const char c : name) body.push_back(static_cast<std::byte>(c));
+    append(type);
+    append(count);
+    return body;
+  };
+  HOIL_CHECK_THROWS(file_error, (ArchiveReader{framed(entry(0, "", 1, 0), 1), "a.hoil"}), "entry 0 has an empty name");
+  HOIL_CHECK_THROWS(file_error, (ArchiveReader{framed(entry(1, "x", 9, 0), 1), "a.hoil"}), "field 'x' has an unknown type code");
+  // A count of 2^60 float64 values in a file of a few bytes is refused before anything is sized from it.
+  HOIL_CHECK_THROWS(file_error, (ArchiveReader{framed(entry(1, "x", 2, std::uint64_t{1} << 60), 1), "a.hoil"}),
+                    "field 'x' overruns the file");
+  HOIL_CHECK_THROWS(file_error, (ArchiveReader{framed(entry(200, "x", 2, 0), 1), "a.hoil"}),
+                    "entry 0 overruns the file while reading its name");
+  HOIL_CHECK_THROWS(file_error, (ArchiveReader{framed(entry(1, "x", 2, 0), 2), "a.hoil"}),
+                    "entry 1 overruns the file while reading its name length");
+  std::vector<std::byte> twice = entry(1, "x", 6, 0);
+  const std::vector<std::byte> again = entry(1, "x", 6, 0);
+  twice.insert(twice.end(), again.begin(), again.end());
+  HOIL_CHECK_THROWS(file_error, (ArchiveReader{framed(twice, 2), "a.hoil"}), "field 'x' appears twice");
+  HOIL_CHECK_THROWS(file_error, (ArchiveReader{framed(twice, 1), "a.hoil"}), "bytes left over after the last entry");
+}
+
+void finite_values() {
+  ArchiveWriter writer;
+  writer.add<double>("ok", std::vector<double>{1.0, -2.0});
+  writer.add<float>("nan", std::vector<float>{0.0f, std::numeric_limits<float>::quiet_NaN()});
+  writer.add<double>("inf", std::vector<double>{-std::numeric_limits<double>::infinity()});
+  const fs::path file = scratch("finite.hoil");
+  writer.write(file);
+  const ArchiveReader reader(file);
+  HOIL_CHECK(reader.finite_values<double>("ok", 2) == (std::vector<double>{1.0, -2.0}));
+  HOIL_CHECK_THROWS(file_error, (void)reader.finite_values<float>("nan"), "field 'nan' [1] is nan; every value must be finite");
+  HOIL_CHECK_THROWS(file_error, (void)reader.finite_values<double>("inf"), "field 'inf' [0] is -inf");
+  HOIL_CHECK_THROWS(file_error, (void)reader.finite_values<double>("ok", 3), "has 2 values, expected 3");
+}
+
 }  // namespace
 
 int main() {
@@ -101,6 +224,11 @@ int main() {
     writer_refuses_bad_names();
     write_is_atomic();
     version_and_byte_order();
+    from_bytes();
+    directory_is_refused();
+    body_length_near_two_to_the_64();
+    malformed_entries();
+    finite_values();
   });
   fs::remove_all(scratch("x").parent_path());
   return status;

@@ -3,8 +3,11 @@
 // truncated at many lengths, a flipped byte anywhere; and, in files altered with HDF5 and sealed
 // again (so that the reader's own checks must find them), a missing group, dataset or attribute,
 // wrong shapes, wrong element types, NaN, a flag of 2, totals that do not add up.
+#include <array>
 #include <cmath>
+#include <cstdint>
 #include <limits>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -229,6 +232,74 @@ void structural_faults(const hoil::test::ScratchFolder& folder, const std::files
                 "format version 2, this build reads version 1");
 }
 
+// Files a forger could make (altered with HDF5, sealed again) that the reader must refuse before
+// it sizes or follows anything from them.
+void forged_faults(const hoil::test::ScratchFolder& folder, const std::filesystem::path& good) {
+  // Regression: a dataset can declare a shape without storing it (HDF5 allocates storage late).
+  // Episode 2 claiming 2^40 steps, with an expert view of (2^40 + 1, 3) declared and never
+  // written, had the reader allocate 13 TB for it (std::bad_alloc, or an abort under ASan).
+  refused_after(folder, good, "declared-not-stored",
+                [](hid_t f) {
+                  write_int_attribute(f, "episode_2", "total_steps", std::int64_t{1} << 40);
+                  H5Ldelete(f, "episode_2/observations/expert", H5P_DEFAULT);
+                  const std::array<hsize_t, 2> dims = {(hsize_t{1} << 40) + 1, 3};
+                  const h5::Handle space = h5::dataspace(H5Screate_simple(2, dims.data(), nullptr));
+                  const h5::Handle set = h5::dataset(H5Dcreate2(f, "episode_2/observations/expert", H5T_IEEE_F32LE,
+                                                                space.get(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT));
+                  if (!set.valid()) throw std::runtime_error("cannot create the declared dataset");
+                },
+                "episode_2/observations/expert: stores 0 bytes, its shape needs 13194139533324");
+  // hoil writes datasets whole and uncompressed: a compressed one is not its file.
+  refused_after(folder, good, "compressed",
+                [](hid_t f) {
+                  H5Ldelete(f, "episode_0/rewards", H5P_DEFAULT);
+                  const hsize_t steps = 5;
+                  const h5::Handle space = h5::dataspace(H5Screate_simple(1, &steps, nullptr));
+                  const h5::Handle create = h5::property_list(H5Pcreate(H5P_DATASET_CREATE));
+                  H5Pset_chunk(create.get(), 1, &steps);
+                  H5Pset_deflate(create.get(), 9);
+                  const h5::Handle set = h5::dataset(H5Dcreate2(f, "episode_0/rewards", H5T_IEEE_F64LE, space.get(),
+                                                                H5P_DEFAULT, create.get(), H5P_DEFAULT));
+                  const std::vector<double> zeros(5, 0.0);
+                  H5Dwrite(set.get(), H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, zeros.data());
+                },
+                "its shape needs 40 (hoil writes every dataset whole and uncompressed)");
+  // Links hoil does not write are not followed: a soft link can loop, an external one would
+  // have HDF5 open whatever file it names.
+  refused_after(folder, good, "soft-link",
+                [](hid_t f) {
+                  H5Ldelete(f, "episode_1", H5P_DEFAULT);
+                  H5Lcreate_soft("/episode_0", f, "episode_1", H5P_DEFAULT, H5P_DEFAULT);
+                },
+                "episode_1: is a soft or external link, not a group");
+  refused_after(folder, good, "external-link",
+                [](hid_t f) {
+                  H5Ldelete(f, "episode_2/rewards", H5P_DEFAULT);
+                  H5Lcreate_external("/nonexistent/other.h5", "/rewards", f, "episode_2/rewards", H5P_DEFAULT,
+                                     H5P_DEFAULT);
+                },
+                "episode_2/rewards: is a soft or external link, not a dataset");
+
+  // Regression: read_info accepted discrete actions of size 1, so that
+  // read_dataset(path, read_info(path).spec) threw invalid_argument about its own argument.
+  const auto one_action = folder / "one-action.hdf5";
+  std::filesystem::copy_file(good, one_action, std::filesystem::copy_options::overwrite_existing);
+  {
+    const h5::QuietErrors quiet;
+    hoil::test::tamper(one_action, [](hid_t f) {
+      H5Adelete(f, "action_kind");
+      const h5::Handle type = h5::string_type(8);
+      const h5::Handle space = h5::dataspace(H5Screate(H5S_SCALAR));
+      const h5::Handle attr = h5::attribute(H5Acreate2(f, "action_kind", type.get(), space.get(), H5P_DEFAULT, H5P_DEFAULT));
+      H5Awrite(attr.get(), type.get(), "discrete");
+      write_int_attribute(f, ".", "action_size", 1);
+    });
+  }
+  HOIL_CHECK_THROWS(hoil::file_error, (void)hoil::data::read_info(one_action),
+                    "attribute 'action_size' is 1, expected >= 2 for discrete actions");
+  HOIL_CHECK_THROWS(hoil::file_error, (void)hoil::data::read_info(one_action), one_action.string());
+}
+
 }  // namespace
 
 int main() {
@@ -239,5 +310,6 @@ int main() {
     (void)hoil::data::read_dataset(good, spec);
     whole_file_faults(folder, good);
     structural_faults(folder, good);
+    forged_faults(folder, good);
   });
 }

@@ -1,7 +1,10 @@
 // Conv2d against a direct convolution loop (an independent reference for the im2col layout),
 // finite-difference checks of small conv stacks, and the Nature CNN's shapes and gradients.
+#include <vector>
+
 #include "check.hpp"
 #include "gradient_check.hpp"
+#include "hoil/nn/beside.hpp"
 #include "hoil/nn/conv2d.hpp"
 #include "hoil/nn/dense.hpp"
 #include "hoil/nn/nature_cnn.hpp"
@@ -53,6 +56,29 @@ void conv_stack_gradients() {
   }
 }
 
+void convolution_beside_extra_rows() {
+  // (image; two extra rows): the convolutions see the image, the extra rows reach the dense layer.
+  using Net = Sequential<RealInput, Beside<Conv2d<double, 9, 8, 3, 4, 3, 2, Relu>, 2>,
+                         Beside<Conv2d<double, 4, 3, 4, 5, 2, 1, Tanh>, 2>, Dense<double, 3 * 2 * 5 + 2, 2, Identity>>;
+  static_assert(Net::input_size == 9 * 8 * 3 + 2);
+  Net net(23);
+  Rng rng(24);
+  const Matrix<double> x = test::random_matrix(Net::input_size, 3, rng);
+  test::check_parameter_gradients("convolutions beside extra rows: parameters", net, x, rng);
+  test::check_input_gradients("convolutions beside extra rows: inputs", net, x, rng);
+  // The extra rows pass unchanged: the first stage's output ends with them.
+  Beside<Conv2d<double, 9, 8, 3, 4, 3, 2, Relu>, 2> stage;
+  std::vector<double> parameters(decltype(stage)::parameter_count, 0.1);
+  Matrix<double> out;
+  stage.forward(parameters.data(), x, out);
+  HOIL_CHECK(out.rows() == Eigen::Index(4 * 3 * 4 + 2) && out.bottomRows(2) == x.bottomRows(2));
+  // Changing an extra row changes nothing the convolution computed.
+  Matrix<double> y = x, out_y;
+  y.bottomRows(2).setConstant(7.0);
+  stage.forward(parameters.data(), y, out_y);
+  HOIL_CHECK(out_y.topRows(48) == out.topRows(48));
+}
+
 void nature_cnn() {
   using Cnn = NatureCnn<double, 3>;
   static_assert(Cnn::input_size == 84 * 84 * 4);
@@ -94,6 +120,7 @@ int main() {
     conv_matches_direct_loop<9, 9, 3, 2, 4, 2>();
     conv_matches_direct_loop<12, 10, 1, 4, 5, 3>();
     conv_stack_gradients();
+    convolution_beside_extra_rows();
     nature_cnn();
   });
 }

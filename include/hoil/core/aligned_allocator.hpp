@@ -26,7 +26,15 @@ struct AlignedAllocator {
   [[nodiscard]] T* allocate(std::size_t n) {
     return static_cast<T*>(::operator new(n * sizeof(T), std::align_val_t{Alignment}));
   }
-  void deallocate(T* p, std::size_t n) noexcept { ::operator delete(p, n * sizeof(T), std::align_val_t{Alignment}); }
+  void deallocate(T* p, [[maybe_unused]] std::size_t n) noexcept {
+    // Sized deallocation is C++14, but clang (before 19) declares the sized operator delete only
+    // with -fsized-deallocation; it announces the declaration with this macro.
+#if defined(__cpp_sized_deallocation)
+    ::operator delete(p, n * sizeof(T), std::align_val_t{Alignment});
+#else
+    ::operator delete(p, std::align_val_t{Alignment});
+#endif
+  }
 
   template <typename U>
   friend bool operator==(const AlignedAllocator&, const AlignedAllocator<U, Alignment>&) noexcept {

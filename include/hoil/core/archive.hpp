@@ -13,20 +13,24 @@
 #pragma once
 
 #include <fcntl.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <array>
 #include <cerrno>
+#include <cmath>
 #include <cstddef>
 #include <cstdint>
 #include <cstring>
 #include <filesystem>
-#include <fstream>
+#include <limits>
 #include <map>
 #include <set>
 #include <span>
 #include <string>
 #include <string_view>
+#include <type_traits>
 #include <vector>
 
 #include "hoil/core/crc32.hpp"
@@ -181,15 +185,14 @@ class ArchiveReader {
 public:
   // Reads and validates the whole file; throws file_error naming the file and what is wrong.
   explicit ArchiveReader(std::filesystem::path path) : path_(std::move(path)) {
-    std::ifstream in(path_, std::ios::binary);
-    if (!in) fail("cannot open the file");
-    in.seekg(0, std::ios::end);
-    const auto size = static_cast<std::size_t>(in.tellg());
-    in.seekg(0);
-    bytes_.resize(size);
-    if (size != 0 && !in.read(reinterpret_cast<char*>(bytes_.data()), static_cast<std::streamsize>(size))) {
-      fail("read error");
-    }
+    bytes_ = read_file();
+    validate();
+  }
+
+  // Validates `bytes`, a whole archive already in memory (received, embedded, or a fuzzer's
+  // input), exactly as a file is validated; `name` stands for the file in messages.
+  ArchiveReader(std::span<const std::byte> bytes, std::filesystem::path name)
+      : path_(std::move(name)), bytes_(bytes.begin(), bytes.end()) {
     validate();
   }
 
@@ -204,6 +207,18 @@ public:
     const Entry& entry = find(name, detail::dtype_of<T>(), expected_count);
     std::vector<T> out(entry.count);
     if (entry.count != 0) std::memcpy(out.data(), bytes_.data() + entry.offset, entry.count * sizeof(T));
+    return out;
+  }
+  // values(), and throws unless every value is finite: a file with a valid checksum can still
+  // carry a NaN or an infinity (crafted, or saved from a run that diverged), and parameters or
+  // statistics holding one make every later result NaN without an error.
+  template <typename T>
+  [[nodiscard]] std::vector<T> finite_values(std::string_view name, std::size_t expected_count = any_count) const {
+    static_assert(std::is_floating_point_v<T>, "hoil archive: finite_values is for float32 and float64 fields");
+    std::vector<T> out = values<T>(name, expected_count);
+    for (std::size_t i = 0; i < out.size(); ++i) {
+      if (!std::isfinite(out[i])) fail_field(name, detail::concat("[", i, "] is ", out[i], "; every value must be finite"));
+    }
     return out;
   }
   template <typename T>
@@ -240,6 +255,31 @@ private:
     throw file_error(detail::concat("cannot load '", path_.string(), "': ", what));
   }
 
+  // The whole file. POSIX calls, not an ifstream: an ifstream opens a directory too, its size
+  // reads as -1, and the buffer for it threw std::bad_alloc instead of a file_error.
+  [[nodiscard]] std::vector<std::byte> read_file() const {
+    const int fd = ::open(path_.c_str(), O_RDONLY | O_CLOEXEC);
+    if (fd < 0) fail(detail::concat("cannot open the file (", std::strerror(errno), ")"));
+    struct Closer {
+      int fd;
+      ~Closer() { ::close(fd); }
+    } const closer{fd};
+    struct stat info {};
+    if (::fstat(fd, &info) != 0) fail(detail::concat("cannot stat the file (", std::strerror(errno), ")"));
+    if (!S_ISREG(info.st_mode)) fail("not a regular file");
+    std::vector<std::byte> bytes(static_cast<std::size_t>(info.st_size));
+    std::size_t done = 0;
+    while (done < bytes.size()) {
+      const ssize_t n = ::read(fd, bytes.data() + done, bytes.size() - done);
+      if (n < 0 && errno == EINTR) continue;
+      if (n < 0) fail(detail::concat("read error (", std::strerror(errno), ")"));
+      if (n == 0) break;  // the file shrank while it was read: validate() calls it truncated
+      done += static_cast<std::size_t>(n);
+    }
+    bytes.resize(done);
+    return bytes;
+  }
+
   template <typename T>
   T read_pod(std::size_t offset) const {
     T value;
@@ -263,11 +303,17 @@ private:
     if (read_pod<std::uint32_t>(12) != archive_byte_order) {
       fail("written with another byte order");
     }
+    // Compared as body lengths: header + trailer + a declared body near 2^64 would wrap around.
     const auto body_bytes = read_pod<std::uint64_t>(16);
-    const std::size_t expected_size = archive_header_bytes + archive_trailer_bytes + body_bytes;
-    if (body_bytes > bytes_.size() || bytes_.size() != expected_size) {
-      fail(concat(bytes_.size() < expected_size ? "truncated" : "trailing bytes", ": the header declares ",
-                  expected_size, " bytes, the file has ", bytes_.size()));
+    const std::size_t framing_bytes = archive_header_bytes + archive_trailer_bytes;
+    const std::size_t present_body = bytes_.size() - framing_bytes;
+    if (body_bytes != present_body) {
+      const bool truncated = body_bytes > present_body;
+      fail(body_bytes > std::numeric_limits<std::size_t>::max() - framing_bytes
+               ? concat("truncated: the header declares a body of ", body_bytes, " bytes, the file has ",
+                        bytes_.size(), " bytes in all")
+               : concat(truncated ? "truncated" : "trailing bytes", ": the header declares ",
+                        framing_bytes + body_bytes, " bytes, the file has ", bytes_.size()));
     }
     const std::size_t crc_offset = bytes_.size() - archive_trailer_bytes;
     const auto stored_crc = read_pod<std::uint32_t>(crc_offset);
@@ -284,6 +330,7 @@ private:
       const auto name_length = read_pod<std::uint16_t>(at);
       at += 2;
       need(name_length, "name");
+      if (name_length == 0) fail(concat("entry ", i, " has an empty name"));
       std::string name(reinterpret_cast<const char*>(bytes_.data() + at), name_length);
       at += name_length;
       need(1 + 8, "type and count");

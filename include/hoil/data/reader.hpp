@@ -14,6 +14,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <filesystem>
+#include <limits>
 #include <string>
 #include <string_view>
 #include <utility>
@@ -101,6 +102,12 @@ public:
       fail(where, hoil::detail::concat("attribute 'action_kind' is '", kind, "', expected 'continuous' or 'discrete'"));
     }
     info.spec.action.size = positive(r, where, layout::action_size);
+    // What check(DatasetSpec) requires, refused here as the file's fault: otherwise
+    // read_dataset(path, read_info(path).spec) would call its own argument invalid.
+    if (info.spec.action.kind == ActionKind::discrete && info.spec.action.size < 2) {
+      fail(where, hoil::detail::concat("attribute 'action_size' is ", info.spec.action.size,
+                                       ", expected >= 2 for discrete actions"));
+    }
     info.total_episodes = nonnegative(r, where, layout::total_episodes);
     info.total_steps = nonnegative(r, where, layout::total_steps);
     return info;
@@ -177,30 +184,35 @@ public:
   }
 
 private:
+  // Opens object `name` of `parent`, checking that it is reached by a hard link and is a `kind`
+  // (H5I_GROUP or H5I_DATASET; `noun` names it in messages). hoil writes only hard links: a
+  // soft link can loop, and an external one would have HDF5 open whatever file it names. One
+  // open and a query of the opened object's type, not H5Oget_info, which would also walk the
+  // object's attributes, B-tree and heap to size them: no more of a file is parsed than the
+  // reader needs.
+  [[nodiscard]] hdf5::Handle open_object(hid_t parent, const char* name, const std::string& where, H5I_type_t kind,
+                                         const char* noun) const {
+    const htri_t exists = H5Lexists(parent, name, H5P_DEFAULT);
+    if (exists < 0) fail(where, hoil::detail::concat("cannot look the ", noun, " up"));
+    if (exists == 0) fail(where, hoil::detail::concat("the ", noun, " is missing"));
+    H5L_info_t link{};
+    if (H5Lget_info(parent, name, &link, H5P_DEFAULT) < 0) fail(where, "cannot read the link");
+    if (link.type != H5L_TYPE_HARD) fail(where, hoil::detail::concat("is a soft or external link, not a ", noun));
+    hdf5::Handle object(H5Oopen(parent, name, H5P_DEFAULT), H5Oclose);
+    if (!object.valid()) fail(where, hoil::detail::concat("cannot open the ", noun));
+    if (H5Iget_type(object.get()) != kind) fail(where, hoil::detail::concat("is not a ", noun));
+    return object;
+  }
+
   [[nodiscard]] hdf5::Handle open_group(hid_t parent, const std::string& name, const std::string& where) const {
-    const htri_t exists = H5Lexists(parent, name.c_str(), H5P_DEFAULT);
-    if (exists < 0) fail(where, "cannot look the group up");
-    if (exists == 0) fail(where, "the group is missing");
-    H5O_info_t object{};
-    if (H5Oget_info_by_name(parent, name.c_str(), &object, H5P_DEFAULT) < 0) fail(where, "cannot inspect the object");
-    if (object.type != H5O_TYPE_GROUP) fail(where, "is not a group");
-    hdf5::Handle group = hdf5::group(H5Gopen2(parent, name.c_str(), H5P_DEFAULT));
-    if (!group.valid()) fail(where, "cannot open the group");
-    return group;
+    return open_object(parent, name.c_str(), where, H5I_GROUP, "group");
   }
 
   // Opens dataset `name`, checking that its element type equals `type` and its shape is `dims`
   // (the first `rank` of them).
   [[nodiscard]] hdf5::Handle open_array(hid_t parent, const char* name, const std::string& where, hid_t type,
                                         const char* type_name, const std::array<hsize_t, 2>& dims, int rank) const {
-    const htri_t exists = H5Lexists(parent, name, H5P_DEFAULT);
-    if (exists < 0) fail(where, "cannot look the dataset up");
-    if (exists == 0) fail(where, "the dataset is missing");
-    H5O_info_t object{};
-    if (H5Oget_info_by_name(parent, name, &object, H5P_DEFAULT) < 0) fail(where, "cannot inspect the object");
-    if (object.type != H5O_TYPE_DATASET) fail(where, "is not a dataset");
-    hdf5::Handle set = hdf5::dataset(H5Dopen2(parent, name, H5P_DEFAULT));
-    if (!set.valid()) fail(where, "cannot open the dataset");
+    hdf5::Handle set = open_object(parent, name, where, H5I_DATASET, "dataset");
     const hdf5::Handle file_type = hdf5::datatype(H5Dget_type(set.get()));
     if (!file_type.valid()) fail(where, "cannot read the element type");
     if (H5Tequal(file_type.get(), type) <= 0) {
@@ -210,17 +222,37 @@ private:
     std::array<hsize_t, H5S_MAX_RANK> found{};
     const int found_rank = space.valid() ? H5Sget_simple_extent_dims(space.get(), found.data(), nullptr) : -1;
     if (found_rank < 0) fail(where, "cannot read the shape");
+    const auto shape = [](const auto& extent, int n) {
+      std::string out = "(";
+      for (int d = 0; d < n; ++d) {
+        out += hoil::detail::concat(d == 0 ? "" : ", ", extent[static_cast<std::size_t>(d)]);
+      }
+      return out + (n == 1 ? ",)" : ")");
+    };
     bool same = found_rank == rank;
     for (int d = 0; same && d < rank; ++d) same = found[static_cast<std::size_t>(d)] == dims[static_cast<std::size_t>(d)];
     if (!same) {
-      const auto shape = [](const auto& extent, int n) {
-        std::string out = "(";
-        for (int d = 0; d < n; ++d) {
-          out += hoil::detail::concat(d == 0 ? "" : ", ", extent[static_cast<std::size_t>(d)]);
-        }
-        return out + (n == 1 ? ",)" : ")");
-      };
       fail(where, hoil::detail::concat("has shape ", shape(found, found_rank), ", expected ", shape(dims, rank)));
+    }
+    // The shape says how much the caller is about to allocate, and a file can declare any shape
+    // without storing it (HDF5 allocates storage late and reads unwritten data as fill values):
+    // refuse a dataset whose stored bytes are not those of its shape before anything is sized
+    // from it. hoil writes every dataset contiguous, uncompressed and whole.
+    const std::size_t element_bytes = H5Tget_size(file_type.get());
+    std::uint64_t needed = element_bytes;
+    bool overflow = element_bytes == 0;
+    for (int d = 0; d < rank; ++d) {
+      const std::uint64_t extent = dims[static_cast<std::size_t>(d)];
+      overflow = overflow || (extent != 0 && needed > std::numeric_limits<std::uint64_t>::max() / extent);
+      needed = overflow ? 0 : needed * extent;
+    }
+    // Eigen sizes its matrices with a signed index.
+    if (overflow || needed > static_cast<std::uint64_t>(std::numeric_limits<Eigen::Index>::max())) {
+      fail(where, hoil::detail::concat("has shape ", shape(dims, rank), ", more data than any file holds"));
+    }
+    if (const hsize_t stored = H5Dget_storage_size(set.get()); stored != needed) {
+      fail(where, hoil::detail::concat("stores ", stored, " bytes, its shape needs ", needed,
+                                       " (hoil writes every dataset whole and uncompressed)"));
     }
     return set;
   }
@@ -336,8 +368,10 @@ inline void require_match(const FileReader& reader, const DatasetSpec& file, con
     reader.fail("/", hoil::detail::concat("holds ", reader.root_links(), " objects, but total_episodes is ",
                                           info.total_episodes, " (only episode groups belong in the root)"));
   }
+  // No reserve(total_episodes): the count is the file's word (HDF5 reports a dense group's link
+  // count from its heap header), and a forged one would ask for terabytes before any episode
+  // is read. Each episode read is a real group, so the vector grows with what the file holds.
   Dataset dataset{.metadata = info.metadata, .spec = expected, .episodes = {}};
-  dataset.episodes.reserve(static_cast<std::size_t>(info.total_episodes));
   for (std::size_t i = 0; i < info.total_episodes; ++i) {
     dataset.episodes.push_back(reader.episode(i, info.spec, expected));
   }

@@ -46,7 +46,9 @@ namespace detail {
 
 // CRC-32 of bytes [from, to) of the file, continuing `crc`; false on a read error.
 inline bool crc_of_range(int fd, std::uint64_t from, std::uint64_t to, std::uint32_t& crc) {
-  std::vector<std::byte> buffer(1U << 20);
+  if (from >= to) return true;
+  // At most 1 MiB at a time, and no more than the range: the seal's own range is 20 bytes.
+  std::vector<std::byte> buffer(static_cast<std::size_t>(std::min<std::uint64_t>(std::uint64_t{1} << 20, to - from)));
   while (from < to) {
     const std::size_t want = static_cast<std::size_t>(std::min<std::uint64_t>(buffer.size(), to - from));
     const long long got = posix::read_at(fd, std::span(buffer.data(), want), from);

@@ -79,8 +79,12 @@ public:
     const std::string p(prefix);
     reader.expect_text(p + "kind", kind());
     auto steps = reader.scalar<std::uint64_t>(p + "steps");
-    auto m = reader.values<T>(p + "m", m_.size());
-    auto v = reader.values<T>(p + "v", v_.size());
+    auto m = reader.finite_values<T>(p + "m", m_.size());
+    auto v = reader.finite_values<T>(p + "v", v_.size());
+    // v averages squared gradients; a negative one would make the next step's sqrt(v) NaN.
+    for (std::size_t i = 0; i < v.size(); ++i) {
+      if (v[i] < 0) reader.fail_field(p + "v", hoil::detail::concat("[", i, "] is ", v[i], "; expected >= 0"));
+    }
     steps_ = steps;
     m_ = std::move(m);
     v_ = std::move(v);

@@ -36,7 +36,8 @@ void write_parameters(ArchiveWriter& writer, std::string_view prefix, const P& p
   writer.add<typename P::scalar_type>(p + "parameters", part.parameters());
 }
 
-// Checks the fields of `part` in `reader` and returns its parameters, without changing `part`.
+// Checks the fields of `part` in `reader` (its signature, the parameter count, every parameter
+// finite) and returns its parameters, without changing `part`.
 template <Parameterised P>
 [[nodiscard]] std::vector<typename P::scalar_type> read_parameters(const ArchiveReader& reader, std::string_view prefix,
                                                                    const P& part) {
@@ -46,7 +47,7 @@ template <Parameterised P>
     reader.fail_field(p + "signature", "was saved from another architecture: the file has '" + saved +
                                            "', this network is '" + P::signature() + "'");
   }
-  return reader.values<typename P::scalar_type>(p + "parameters", part.parameters().size());
+  return reader.finite_values<typename P::scalar_type>(p + "parameters", part.parameters().size());
 }
 
 template <Parameterised P>

@@ -26,6 +26,7 @@
 #include "hoil/process/minibatches.hpp"
 #include "hoil/process/learner_settings.hpp"
 #include "hoil/process/reward_normalizer.hpp"
+#include "hoil/process/rollout_instances.hpp"
 #include "hoil/rl/ppo.hpp"
 #include "hoil/rl/running_normalizer.hpp"
 
@@ -97,7 +98,7 @@ private:
     instances_.resize(Eigen::Index(observation_size + action_rows), rollout.observations.cols());
     instances_.topRows(Eigen::Index(observation_size)) = rollout.observations.template cast<T>();
     // D sees the action the environment executed (Gaussian samples are clipped when stepping).
-    const T clip = T(agent_.settings().action_clip);
+    const T clip = T(executed_action_clip<Head>(agent_.settings()));
     instances_.bottomRows(Eigen::Index(action_rows)) = rollout.actions.array().max(-clip).min(clip).matrix();
     input_normalizer_.normalize(instances_, normalized_);
     const Matrix<T>& z = discriminator_.forward(normalized_);

@@ -91,7 +91,7 @@ public:
         total_env_steps_(total_env_steps),
         positives_(data_.initial_learner) {
     pretrain_expert_side(Rng::derive(seed, 25));
-    const Matrix<T>& z1 = d1_.forward(data_.initial_expert);
+    const Matrix<T>& z1 = d1_.logits(data_.initial_expert);
     positive_d1_logits_.assign(z1.data(), z1.data() + z1.size());
     pretrain_policy(agent_, data_.initial_learner, settings_.policy_pretraining, seed);
   }
@@ -174,7 +174,7 @@ private:
   // The rollout's instances (O_L; executed action) become D2's negatives, and their rewards softplus(z2).
   template <typename Rollout>
   void reward(Rollout& rollout) {
-    rollout_instances(rollout, agent_.settings().action_clip, instances_);
+    rollout_instances(rollout, executed_action_clip<typename Networks::head>(agent_.settings()), instances_);
     softplus_rewards(d2_.forward(instances_), rollout.rewards, reward_normalizer_);
   }
 
@@ -194,7 +194,7 @@ private:
   // GAIL-Rand, IW-Rand (appendix, query efficiency): D1 > 0.5 on the O_E view makes the sample a
   // positive of D2 (its importance weight from the same D1 logit).
   void adopt_expert_like(std::size_t answered) {
-    const Matrix<T>& z1 = d1_.forward(queried_);
+    const Matrix<T>& z1 = d1_.logits(queried_);
     adopted_.clear();
     for (std::size_t k = 0; k < answered; ++k) {
       if (z1(0, Eigen::Index(k)) > 0) adopted_.push_back(k);  // sigmoid(z1) > 0.5
@@ -219,7 +219,7 @@ private:
   // weighted by its D1 logit, so that the next updates, which see it among pi_2's samples
   // (negatives), do not undo what its label taught D2.
   void label_regions(std::size_t answered) {
-    const Matrix<T>& z1 = d1_.forward(queried_);
+    const Matrix<T>& z1 = d1_.logits(queried_);
     g1_.probabilities(queried_, g1_probability_);
     const Eigen::Index first = buffer_.cols();
     buffer_.conservativeResize(instances_.rows(), first + Eigen::Index(answered));

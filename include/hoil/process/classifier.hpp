@@ -4,9 +4,12 @@
 // caller evaluates on their logits (hoil/loss/objectives.hpp).
 //
 // Use: forward(batch) gives the logits; the caller evaluates its objective into a gradient
-// w.r.t. those logits; learn(gradient) backpropagates it and takes one Adam step.
+// w.r.t. those logits; learn(gradient) backpropagates it and takes one Adam step. logits(batch)
+// and probabilities(batch) only infer, in chunks, so that a batch of any size fits in memory
+// (a convolutional network's workspace grows with its batch: hundreds of bytes per pixel).
 #pragma once
 
+#include <algorithm>
 #include <cstdint>
 #include <span>
 #include <type_traits>
@@ -30,6 +33,8 @@ public:
   static_assert(std::is_same_v<typename Net::input_scalar, T>,
                 "hoil::process::Classifier: the network takes real-valued instances");
   static constexpr std::size_t input_size = Net::input_size;
+  // Columns per inference pass: about 16M input values (64 MB), and at least 256.
+  static constexpr Eigen::Index inference_chunk = std::max<Eigen::Index>(256, (Eigen::Index(1) << 24) / Eigen::Index(input_size));
 
   // The inputs are standardised with the statistics of `reference` (features x samples), fixed
   // from then on, so that the classifier's view of an instance never drifts.
@@ -52,9 +57,22 @@ public:
     optimizer_.step(net_.parameters(), net_.gradients());
   }
 
+  // Logits of `instances` (1 x B) for inference: forward passes of at most inference_chunk
+  // columns. Kept until the next call; learn() does not apply to them.
+  const Matrix<T>& logits(const MatrixRef<T>& instances) {
+    const Eigen::Index n = instances.cols();
+    if (n <= inference_chunk) return logits_ = forward(instances);
+    logits_.resize(1, n);
+    for (Eigen::Index first = 0; first < n; first += inference_chunk) {
+      const Eigen::Index count = std::min(inference_chunk, n - first);
+      logits_.middleCols(first, count) = forward(instances.middleCols(first, count));
+    }
+    return logits_;
+  }
+
   // sigmoid of the logits of `instances`.
   void probabilities(const MatrixRef<T>& instances, std::vector<float>& out) {
-    sigmoid_probabilities(forward(instances), out);
+    sigmoid_probabilities(logits(instances), out);
   }
 
   [[nodiscard]] Net& network() noexcept { return net_; }
@@ -64,6 +82,7 @@ private:
   nn::Adam<T> optimizer_;
   rl::RunningNormalizer<T> normalizer_;
   Matrix<T> normalized_;
+  Matrix<T> logits_;
 };
 
 }  // namespace hoil::process

@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstddef>
+#include <limits>
 #include <span>
 #include <vector>
 
@@ -14,11 +15,19 @@
 #include "hoil/core/matrix.hpp"
 #include "hoil/process/coexisting_rollouts.hpp"
 #include "hoil/process/reward_normalizer.hpp"
+#include "hoil/rl/ppo.hpp"
 
 namespace hoil::process {
 
+// The bound executed actions are clipped to: PPO's action clip for continuous actions (Gaussian
+// samples are clipped when stepping), none for discrete ones, whose row holds the index.
+template <typename Head>
+[[nodiscard]] double executed_action_clip(const rl::PpoSettings& settings) noexcept {
+  return Head::continuous ? settings.action_clip : std::numeric_limits<double>::infinity();
+}
+
 // (O_L; executed action), one column per sample in the rollout's order; the actions clipped to
-// [-clip, clip] as the environment received them.
+// [-clip, clip] as the environment received them (executed_action_clip).
 template <typename Rollout, typename T>
 void rollout_instances(const Rollout& rollout, double action_clip, Matrix<T>& instances) {
   const Eigen::Index features = rollout.observations.rows(), action_rows = rollout.actions.rows();

@@ -144,7 +144,7 @@ private:
   // The rollout's O_L instances, and their rewards softplus(zc) from the class head.
   template <typename Rollout>
   void reward(Rollout& rollout) {
-    rollout_instances(rollout, agent_.settings().action_clip, instances_);
+    rollout_instances(rollout, executed_action_clip<typename Networks::head>(agent_.settings()), instances_);
     softplus_rewards(model_.class_logits(instances_), rollout.rewards, reward_normalizer_);
   }
 

@@ -28,6 +28,7 @@ public:
   using action_space = Box<A>;
   static constexpr std::size_t output_size = A;
   static constexpr std::size_t action_rows = A;
+  static constexpr bool continuous = true;
 
   explicit GaussianHead(double initial_log_std = 0.0) : distribution_(initial_log_std) {}
 
@@ -72,6 +73,7 @@ public:
   using Distribution = nn::Categorical<T, A>;
   static constexpr std::size_t output_size = A;
   static constexpr std::size_t action_rows = 1;
+  static constexpr bool continuous = false;
 
   void sample(const MatrixRef<T>& out, Rng& rng, Matrix<T>& actions) {
     Distribution::sample(out, rng, indices_);

@@ -8,7 +8,9 @@
 // with advantages normalised per minibatch, the global gradient norm clipped, and Adam's learning
 // rate decayed linearly to zero over the run. Observations in floating point are standardised
 // by a running normaliser (updated while collecting); byte observations go to the network as
-// they are (ByteInput scales them).
+// they are (ByteInput scales them), or, to networks of real-valued input, as floating point,
+// standardised like the others (a console's RAM: its bytes are positions and counters, whose
+// useful differences are a few units out of 255).
 #pragma once
 
 #include <algorithm>
@@ -57,7 +59,7 @@ struct PpoSettings {
   bool decay_learning_rate = true;  // linearly to zero over the run
   double max_gradient_norm = 0.5;
   bool normalize_advantages = true;
-  bool normalize_observations = true;  // floating-point observations only
+  bool normalize_observations = true;  // observations fed to networks of real-valued input
   // Rewards divided by the running standard deviation of the discounted return and clipped to
   // +-10 (SB3's VecNormalize with norm_reward); applied after any reward model.
   bool normalize_rewards = false;
@@ -108,8 +110,10 @@ public:
   using Input = typename PolicyNet::input_scalar;
   static_assert(std::is_same_v<typename ValueNet::scalar_type, T> && std::is_same_v<typename Head::scalar_type, T>,
                 "hoil::rl::Ppo: policy, value network and head must use one scalar type");
-  static_assert(std::is_same_v<typename ValueNet::input_scalar, Input> && std::is_same_v<Element, Input>,
-                "hoil::rl::Ppo: the networks' input scalar must be the observation's element type");
+  static_assert(std::is_same_v<typename ValueNet::input_scalar, Input> &&
+                    (std::is_same_v<Element, Input> || (std::is_integral_v<Element> && std::is_floating_point_v<Input>)),
+                "hoil::rl::Ppo: the networks' input scalar must be the observation's element type, or floating "
+                "point for integer observations");
   static_assert(PolicyNet::input_size == Space::flat_size() && ValueNet::input_size == Space::flat_size(),
                 "hoil::rl::Ppo: the networks' input size must be the observation size");
   static_assert(PolicyNet::output_size == Head::output_size,
@@ -117,7 +121,7 @@ public:
   static_assert(ValueNet::output_size == 1, "hoil::rl::Ppo: the value network has one output");
   static_assert(std::is_same_v<typename Env::action_space, typename Head::action_space>,
                 "hoil::rl::Ppo: the head's action space must be the environment's");
-  static constexpr bool normalizable = std::is_floating_point_v<Element>;
+  static constexpr bool normalizable = std::is_floating_point_v<Input>;
   static constexpr std::size_t features = Space::flat_size();
 
   // `total_env_steps` sizes the learning-rate schedule. Every copy of `environments` is reset
@@ -159,7 +163,7 @@ public:
     const auto start = std::chrono::steady_clock::now();
     PpoIteration report;
     collect(report);
-    RolloutView<Element, T> view{raw_observations_, actions_, rewards_};
+    RolloutView<Input, T> view{raw_observations_, actions_, rewards_};
     reward_model(view);
     for (const T r : rewards_) {
       if (!std::isfinite(static_cast<double>(r))) {

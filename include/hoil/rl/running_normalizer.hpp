@@ -47,16 +47,19 @@ public:
     count_ += n;
   }
 
-  // out = clip((batch - mean) / sqrt(var + eps)), column by column.
+  // out = clip((batch - mean) / sqrt(var + eps)), column by column (contiguous in memory: a batch
+  // of frame stacks has 28,224 rows).
   void normalize(const MatrixRef<T>& batch, Matrix<T>& out) const {
     require_size("RunningNormalizer::normalize feature count", static_cast<std::size_t>(batch.rows()), features());
     out.resize(batch.rows(), batch.cols());
     const T clip = T(settings_.clip);
+    Eigen::Array<T, Eigen::Dynamic, 1> shift(batch.rows()), scale(batch.rows());
     for (std::size_t i = 0; i < features(); ++i) {
-      const T shift = T(mean_[i]);
-      const T scale = T(1.0 / std::sqrt(variance(i) + settings_.epsilon));
-      out.row(Eigen::Index(i)) =
-          ((batch.row(Eigen::Index(i)).array() - shift) * scale).max(-clip).min(clip).matrix();
+      shift(Eigen::Index(i)) = T(mean_[i]);
+      scale(Eigen::Index(i)) = T(1.0 / std::sqrt(variance(i) + settings_.epsilon));
+    }
+    for (Eigen::Index j = 0; j < batch.cols(); ++j) {
+      out.col(j) = ((batch.col(j).array() - shift) * scale).max(-clip).min(clip).matrix();
     }
   }
 
@@ -69,11 +72,16 @@ public:
 
   void load_state(const ArchiveReader& reader, std::string_view prefix) {
     const std::string p(prefix);
-    const double count = reader.scalar<double>(p + "count");
-    auto mean = reader.values<double>(p + "mean", features());
-    auto m2 = reader.values<double>(p + "m2", features());
-    if (!(count >= 0) || !std::ranges::all_of(m2, [](double v) { return v >= 0; })) {
-      reader.fail_field(p + "m2", "holds a negative count or variance");
+    const double count = reader.finite_values<double>(p + "count", 1).front();
+    auto mean = reader.finite_values<double>(p + "mean", features());
+    auto m2 = reader.finite_values<double>(p + "m2", features());
+    if (count < 0) reader.fail_field(p + "count", hoil::detail::concat("is ", count, "; expected >= 0"));
+    for (std::size_t i = 0; i < m2.size(); ++i) {
+      // m2 is a sum of squared deviations: never negative, and zero when nothing was counted.
+      if (m2[i] < 0 || (count == 0 && m2[i] != 0)) {
+        reader.fail_field(p + "m2", hoil::detail::concat("[", i, "] is ", m2[i], " with count ", count,
+                                                         "; expected >= 0, and 0 when the count is 0"));
+      }
     }
     count_ = count;
     mean_ = std::move(mean);

@@ -1,0 +1,112 @@
+// Speed of the built-in arcade games. BM_ArcadeFrame is one emulated frame of a game (its RAM
+// update under a random action), BM_ArcadeRender one 210 x 160 screen drawn from a mid-game RAM,
+// BM_MaxAndResize the preprocessing of a pair of screens, and BM_ArcadeStep a whole environment
+// step (4 frames, 2 screens, the maximum, the resize to 84 x 84, the frame stack). Items per
+// second are frames for the first two and environment steps for the last; BM_ArcadeStep also
+// counts emulated frames per second. Games restart where they end, inside the timing.
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+#include <benchmark/benchmark.h>
+
+#include "hoil/env/arcade.hpp"
+
+namespace {
+
+using namespace hoil;
+using namespace hoil::arcade;
+
+constexpr std::size_t action_pool = 4096;
+
+template <typename Game>
+std::vector<int> random_actions() {
+  Rng rng(17);
+  std::vector<int> actions(action_pool);
+  for (int& a : actions) a = int(rng.below(Game::action_count));
+  return actions;
+}
+
+// A RAM some way into a game played by the expert.
+template <typename Game>
+RamBytes mid_game_ram() {
+  BuiltinConsole<Game> console;
+  console.reset(3);
+  typename Game::Expert expert(5);
+  for (int frame = 0; frame < 600 && !console.game_over(); ++frame) console.act(expert.act(console.ram()));
+  return console.ram();
+}
+
+template <typename Game>
+void BM_ArcadeFrame(benchmark::State& state) {
+  BuiltinConsole<Game> console;
+  console.reset(1);
+  const std::vector<int> actions = random_actions<Game>();
+  std::size_t k = 0;
+  std::uint64_t games = 1;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(console.act(actions[k]));
+    if (console.game_over()) console.reset(++games);
+    k = (k + 1) % action_pool;
+  }
+  state.SetItemsProcessed(state.iterations());
+}
+
+template <typename Game>
+void BM_ArcadeRender(benchmark::State& state) {
+  const RamBytes ram = mid_game_ram<Game>();
+  Screen screen;
+  for (auto _ : state) {
+    Game::render(ram, screen);
+    benchmark::DoNotOptimize(screen.data());
+    benchmark::ClobberMemory();
+  }
+  state.SetItemsProcessed(state.iterations());
+}
+
+void BM_MaxAndResize(benchmark::State& state) {
+  BuiltinConsole<Bricks> console;
+  console.reset(1);
+  Screen first, second;
+  console.screen(first);
+  console.act(1);
+  console.screen(second);
+  Frame frame;
+  for (auto _ : state) {
+    max_and_resize(first, second, frame);
+    benchmark::DoNotOptimize(frame.data());
+    benchmark::ClobberMemory();
+  }
+  state.SetItemsProcessed(state.iterations());
+}
+
+template <typename Game>
+void BM_ArcadeStep(benchmark::State& state) {
+  Environment<BuiltinConsole<Game>> env;
+  std::uint64_t episodes = 0;
+  env.reset(episodes);
+  const std::vector<int> actions = random_actions<Game>();
+  std::size_t k = 0;
+  for (auto _ : state) {
+    const StepResult r = env.step(actions[k]);
+    benchmark::DoNotOptimize(r);
+    if (r.terminated || r.truncated) env.reset(++episodes);
+    k = (k + 1) % action_pool;
+  }
+  state.SetItemsProcessed(state.iterations());
+  state.counters["frames/s"] = benchmark::Counter(double(state.iterations()) * env.settings().frame_skip,
+                                                  benchmark::Counter::kIsRate);
+}
+
+BENCHMARK(BM_ArcadeFrame<Bricks>);
+BENCHMARK(BM_ArcadeFrame<Dodge>);
+BENCHMARK(BM_ArcadeFrame<Climb>);
+BENCHMARK(BM_ArcadeRender<Bricks>);
+BENCHMARK(BM_ArcadeRender<Dodge>);
+BENCHMARK(BM_ArcadeRender<Climb>);
+BENCHMARK(BM_MaxAndResize);
+BENCHMARK(BM_ArcadeStep<Bricks>);
+BENCHMARK(BM_ArcadeStep<Dodge>);
+BENCHMARK(BM_ArcadeStep<Climb>);
+
+}  // namespace

@@ -1,0 +1,46 @@
+// PPO on a built-in arcade game's RAM (O_L) with the game's own reward: the paper's PPO-RAM
+// contender, as hoil-atari's --algo ppo runs it. The networks are the baselines' MLP policy part
+// (64-64 tanh; paper appendix), fed the 128 RAM bytes as floating point and standardised by
+// PPO's running normaliser: bytes scaled to [0, 1] alone left a ball's or a paddle's position a
+// few thousandths apart and PPO and behaviour cloning learned next to nothing from them.
+// The PPO settings are the PPO paper's Atari ones (Schulman et al. 2017, table 5: 8 actors x 128
+// steps, 4 epochs of minibatch 256, Adam 2.5e-4 decayed, clip 0.1, entropy 0.01), with rewards
+// scaled by the running std of the return instead of clipped to their sign.
+#pragma once
+
+#include <cstddef>
+
+#include <hoil/core/single_view.hpp>
+#include <hoil/env/arcade.hpp>
+#include <hoil/nn/mlp.hpp>
+#include <hoil/rl/ppo.hpp>
+
+namespace hoil::examples {
+
+template <typename Game>
+using ArcadeEnvironment = arcade::Environment<arcade::BuiltinConsole<Game>>;
+
+template <typename Game>
+using RamPpo = rl::Ppo<LearnerView<ArcadeEnvironment<Game>>,
+                       nn::Mlp<float, nn::Tanh, arcade::ram_size, 64, 64, Game::action_count>,
+                       nn::Mlp<float, nn::Tanh, arcade::ram_size, 64, 64, 1>,
+                       rl::CategoricalHead<float, Game::action_count>>;
+
+inline constexpr std::size_t atari_copies = 8;
+
+inline rl::PpoSettings atari_ppo_defaults() {
+  rl::PpoSettings s{.rollout_steps = 128, .minibatch_size = 256, .epochs = 4, .gamma = 0.99, .gae_lambda = 0.95,
+                    .clip = 0.1, .value_coefficient = 0.5, .entropy_coefficient = 0.01, .learning_rate = 2.5e-4,
+                    .decay_learning_rate = true, .max_gradient_norm = 0.5, .normalize_advantages = true,
+                    .normalize_observations = true};
+  s.normalize_rewards = true;
+  return s;
+}
+
+// Whole games, for evaluation: a score is what a game makes over all its lives.
+template <typename Game>
+ArcadeEnvironment<Game> whole_games() {
+  return ArcadeEnvironment<Game>(arcade::BuiltinConsole<Game>{}, {.terminal_on_life_loss = false});
+}
+
+}  // namespace hoil::examples

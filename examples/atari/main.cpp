@@ -1,0 +1,168 @@
+// hoil-atari: the paper's pixel -> RAM setting (section 5.1) on hoil's built-in arcade games.
+//
+//   hoil-atari --list-games
+//   hoil-atari --game dodge --algo expert --out runs/dodge-expert
+//   hoil-atari --game dodge --algo ppo --steps 1000000 --seed 1 --out runs/dodge-ppo
+//
+// --algo expert plays --eval-episodes whole games with the game's scripted expert and with a
+// random player: DIR/scores.csv (player, episode, seed, score, steps) and DIR/summary.json.
+// --algo ppo trains PPO on the RAM with the game's reward (the paper's PPO-RAM), evaluating the
+// deterministic policy on whole games every --eval-every steps with progress on stdout:
+// DIR/metrics.csv (env_steps, wall_seconds, eval_return_mean, eval_return_std,
+// train_return_mean; training returns are per life), DIR/policy (best evaluated), DIR/policy_final
+// and DIR/summary.json, which also holds the scripted expert's score on the same games.
+// --algo iwre, gail, iw, gail-rand, iw-rand or bc runs the HOIL process (hoil_run.hpp):
+// demonstrations of the scripted expert on the screen, pi_1's initial data on both views, D1 and
+// g1 on the screens (Nature CNN), pi_2 on the RAM; DIR/metrics.csv (env_steps, wall_seconds,
+// eval_return_mean, eval_return_std, queries), DIR/policy, DIR/policy_final, DIR/summary.json.
+// TPIL, GAMA and LBC are not offered on the arcade games (see hoil/process/atari_networks.hpp).
+#include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <string>
+#include <vector>
+
+#include <hoil/algorithms.hpp>
+#include <hoil/env/arcade.hpp>
+
+#include "../pipeline.hpp"
+#include "atari_ppo.hpp"
+#include "hoil_run.hpp"
+#include "options.hpp"
+#include "play.hpp"
+
+namespace {
+
+using namespace hoil;
+using namespace hoil::examples;
+
+template <typename Game>
+int run_expert(const AtariOptions& o) {
+  std::filesystem::create_directories(o.out);
+  const auto start = std::chrono::steady_clock::now();
+  const Played expert = play_expert<Game>(o.eval_episodes, o.seed);
+  const double expert_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  Rng rng(Rng::derive(o.seed, 8'000).next());
+  const Played random = play<Game>([&](const arcade::RamBytes&) { return int(rng.below(Game::action_count)); },
+                                   o.eval_episodes, o.seed);
+  std::ofstream csv(o.out / "scores.csv");
+  csv << "player,episode,seed,score,steps\n";
+  for (const auto& [name, played] : {std::pair{"expert", &expert}, std::pair{"random", &random}}) {
+    for (std::size_t e = 0; e < played->scores.size(); ++e) {
+      csv << name << ',' << e << ',' << Rng::derive(o.seed, e).next() << ',' << played->scores[e] << ','
+          << played->steps[e] << '\n';
+    }
+  }
+  const Statistics e = statistics(expert.scores), r = statistics(random.scores);
+  std::size_t expert_steps = 0;
+  for (const std::size_t s : expert.steps) expert_steps += s;
+  const nlohmann::json summary = {{"game", Game::name},
+                                  {"seed", o.seed},
+                                  {"episodes", o.eval_episodes},
+                                  {"expert_score_mean", e.mean},
+                                  {"expert_score_std", e.std},
+                                  {"expert_epsilon", Game::Expert::default_epsilon},
+                                  {"random_score_mean", r.mean},
+                                  {"random_score_std", r.std},
+                                  {"expert_steps_per_second", double(expert_steps) / expert_seconds},
+                                  {"environment", environment_settings(whole_games<Game>().settings())},
+                                  {"command_line", o.command_line}};
+  std::ofstream(o.out / "summary.json") << summary.dump(2) << '\n';
+  std::printf("%s: expert %.1f +- %.1f, random %.1f +- %.1f over %zu games; wrote %s/{scores.csv,summary.json}\n",
+              std::string(Game::name).c_str(), e.mean, e.std, r.mean, r.std, o.eval_episodes, o.out.c_str());
+  return 0;
+}
+
+template <typename Game>
+int run_ppo(const AtariOptions& o) {
+  using Agent = RamPpo<Game>;
+  using View = LearnerView<ArcadeEnvironment<Game>>;
+  rl::PpoSettings settings = atari_ppo_defaults();
+  settings.threads = o.threads;
+  Agent agent(std::vector<View>(atari_copies), settings, o.seed, o.steps);
+  std::printf("ppo on %s's RAM (%zu bytes, %zu actions), %llu steps, seed %llu, %zu copies\n",
+              std::string(Game::name).c_str(), arcade::ram_size, Game::action_count,
+              static_cast<unsigned long long>(o.steps), static_cast<unsigned long long>(o.seed), atari_copies);
+  const Evaluations evaluations{.every = o.eval_every, .episodes = o.eval_episodes, .seed = 1'000'000 + o.seed};
+  const TrainingResult r = train_ppo(
+      agent, o.steps, evaluations,
+      [&] { return agent.evaluate(View(whole_games<Game>()), evaluations.episodes, evaluations.seed); }, o.out);
+  const Statistics expert = statistics(play_expert<Game>(o.eval_episodes, evaluations.seed).scores);
+  nlohmann::json summary = training_summary(r, agent.env_steps(), o.eval_episodes);
+  summary.update({
+      {"game", Game::name},
+      {"algo", "ppo"},
+      {"seed", o.seed},
+      {"expert_score_mean", expert.mean},
+      {"expert_score_std", expert.std},
+      {"score_ratio", r.last.mean / expert.mean},
+      {"copies", atari_copies},
+      {"threads", o.threads},
+      {"environment", environment_settings(arcade::AtariSettings{})},
+      {"ppo", ppo_settings_json(settings)},
+      {"command_line", o.command_line}});
+  std::ofstream(o.out / "summary.json") << summary.dump(2) << '\n';
+  std::printf("done: ppo on %s, final eval score %.1f +- %.1f (expert %.1f, ratio %.2f), best %.1f at %llu steps, "
+              "%.0f steps/s;\nwrote %s/{policy (best),policy_final,metrics.csv,summary.json}\n",
+              std::string(Game::name).c_str(), r.last.mean, r.last.std, expert.mean, r.last.mean / expert.mean,
+              r.best.mean, static_cast<unsigned long long>(r.best_env_steps),
+              double(agent.env_steps()) / r.wall_seconds, o.out.c_str());
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  AtariOptions o;
+  bool list_games = false;
+  CLI::App app{"The pixel -> RAM setting on hoil's built-in arcade games: scripted experts, PPO on RAM and the HOIL process."};
+  app.add_flag("--list-games", list_games, "print the built-in games' names and exit");
+  app.add_option("--game", o.game, "a built-in game (--list-games)");
+  app.add_option("--algo", o.algo, "expert (the scripted expert and a random player), ppo (PPO on RAM), iwre, gail, iw, gail-rand, iw-rand or bc");
+  app.add_option("--seed", o.seed, "random seed");
+  app.add_option("--steps", o.steps, "the learner's environment steps")->check(CLI::PositiveNumber);
+  app.add_option("--budget", o.budget, "query budget as a ratio of pi_2's samples, in (0, 1]");
+  app.add_option("--data-seed", o.data_seed, "seed of the demonstrations and the initial data");
+  app.add_option("--episodes", o.episodes, "demonstration and initial-data episodes (lives)")->check(CLI::PositiveNumber);
+  app.add_option("--pi1-epsilon", o.pi1_epsilon, "pi_1: how often the scripted expert acts at random, in [0, 1]");
+  app.add_option("--pretrain-epochs", o.pretrain_epochs, "epochs of D1 and g1 on the screens")->check(CLI::PositiveNumber);
+  app.add_option("--eval-every", o.eval_every, "environment steps between evaluations")->check(CLI::PositiveNumber);
+  app.add_option("--eval-episodes", o.eval_episodes, "whole games per evaluation")->check(CLI::PositiveNumber);
+  app.add_option("--threads", o.threads, "threads stepping the 8 copies (results do not depend on it)")
+      ->check(CLI::PositiveNumber);
+  app.add_option("--out", o.out, "output folder");
+  CLI11_PARSE(app, argc, argv);
+  if (list_games) {
+    for (const auto name : arcade::game_names) std::printf("%s\n", std::string(name).c_str());
+    return 0;
+  }
+  for (int i = 0; i < argc; ++i) o.command_line += (i ? " " : "") + std::string(argv[i]);
+  try {
+    if (o.game.empty() || o.algo.empty() || o.out.empty()) {
+      throw invalid_argument("--game, --algo and --out are required (or --list-games)");
+    }
+    (void)process::QueryBudget::ratio(o.budget);
+    if (!(o.pi1_epsilon >= 0 && o.pi1_epsilon <= 1)) {
+      throw invalid_argument(hoil::detail::concat("--pi1-epsilon ", o.pi1_epsilon, " is outside [0, 1]"));
+    }
+    return arcade::with_game(o.game, [&](auto game) {
+      using Game = typename decltype(game)::type;
+      if (o.algo == "expert") return run_expert<Game>(o);
+      if (o.algo == "ppo") return run_ppo<Game>(o);
+      with_algorithm(o.algo, [](auto) {});  // an unknown name gets the list of algorithms
+      if (std::ranges::find(AtariAlgorithms::names, std::string_view(o.algo)) == AtariAlgorithms::names.end()) {
+        throw invalid_argument(hoil::detail::concat("--algo ", o.algo, " is not available on the arcade games; "
+                                                    "hoil-atari runs expert, ppo, iwre, gail, iw, gail-rand, iw-rand and bc"));
+      }
+      return AtariAlgorithms::dispatch(o.algo, [&](auto algorithm) { return run_hoil<Game, typename decltype(algorithm)::type>(o); });
+    });
+  } catch (const hoil::error& e) {
+    std::fprintf(stderr, "hoil-atari: %s\n", e.what());
+    return 2;
+  }
+}

@@ -1,0 +1,28 @@
+// hoil-atari's command-line settings (main.cpp parses them).
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <filesystem>
+#include <string>
+
+namespace hoil::examples {
+
+struct AtariOptions {
+  std::string game;
+  std::string algo;
+  std::uint64_t seed = 1;             // the learner's (PPO's) seed
+  std::uint64_t steps = 2'000'000;    // the learner's environment steps
+  double budget = 0.1;                // query budget, a ratio of pi_2's samples
+  std::uint64_t data_seed = 1;        // demonstrations and initial data
+  std::size_t episodes = 20;          // demonstration and initial-data episodes (lives), paper: 20 each
+  double pi1_epsilon = 0.5;           // pi_1: the scripted expert acting at random this often
+  std::size_t pretrain_epochs = 3;    // D1 and g1 on the pixels
+  std::uint64_t eval_every = 100'000;
+  std::size_t eval_episodes = 10;
+  std::size_t threads = 1;
+  std::filesystem::path out;
+  std::string command_line;
+};
+
+}  // namespace hoil::examples

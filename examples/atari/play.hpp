@@ -1,0 +1,58 @@
+// Whole games of the built-in arcade games played by a RAM -> action function: how hoil-atari
+// scores the scripted expert, pi_1 and a random player on the same games as its learners.
+#pragma once
+
+#include <nlohmann/json.hpp>
+
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+#include <hoil/core/random.hpp>
+#include <hoil/env/arcade.hpp>
+
+#include "atari_ppo.hpp"
+
+namespace hoil::examples {
+
+struct Played {
+  std::vector<double> scores;
+  std::vector<std::size_t> steps;
+};
+
+// Game e is reset with a seed derived from (seed, e).
+template <typename Game, typename Act>
+Played play(Act&& act, std::size_t games, std::uint64_t seed) {
+  ArcadeEnvironment<Game> env = whole_games<Game>();
+  Played played;
+  for (std::size_t e = 0; e < games; ++e) {
+    env.reset(Rng::derive(seed, e).next());
+    double score = 0;
+    std::size_t steps = 0;
+    for (;;) {
+      const StepResult r = env.step(act(env.state().ram));
+      score += r.reward;
+      ++steps;
+      if (r.terminated || r.truncated) break;
+    }
+    played.scores.push_back(score);
+    played.steps.push_back(steps);
+  }
+  return played;
+}
+
+// The scripted expert (its default epsilon) on the games play() would give it.
+template <typename Game>
+Played play_expert(std::size_t games, std::uint64_t seed) {
+  typename Game::Expert expert(Rng::derive(seed, 7'000).next());
+  return play<Game>([&](const arcade::RamBytes& ram) { return expert.act(ram); }, games, seed);
+}
+
+inline nlohmann::json environment_settings(const arcade::AtariSettings& s) {
+  return {{"frame_skip", s.frame_skip},
+          {"noop_max", s.noop_max},
+          {"terminal_on_life_loss", s.terminal_on_life_loss},
+          {"max_episode_steps", s.max_episode_steps}};
+}
+
+}  // namespace hoil::examples

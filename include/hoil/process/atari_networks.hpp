@@ -1,0 +1,46 @@
+// The networks of a HOIL learner on the Atari setting (paper section 5.1: O_E the 84 x 84 x 4
+// screen, O_L the 128-byte RAM, discrete actions), as one policy type like DefaultNetworks:
+// - pi_2's policy and value networks: the baselines' MLP policy part (64-64 tanh; appendix),
+//   on the RAM bytes as floating point (PPO standardises them), with a categorical head;
+// - D2, g2 on (RAM; action index): the 100-100 tanh discriminator of the MuJoCo learners;
+// - D1, g1 on (screen; action index): the Nature CNN (Mnih et al. 2015), the action carried past
+//   the convolutions to the first dense layer (nn::Beside).
+// TPIL, GAMA and LBC need more (encoders, a map to pixels, a teacher on pixels) and are not
+// provided here; the paper omits GAMA on Atari.
+#pragma once
+
+#include <cstddef>
+#include <type_traits>
+
+#include "hoil/core/spaces/pixels.hpp"
+#include "hoil/nn/activation.hpp"
+#include "hoil/nn/beside.hpp"
+#include "hoil/nn/conv2d.hpp"
+#include "hoil/nn/dense.hpp"
+#include "hoil/nn/input.hpp"
+#include "hoil/nn/mlp.hpp"
+#include "hoil/nn/sequential.hpp"
+#include "hoil/rl/policy_head.hpp"
+
+namespace hoil::process {
+
+template <typename Env>
+struct AtariNetworks {
+  static_assert(std::is_same_v<typename Env::expert_space, Pixels<84, 84, 4>>,
+                "hoil::process::AtariNetworks: O_E must be the 84 x 84 x 4 frame stack");
+  static constexpr std::size_t learner_size = Env::learner_space::flat_size();
+  static constexpr std::size_t actions = Env::action_space::size;
+
+  using policy = nn::Mlp<float, nn::Tanh, learner_size, 64, 64, actions>;
+  using value = nn::Mlp<float, nn::Tanh, learner_size, 64, 64, 1>;
+  using head = rl::CategoricalHead<float, actions>;
+  using learner_discriminator = nn::Mlp<float, nn::Tanh, learner_size + 1, 100, 100, 1>;  // D2, g2
+  using expert_discriminator = nn::Sequential<nn::RealInput,                               // D1, g1
+                                              nn::Beside<nn::Conv2d<float, 84, 84, 4, 32, 8, 4, nn::Relu>, 1>,
+                                              nn::Beside<nn::Conv2d<float, 20, 20, 32, 64, 4, 2, nn::Relu>, 1>,
+                                              nn::Beside<nn::Conv2d<float, 9, 9, 64, 64, 3, 1, nn::Relu>, 1>,
+                                              nn::Dense<float, 7 * 7 * 64 + 1, 512, nn::Relu>,
+                                              nn::Dense<float, 512, 1, nn::Identity>>;
+};
+
+}  // namespace hoil::process

@@ -1,0 +1,133 @@
+// The built-in games: the screen is a function of the RAM alone and a frame a function of the
+// RAM and the action; the same seed gives the same game and other seeds other games; every
+// scripted expert beats a random player by a wide margin; the environment's views are the
+// game's RAM and its preprocessed screen.
+#include <cstdio>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "check.hpp"
+#include "hoil/env/arcade.hpp"
+
+namespace {
+
+using namespace hoil;
+using namespace hoil::arcade;
+
+template <typename Game>
+void pure_functions_of_ram() {
+  BuiltinConsole<Game> console;
+  console.reset(5);
+  Rng rng(1);
+  int distinct_screens = 0;
+  Screen previous{};
+  for (int frame = 0; frame < 3000 && !console.game_over(); ++frame) {
+    const int action = int(rng.below(Game::action_count));
+    if (frame % 13 == 0) {
+      // Same RAM, same screen, whatever the screen held before.
+      const RamBytes ram = console.ram();
+      Screen drawn, again;
+      drawn.fill(0);
+      again.fill(123);
+      console.screen(drawn);
+      Game::render(ram, again);
+      HOIL_CHECK_MSG(drawn == again, std::string(Game::name) + ": render differs for the same RAM at frame " + std::to_string(frame));
+      distinct_screens += drawn != previous;
+      previous = drawn;
+      // Same RAM and action, same next RAM and reward.
+      RamBytes copy = ram;
+      const int reward = console.act(action);
+      const int copy_reward = Game::frame(copy, action);
+      HOIL_CHECK_MSG(copy == console.ram() && reward == copy_reward,
+                     std::string(Game::name) + ": the frame is not a function of RAM and action at " + std::to_string(frame));
+    } else {
+      console.act(action);
+    }
+  }
+  HOIL_CHECK_MSG(distinct_screens > 3, std::string(Game::name) + ": the screen hardly changes");
+}
+
+// Returns (score, RAM after every step) of one game in the environment with a seeded random player.
+template <typename Game>
+std::pair<double, std::vector<RamBytes>> play_random(std::uint64_t seed) {
+  Environment<BuiltinConsole<Game>> env(BuiltinConsole<Game>{}, {.terminal_on_life_loss = false});
+  env.reset(seed);
+  Rng rng(seed + 1);
+  double score = 0;
+  std::vector<RamBytes> trace;
+  for (;;) {
+    const StepResult result = env.step(int(rng.below(Game::action_count)));
+    score += result.reward;
+    trace.push_back(env.state().ram);
+    if (result.terminated || result.truncated) break;
+  }
+  HOIL_CHECK(score == env.console().score());
+  return {score, trace};
+}
+
+template <typename Game>
+void determinism() {
+  const auto [score, trace] = play_random<Game>(3);
+  const auto [again_score, again_trace] = play_random<Game>(3);
+  HOIL_CHECK_MSG(trace == again_trace && score == again_score, std::string(Game::name) + ": same seed, other game");
+  const auto [other_score, other_trace] = play_random<Game>(4);
+  HOIL_CHECK_MSG(other_trace != trace, std::string(Game::name) + ": seeds 3 and 4 gave the same game");
+}
+
+template <typename Game>
+void expert_beats_random() {
+  Environment<BuiltinConsole<Game>> env(BuiltinConsole<Game>{}, {.terminal_on_life_loss = false});
+  typename Game::Expert expert(9);
+  double expert_total = 0, random_total = 0;
+  constexpr int games = 3;
+  for (int g = 0; g < games; ++g) {
+    env.reset(100 + std::uint64_t(g));
+    for (;;) {
+      const StepResult result = env.step(expert.act(env.state().ram));
+      expert_total += result.reward;
+      if (result.terminated || result.truncated) break;
+    }
+    random_total += play_random<Game>(200 + std::uint64_t(g)).first;
+  }
+  std::printf("%s: expert %.1f, random %.1f (mean of %d games)\n", std::string(Game::name).c_str(),
+              expert_total / games, random_total / games, games);
+  HOIL_CHECK_MSG(expert_total > 5 * random_total + 20 * games,
+                 std::string(Game::name) + ": the expert does not clearly beat a random player");
+}
+
+template <typename Game>
+void views() {
+  Environment<BuiltinConsole<Game>> env;
+  static_assert(check_heterogeneous_environment<decltype(env)>());
+  env.reset(2);
+  (void)env.step(0);
+  HOIL_CHECK(env.learner_view(env.state()) == env.console().ram());
+  // The newest channel is the 84 x 84 frame of the console's current screen (the maximum with
+  // the frame before it, which shows the same objects give or take a few pixels).
+  Screen screen;
+  env.console().screen(screen);
+  Frame alone;
+  max_and_resize(screen, screen, alone);
+  int same = 0;
+  for (std::size_t p = 0; p < alone.size(); ++p) same += env.expert_view(env.state())[p * stack_depth + 3] == alone[p];
+  HOIL_CHECK_MSG(same > int(alone.size()) * 9 / 10, std::string(Game::name) + ": the pixel view is not the screen");
+  HOIL_CHECK_THROWS(invalid_argument, (void)env.step(int(Game::action_count)), "outside [0, ");
+}
+
+template <typename Game>
+void check_game() {
+  pure_functions_of_ram<Game>();
+  determinism<Game>();
+  expert_beats_random<Game>();
+  views<Game>();
+}
+
+}  // namespace
+
+int main() {
+  return hoil::test::run("arcade games", [] {
+    for (const std::string_view name : game_names) with_game(name, [](auto game) { check_game<typename decltype(game)::type>(); });
+    HOIL_CHECK_THROWS(invalid_argument, with_game("pong", [](auto) {}), "unknown built-in game 'pong'; the games are bricks, dodge, climb");
+  });
+}

@@ -1,0 +1,122 @@
+// The HOIL process on the Atari setting: discrete actions enter the discriminators' instances as
+// their index (never clipped like Gaussian actions), inference in chunks gives the logits a single
+// pass gives, and IWRE runs on a built-in game with D1/g1 on the screens and pi_2 on the RAM:
+// it queries, its rewards are finite, and the same seed gives the same policy.
+#include <cmath>
+#include <cstdint>
+#include <limits>
+#include <vector>
+
+#include "check.hpp"
+#include "hoil/algorithms.hpp"
+#include "hoil/env/arcade.hpp"
+#include "hoil/process/atari_networks.hpp"
+#include "hoil/process/classifier.hpp"
+#include "hoil/process/rollout_instances.hpp"
+
+namespace {
+
+using namespace hoil;
+using namespace hoil::process;
+using Env = arcade::Environment<arcade::BuiltinConsole<arcade::Dodge>>;
+using Networks = AtariNetworks<Env>;
+
+void discrete_actions_are_indices() {
+  const rl::PpoSettings settings{};
+  HOIL_CHECK((executed_action_clip<rl::GaussianHead<float, 2>>(settings) == settings.action_clip));
+  HOIL_CHECK((std::isinf(executed_action_clip<rl::CategoricalHead<float, 5>>(settings))));
+  Matrix<float> observations(2, 3), actions(1, 3);
+  observations << 1, 2, 3, 4, 5, 6;
+  actions << 0, 4, 2;
+  std::vector<float> rewards(3);
+  const rl::RolloutView<float, float> rollout{observations, actions, rewards};
+  Matrix<float> instances;
+  rollout_instances(rollout, executed_action_clip<Networks::head>(settings), instances);
+  HOIL_CHECK(instances.rows() == 3 && instances(2, 1) == 4.0f && instances(2, 2) == 2.0f);
+}
+
+void chunked_inference() {
+  // 70,000 inputs: 239 columns a pass (at least 256), so 600 columns take three.
+  using Net = nn::Mlp<float, nn::Tanh, 70'000, 1>;
+  Rng rng(3);
+  Matrix<float> reference(70'000, 8), batch(70'000, 600);
+  for (Eigen::Index i = 0; i < reference.size(); ++i) reference.data()[i] = float(rng.normal());
+  for (Eigen::Index i = 0; i < batch.size(); ++i) batch.data()[i] = float(rng.normal());
+  Classifier<Net> classifier(1, 3e-4, reference);
+  static_assert(Classifier<Net>::inference_chunk == 256);
+  const Matrix<float> chunked = classifier.logits(batch);
+  const Matrix<float> whole = classifier.forward(batch);
+  HOIL_CHECK(chunked.cols() == 600);
+  HOIL_CHECK_MSG(((chunked - whole).array().abs() <= 1e-5f * (1.0f + whole.array().abs())).all(),
+                 "chunked logits differ from one pass");
+}
+
+// Instances (view; action) of `steps` steps of a seeded random player.
+void play(std::size_t steps, std::uint64_t seed, Matrix<float>* expert, Matrix<float>* learner) {
+  Env env;
+  env.reset(seed);
+  Rng rng(seed);
+  if (expert) expert->resize(Eigen::Index(arcade::FrameStack::size + 1), Eigen::Index(steps));
+  if (learner) learner->resize(Eigen::Index(arcade::ram_size + 1), Eigen::Index(steps));
+  for (std::size_t t = 0; t < steps; ++t) {
+    const int action = int(rng.below(arcade::Dodge::action_count));
+    const auto column = Eigen::Index(t);
+    if (expert) {
+      for (std::size_t p = 0; p < arcade::FrameStack::size; ++p) (*expert)(Eigen::Index(p), column) = env.state().frames[p];
+      (*expert)(Eigen::Index(arcade::FrameStack::size), column) = float(action);
+    }
+    if (learner) {
+      for (std::size_t p = 0; p < arcade::ram_size; ++p) (*learner)(Eigen::Index(p), column) = env.state().ram[p];
+      (*learner)(Eigen::Index(arcade::ram_size), column) = float(action);
+    }
+    const StepResult r = env.step(action);
+    if (r.terminated || r.truncated) env.reset(seed + t);
+  }
+}
+
+HoilData small_data() {
+  HoilData data;
+  play(96, 1, &data.demonstrations, nullptr);
+  play(64, 2, &data.initial_expert, &data.initial_learner);
+  return data;
+}
+
+LearnerSettings small_settings() {
+  LearnerSettings s;
+  s.ppo = {.rollout_steps = 32, .minibatch_size = 32, .epochs = 1};
+  s.budget = QueryBudget::ratio(0.5);
+  s.expert_pretraining = {.epochs = 1, .minibatch_size = 32, .learning_rate = 3e-4};
+  s.policy_pretraining = {.epochs = 2, .minibatch_size = 32, .learning_rate = 3e-4};
+  s.query_buffer = 16;
+  s.discriminator.discriminator_every = 1;
+  return s;
+}
+
+void iwre_on_a_game() {
+  using Learner = hoil::Learner<algo::IWRE, Env, Networks>;
+  const auto train = [] {
+    Learner learner(std::vector<Env>(2), small_data(), small_settings(), 5, 256);
+    std::uint64_t queries = 0;
+    for (int i = 0; i < 3; ++i) {
+      const LearnerIteration report = learner.iterate();
+      HOIL_CHECK(std::isfinite(report.ppo.mean_reward) && report.ppo.mean_reward >= 0 && report.ppo.mean_reward <= 1);
+      queries = report.queries;
+    }
+    HOIL_CHECK_MSG(queries > 0, "IWRE made no query on Dodge");
+    HOIL_CHECK(learner.queries() <= learner.env_steps() / 2);
+    const std::vector<double> scores = learner.evaluate(Env(arcade::BuiltinConsole<arcade::Dodge>{}, {.max_episode_steps = 50}), 1, 9);
+    HOIL_CHECK(scores.size() == 1 && std::isfinite(scores[0]));
+    return std::vector<float>(learner.agent().policy().parameters().begin(), learner.agent().policy().parameters().end());
+  };
+  HOIL_CHECK(train() == train());
+}
+
+}  // namespace
+
+int main() {
+  return hoil::test::run("HOIL on the arcade games", [] {
+    discrete_actions_are_indices();
+    chunked_inference();
+    iwre_on_a_game();
+  });
+}
