@@ -362,10 +362,17 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     const h5::QuietErrors quiet;
     const h5::Handle handle = h5::file(H5Fopen(file.path().c_str(), H5F_ACC_RDWR, H5P_DEFAULT));
     hoil::fuzz::require(handle.valid(), "cannot open the base file for writing");
-    for (int n = in.ConsumeIntegralInRange(1, 8); n > 0 && in.remaining_bytes() > 0; --n) {
-      in.PickValueInArray(alterations)(in, handle.get());
+    for (int n = 0, count = in.ConsumeIntegralInRange(1, 8); n < count && in.remaining_bytes() > 0; ++n) {
+      const Alteration alteration = in.PickValueInArray(alterations);
+      // H5Ocopy only as the first alteration: HDF5 1.10.8 can fail to copy an object into
+      // space freed earlier in the same session (its metadata cache then holds two tags for one
+      // address: "can't insert duplicate key"), cannot close the file after that, and crashes
+      // in H5close at exit. A failure of libhdf5's writer, not of the reader under test.
+      if (alteration == copy_object && n > 0) continue;
+      alteration(in, handle.get());
     }
   }
+  hoil::fuzz::require(H5Fget_obj_count(H5F_OBJ_ALL, H5F_OBJ_ALL) == 0, "the alterations left an HDF5 object open");
   std::vector<std::byte> bytes = file.read();
   hoil::data::seal::apply(bytes);
   file.write(bytes);
@@ -384,7 +391,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   } catch (const hoil::error& e) {
     hoil::fuzz::require_names(e, name);
   }
-  hoil::fuzz::require(H5Fget_obj_count(H5F_OBJ_ALL, H5F_OBJ_ALL) == 0, "an HDF5 object was left open");
+  hoil::fuzz::require(H5Fget_obj_count(H5F_OBJ_ALL, H5F_OBJ_ALL) == 0, "the reader left an HDF5 object open");
 #if defined(HOIL_FUZZ_H5CLOSE)
   H5close();  // diagnosis: shut the library down after every input, so state it broke shows now
 #endif
