@@ -37,6 +37,12 @@ if(HOIL_BUILD_TESTS)
                    --eval-episodes 2 --out ${expert_dir}/gail)
   set_tests_properties(example_gail_reacher PROPERTIES FIXTURES_REQUIRED reacher_demos
                        PASS_REGULAR_EXPRESSION "done: final eval return")
+  # Killed with SIGKILL and resumed, a run ends with the files of one never interrupted.
+  hoil_executable(hoil_test_resume resume_test.cpp)
+  target_include_directories(hoil_test_resume PRIVATE ${PROJECT_SOURCE_DIR}/tests)
+  add_test(NAME example_expert_resume
+           COMMAND hoil_test_resume ${CMAKE_CURRENT_BINARY_DIR}/example_expert_resume $<TARGET_FILE:hoil-expert>
+                   --task Hopper --steps 40000 --eval-every 8192 --eval-episodes 2 --checkpoint-every 4096)
   add_test(NAME example_unknown_task COMMAND hoil-expert --task Cheetah --out ${CMAKE_CURRENT_BINARY_DIR}/unused)
   set_tests_properties(example_unknown_task PROPERTIES PASS_REGULAR_EXPRESSION "unknown MuJoCo task 'Cheetah'")
 endif()
@@ -53,6 +59,9 @@ if(HOIL_BUILD_TESTS)
   add_test(NAME example_atari_ppo
            COMMAND hoil-atari --game bricks --algo ppo --steps 8192 --eval-every 8192 --eval-episodes 1 --out ${atari_dir}/ppo)
   set_tests_properties(example_atari_ppo PROPERTIES PASS_REGULAR_EXPRESSION "done: ppo on bricks, final eval score")
+  add_test(NAME example_atari_ppo_resume
+           COMMAND hoil_test_resume ${CMAKE_CURRENT_BINARY_DIR}/example_atari_ppo_resume $<TARGET_FILE:hoil-atari>
+                   --game bricks --algo ppo --steps 40960 --eval-every 8192 --eval-episodes 1 --checkpoint-every 2048)
   add_test(NAME example_atari_unknown_game COMMAND hoil-atari --game pong --algo ppo --out ${atari_dir}/unused)
   set_tests_properties(example_atari_unknown_game PROPERTIES PASS_REGULAR_EXPRESSION "unknown built-in game 'pong'; the games are bricks, dodge, climb")
   add_test(NAME example_atari_tpil_not_offered COMMAND hoil-atari --game climb --algo tpil --out ${atari_dir}/unused)
@@ -62,6 +71,10 @@ if(HOIL_BUILD_TESTS)
            COMMAND hoil-atari --game dodge --algo iwre --steps 4096 --episodes 2 --pretrain-epochs 1 --eval-every 4096
                    --eval-episodes 1 --out ${atari_dir}/iwre)
   set_tests_properties(example_atari_iwre PROPERTIES PASS_REGULAR_EXPRESSION "done: iwre on dodge, final eval score")
+  add_test(NAME example_atari_iwre_resume
+           COMMAND hoil_test_resume ${CMAKE_CURRENT_BINARY_DIR}/example_atari_iwre_resume $<TARGET_FILE:hoil-atari>
+                   --game dodge --algo iwre --steps 8192 --episodes 2 --pretrain-epochs 1 --eval-every 4096
+                   --eval-episodes 1 --checkpoint-every 1024)
   add_test(NAME example_atari_bad_epsilon COMMAND hoil-atari --game climb --algo iwre --pi1-epsilon 1.5 --out ${atari_dir}/unused)
   set_tests_properties(example_atari_bad_epsilon PROPERTIES PASS_REGULAR_EXPRESSION "--pi1-epsilon 1.5 is outside \\[0, 1\\]")
   add_test(NAME example_atari_unknown_algo COMMAND hoil-atari --game climb --algo dagger --out ${atari_dir}/unused)
@@ -87,6 +100,13 @@ if(HOIL_BUILD_TESTS)
   set_tests_properties(example_mujoco_reacher_gail_reuses PROPERTIES FIXTURES_REQUIRED mujoco_reacher
                        PASS_REGULAR_EXPRESSION "done: gail on Reacher" FAIL_REGULAR_EXPRESSION "\\[[1-4]/4\\]")
   set_tests_properties(example_mujoco_reacher_gail_reuses PROPERTIES FIXTURES_SETUP mujoco_reacher_runs)
+  # IWRE killed and resumed: pi_2, D2/g2, the query buffer (filled twice at budget 0.5) and the
+  # channel's count continue bit for bit.
+  add_test(NAME example_mujoco_iwre_resume
+           COMMAND hoil_test_resume ${CMAKE_CURRENT_BINARY_DIR}/example_mujoco_iwre_resume $<TARGET_FILE:hoil-mujoco>
+                   --task Reacher --expert-steps 4096 --pi1-steps 2048 --episodes 3 --eval-episodes 2 --work ${mujoco_dir}
+                   --algo iwre --steps 24576 --budget 0.5 --eval-every 8192 --checkpoint-every 2048)
+  set_tests_properties(example_mujoco_iwre_resume PROPERTIES FIXTURES_REQUIRED mujoco_reacher)
   add_test(NAME example_compare COMMAND hoil-compare ${mujoco_dir} --csv ${mujoco_dir}/table.csv --plot ${mujoco_dir}/curves.svg)
   set_tests_properties(example_compare PROPERTIES FIXTURES_REQUIRED mujoco_reacher_runs
                        PASS_REGULAR_EXPRESSION "Reacher +gail +1 .*\nReacher +iwre +1")

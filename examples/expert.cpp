@@ -7,14 +7,18 @@
 // evaluations), DIR/policy_final (the policy at the end), DIR/metrics.csv (env_steps,
 // wall_seconds, eval_return_mean, eval_return_std, train_return_mean) and DIR/summary.json with
 // both, and prints progress while it runs. Evaluation is deterministic (the Gaussian's mean)
-// over --eval-episodes episodes with fixed seeds.
+// over --eval-episodes episodes with fixed seeds. DIR/checkpoint is written every
+// --checkpoint-every steps and on SIGINT/SIGTERM; `--resume DIR` with the same options continues
+// the run bit for bit.
 #include <CLI/CLI.hpp>
 
 #include <cstdio>
+#include <filesystem>
 #include <string>
 
 #include <hoil/env/mujoco/tasks.hpp>
 
+#include "checkpoint_cli.hpp"
 #include "expert_training.hpp"
 
 int main(int argc, char** argv) {
@@ -31,11 +35,17 @@ int main(int argc, char** argv) {
   app.add_option("--eval-episodes", o.eval_episodes, "episodes per evaluation")->check(CLI::PositiveNumber);
   app.add_option("--normalize-rewards", o.normalize_rewards,
                  "1: scale rewards by the running std of the discounted return, 0: do not (default: the task's)");
-  app.add_option("--out", o.out, "output folder")->required();
+  app.add_option("--out", o.out, "output folder");
+  std::filesystem::path resume;
+  hoil::examples::add_checkpoint_options(app, o.checkpoint, resume);
   CLI11_PARSE(app, argc, argv);
   try {
+    hoil::examples::resolve_output_folder(o.out, resume, o.checkpoint);
     hoil::mujoco::with_task(task, [&](auto t) { hoil::examples::train_expert<typename decltype(t)::type>(o); });
     return 0;
+  } catch (const hoil::examples::Interrupted& e) {
+    std::fprintf(stderr, "hoil-expert: %s\n", e.what());
+    return 130;
   } catch (const hoil::error& e) {
     std::fprintf(stderr, "hoil-expert: %s\n", e.what());
     return 2;

@@ -32,6 +32,7 @@ struct ExpertRun {
   std::uint64_t eval_every = 50'000;
   std::size_t eval_episodes = 10;
   std::optional<bool> normalize_rewards;  // the task's default (ppo_defaults) when empty
+  CheckpointOptions checkpoint;
   std::filesystem::path out;
 };
 
@@ -49,8 +50,18 @@ TrainingResult train_expert(const ExpertRun& o) {
               std::string(Task::name).c_str(), n, a, static_cast<unsigned long long>(o.steps),
               static_cast<unsigned long long>(o.seed), o.copies);
   const Evaluations evaluations{.every = o.eval_every, .episodes = o.eval_episodes, .seed = 1'000'000 + o.seed};
+  // What the results depend on (threads do not), for the checkpoint and the summary.
+  nlohmann::json run_settings = {{"task", Task::name},
+                                 {"steps", o.steps},
+                                 {"seed", o.seed},
+                                 {"copies", o.copies},
+                                 {"eval_every", o.eval_every},
+                                 {"eval_episodes", o.eval_episodes},
+                                 {"ppo", ppo_settings_json(settings)}};
+  run_settings["ppo"].erase("threads");
   const TrainingResult r = train_ppo(
-      agent, o.steps, evaluations, [&] { return agent.evaluate(Env{}, evaluations.episodes, evaluations.seed); }, o.out);
+      agent, o.steps, evaluations, [&] { return agent.evaluate(Env{}, evaluations.episodes, evaluations.seed); }, o.out,
+      o.checkpoint, run_settings);
   nlohmann::json summary = training_summary(r, agent.env_steps(), o.eval_episodes);
   summary.update({
       {"task", Task::name},

@@ -7,7 +7,8 @@
 // learner's own view (the homogeneous setting, an upper reference for HOIL). The policy never
 // sees the environment's reward; the evaluation reports it. Writes DIR/policy (the best evaluated
 // policy), DIR/metrics.csv (env_steps, wall_seconds, eval_return_mean, eval_return_std,
-// mean_reward) and DIR/summary.json.
+// mean_reward) and DIR/summary.json; DIR/checkpoint every --checkpoint-every steps and on
+// SIGINT/SIGTERM, from which `--resume DIR` (with the same options) continues bit for bit.
 #include <CLI/CLI.hpp>
 
 #include <cstdio>
@@ -18,6 +19,7 @@
 #include <hoil/env/mujoco.hpp>
 #include <hoil/process/hoil_data.hpp>
 
+#include "checkpoint_cli.hpp"
 #include "gail_training.hpp"
 
 namespace {
@@ -56,16 +58,22 @@ int main(int argc, char** argv) {
   app.add_option("--seed", o.run.seed, "random seed");
   app.add_option("--eval-every", o.run.eval_every, "environment steps between evaluations")->check(CLI::PositiveNumber);
   app.add_option("--eval-episodes", o.run.eval_episodes, "episodes per evaluation")->check(CLI::PositiveNumber);
-  app.add_option("--out", o.run.out, "output folder")->required();
+  app.add_option("--out", o.run.out, "output folder");
+  std::filesystem::path resume;
+  hoil::examples::add_checkpoint_options(app, o.run.checkpoint, resume);
   CLI11_PARSE(app, argc, argv);
   using View = hoil::data::View;
   try {
+    hoil::examples::resolve_output_folder(o.run.out, resume, o.run.checkpoint);
     return hoil::mujoco::with_task(o.task, [&](auto task) {
       using Task = typename decltype(task)::type;
       if (o.run.view == "expert") return run<Task, hoil::ExpertSide>(o, View::expert);
       if (o.run.view == "learner") return run<Task, hoil::LearnerSide>(o, View::learner);
       return run<Task, hoil::FullSide>(o, View::full);
     });
+  } catch (const hoil::examples::Interrupted& e) {
+    std::fprintf(stderr, "hoil-gail: %s\n", e.what());
+    return 130;
   } catch (const hoil::error& e) {
     std::fprintf(stderr, "hoil-gail: %s\n", e.what());
     return 2;

@@ -30,6 +30,7 @@ struct GailRun {
   std::uint64_t eval_every = 50'000;
   std::size_t eval_episodes = 10;
   bool keep_best = true;  // DIR/policy: the best evaluated policy (true) or the final one
+  CheckpointOptions checkpoint;
   std::filesystem::path out;
 };
 
@@ -44,16 +45,27 @@ TrainingResult train_gail(const GailRun& o, const Matrix<float>& positives) {
   Learner learner(std::vector<Env>(1), positives, learner_ppo_defaults(Task::name), {}, o.seed, o.steps);
   auto& agent = learner.agent();
   std::filesystem::create_directories(o.out);
-  std::ofstream csv(o.out / "metrics.csv");
-  csv << "env_steps,wall_seconds,eval_return_mean,eval_return_std,mean_reward\n";
   double mean_reward = std::nan("");
   const Evaluations evaluations{.every = o.eval_every, .episodes = o.eval_episodes, .seed = 1'000'000 + o.seed};
+  nlohmann::json run_settings = {{"task", Task::name},
+                                 {"view", o.view},
+                                 {"steps", o.steps},
+                                 {"seed", o.seed},
+                                 {"demonstration_steps", positives.cols()},
+                                 {"eval_every", o.eval_every},
+                                 {"eval_episodes", o.eval_episodes},
+                                 {"keep_best", o.keep_best},
+                                 {"ppo", ppo_settings_json(agent.settings())}};
+  run_settings["ppo"].erase("threads");
   const TrainingLoop loop{.env_steps = [&] { return agent.env_steps(); },
                           .iterate = [&] { mean_reward = learner.iterate().mean_reward; },
                           .evaluate = [&] { return agent.evaluate(Env{}, evaluations.episodes, evaluations.seed); },
                           .save_best = [&] { if (o.keep_best) agent.save_policy(o.out / "policy"); },
-                          .extra = [&] { return csv_number(mean_reward); }};
-  const TrainingResult r = loop.run(o.steps, evaluations, csv);
+                          .extra = [&] { return csv_number(mean_reward); },
+                          .checkpoints = part_checkpoints(learner, "gail/", mean_reward, "mean_reward",
+                                                          o.out / "checkpoint", o.checkpoint.every,
+                                                          o.checkpoint.resume, run_settings)};
+  const TrainingResult r = loop.run(o.steps, evaluations, o.out / "metrics.csv", "env_steps,wall_seconds,eval_return_mean,eval_return_std,mean_reward\n");
   if (!o.keep_best) agent.save_policy(o.out / "policy");
   const nlohmann::json summary = {{"task", Task::name},
                                   {"learner", "gail"},
@@ -68,6 +80,7 @@ TrainingResult train_gail(const GailRun& o, const Matrix<float>& positives) {
                                   {"best_eval_return_mean", r.best.mean},
                                   {"policy", o.keep_best ? "best evaluated" : "final"}};
   std::ofstream(o.out / "summary.json") << summary.dump(2) << '\n';
+  std::filesystem::remove(o.out / "checkpoint");  // the run is complete: nothing left to resume
   std::printf("done: final eval return %.1f +- %.1f (best %.1f); wrote %s\n", r.last.mean, r.last.std, r.best.mean,
               o.out.c_str());
   return r;

@@ -18,8 +18,10 @@
 #include <optional>
 #include <span>
 #include <string>
+#include <string_view>
 #include <vector>
 
+#include <hoil/core/checkpoint.hpp>
 #include <hoil/core/single_view.hpp>
 #include <hoil/data.hpp>
 #include <hoil/env/mujoco.hpp>
@@ -29,86 +31,9 @@
 #include <hoil/process/learner_settings.hpp>
 
 #include "ppo_defaults.hpp"
+#include "training_loop.hpp"
 
 namespace hoil::examples {
-
-struct Statistics {
-  double mean = std::nan(""), std = std::nan("");
-};
-
-inline Statistics statistics(const std::vector<double>& x) {
-  Statistics s{.mean = 0, .std = 0};
-  s.mean = std::accumulate(x.begin(), x.end(), 0.0) / double(x.size());
-  for (const double v : x) s.std += (v - s.mean) * (v - s.mean);
-  s.std = std::sqrt(s.std / double(x.size()));
-  return s;
-}
-
-struct Evaluations {
-  std::uint64_t every = 50'000;  // environment steps between evaluations
-  std::size_t episodes = 10;
-  std::uint64_t seed = 1'000'000;  // evaluation episodes are seeded from this, the same for every run
-};
-
-struct TrainingResult {
-  Statistics last, best;
-  std::uint64_t best_env_steps = 0;
-  double wall_seconds = 0;
-};
-
-// Runs `iterate` until `env_steps()` reaches `steps`, evaluating before the first iteration,
-// every `evaluations.every` steps and at the end. Each evaluation becomes a row of `csv`: the
-// columns env_steps, wall_seconds, eval_return_mean, eval_return_std, then `extra()`'s text
-// (comma-separated, matching the header the caller wrote). `save_best` is called whenever an
-// evaluation beats every earlier one. Prints one progress line per evaluation.
-struct TrainingLoop {
-  std::function<std::uint64_t()> env_steps;
-  std::function<void()> iterate;
-  std::function<std::vector<double>()> evaluate;
-  std::function<void()> save_best;
-  std::function<std::string()> extra = [] { return std::string(); };
-
-  TrainingResult run(std::uint64_t steps, const Evaluations& evaluations, std::ostream& csv,
-                     const std::function<bool()>& finished = {}) const {
-    TrainingResult result;
-    result.best.mean = -std::numeric_limits<double>::infinity();
-    const auto start = std::chrono::steady_clock::now();
-    const auto seconds = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(); };
-    std::uint64_t next = 0;
-    const auto done = [&] { return finished ? finished() : env_steps() >= steps; };
-    for (;;) {
-      const bool last = done();
-      if (env_steps() >= next || last) {
-        result.last = statistics(evaluate());
-        const std::string more = extra();
-        csv << env_steps() << ',' << seconds() << ',' << result.last.mean << ',' << result.last.std
-            << (more.empty() ? "" : ",") << more << '\n';
-        csv.flush();
-        std::printf("  %9llu steps  %7.1f s  %6.0f steps/s  eval return %8.1f +- %6.1f  %s\n",
-                    static_cast<unsigned long long>(env_steps()), seconds(),
-                    double(env_steps()) / std::max(seconds(), 1e-9), result.last.mean, result.last.std, more.c_str());
-        std::fflush(stdout);
-        if (result.last.mean > result.best.mean) {
-          result.best = result.last;
-          result.best_env_steps = env_steps();
-          if (save_best) save_best();
-        }
-        next = env_steps() + evaluations.every;
-      }
-      if (last) break;
-      iterate();
-    }
-    result.wall_seconds = seconds();
-    return result;
-  }
-};
-
-inline std::string csv_number(double x) {
-  if (std::isnan(x)) return "";
-  char buffer[32];
-  std::snprintf(buffer, sizeof buffer, "%.6g", x);
-  return buffer;
-}
 
 // Rolls `act` (the environment -> its action) out for `episodes` episodes of a MuJoCo task and
 // records every view of every step, printing a line per episode; `returns` receives each
@@ -153,14 +78,13 @@ data::Dataset record_episodes(Act&& act, std::size_t episodes, std::uint64_t see
 
 // PPO trained with periodic deterministic evaluations (`evaluate()`: each episode's return), as
 // hoil-expert and hoil-atari's PPO-RAM train: DIR/metrics.csv (env_steps, wall_seconds,
-// eval_return_mean, eval_return_std, train_return_mean), DIR/policy (the best evaluated) and
-// DIR/policy_final.
+// eval_return_mean, eval_return_std, train_return_mean), DIR/policy (the best evaluated),
+// DIR/policy_final, and DIR/checkpoint (the agent's whole state; `settings` describe the run).
 template <typename Agent, typename Evaluate>
 TrainingResult train_ppo(Agent& agent, std::uint64_t steps, const Evaluations& evaluations, Evaluate&& evaluate,
-                         const std::filesystem::path& out) {
+                         const std::filesystem::path& out, const CheckpointOptions& checkpoint,
+                         const nlohmann::json& settings) {
   std::filesystem::create_directories(out);
-  std::ofstream csv(out / "metrics.csv");
-  csv << "env_steps,wall_seconds,eval_return_mean,eval_return_std,train_return_mean\n";
   double train_return = std::nan("");
   const TrainingLoop loop{.env_steps = [&] { return agent.env_steps(); },
                           .iterate =
@@ -170,9 +94,14 @@ TrainingResult train_ppo(Agent& agent, std::uint64_t steps, const Evaluations& e
                               },
                           .evaluate = evaluate,
                           .save_best = [&] { agent.save_policy(out / "policy"); },
-                          .extra = [&] { return csv_number(train_return); }};
-  const TrainingResult r = loop.run(steps, evaluations, csv);
+                          .extra = [&] { return csv_number(train_return); },
+                          .checkpoints = part_checkpoints(agent, "agent/", train_return, "train_return_mean",
+                                                          out / "checkpoint", checkpoint.every, checkpoint.resume,
+                                                          settings)};
+  const TrainingResult r =
+      loop.run(steps, evaluations, out / "metrics.csv", "env_steps,wall_seconds,eval_return_mean,eval_return_std,train_return_mean\n");
   agent.save_policy(out / "policy_final");
+  std::filesystem::remove(out / "checkpoint");  // the run is complete: nothing left to resume
   return r;
 }
 
@@ -200,6 +129,46 @@ inline std::string learner_metrics_columns(std::uint64_t queries, const std::opt
   for (std::size_t k = 0; k < 3; ++k) row += ',' + csv_number(regions ? regions->accuracy[k] : std::nan(""));
   for (std::size_t k = 0; k < 3; ++k) row += ',' + csv_number(regions ? regions->ratio[k] : std::nan(""));
   return row;
+}
+
+// The checkpoints of a HOIL learner's run: the learner's state and the last H/O/N figures (the
+// metrics' last columns). A learner that cannot checkpoint yet gets none, and a resume of one is
+// refused.
+template <typename L>
+Checkpoints learner_checkpoints(L& learner, std::optional<process::RegionFigures>& regions,
+                                const std::filesystem::path& out, const CheckpointOptions& options,
+                                const nlohmann::json& settings, std::string_view algo) {
+  if constexpr (Checkpointable<L>) {
+    return {.file = out / "checkpoint",
+            .every = options.every,
+            .resume = options.resume,
+            .settings = settings,
+            .save =
+                [&learner, &regions](ArchiveWriter& writer) {
+                  learner.save_state(writer, "learner/");
+                  std::vector<double> figures{regions ? 1.0 : 0.0};
+                  for (std::size_t k = 0; k < 3; ++k) figures.push_back(regions ? regions->accuracy[k] : 0.0);
+                  for (std::size_t k = 0; k < 3; ++k) figures.push_back(regions ? regions->ratio[k] : 0.0);
+                  writer.add<double>("regions", figures);
+                },
+            .load =
+                [&learner, &regions](const ArchiveReader& reader) {
+                  const auto figures = reader.values<double>("regions", 7);
+                  learner.load_state(reader, "learner/");
+                  regions.reset();
+                  if (figures[0] == 1.0) {
+                    regions.emplace();
+                    for (std::size_t k = 0; k < 3; ++k) regions->accuracy[k] = figures[1 + k];
+                    for (std::size_t k = 0; k < 3; ++k) regions->ratio[k] = figures[4 + k];
+                  }
+                }};
+  } else {
+    if (options.resume) {
+      throw invalid_argument(hoil::detail::concat("--resume: --algo ", algo, " does not checkpoint yet (iwre, gail, iw, "
+                                                  "gail-rand, iw-rand and ppo do); start it again"));
+    }
+    return {};
+  }
 }
 
 // What a summary.json records of PPO's settings and of a HOIL learner's.

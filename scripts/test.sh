@@ -30,5 +30,5 @@ echo "== fuzz build: clang compiles every header; each loader's libFuzzer target
 CC=clang CXX=clang++ cmake -S . -B build/fuzz -DCMAKE_BUILD_TYPE=Debug -DCMAKE_CXX_FLAGS_DEBUG="-g -O1" \
   -DHOIL_BUILD_FUZZERS=ON -DHOIL_FUZZ_SECONDS=60 -DHOIL_BUILD_BENCHMARKS=OFF -DHOIL_BUILD_EXAMPLES=OFF
 cmake --build build/fuzz -j "$jobs" --target hoil_header_units hoil_fuzz_archive hoil_fuzz_parameters \
-  hoil_fuzz_dataset hoil_fuzz_dataset_structure hoil_fuzz_dataset_hdf5
+  hoil_fuzz_dataset hoil_fuzz_dataset_structure hoil_fuzz_dataset_hdf5 hoil_fuzz_checkpoint
 UBSAN_OPTIONS=print_stacktrace=1 ctest --test-dir build/fuzz -L fuzz -j "$jobs" --output-on-failure

@@ -128,10 +128,19 @@ int run_hoil(const AtariOptions& o) {
                 std::string(Game::name).c_str(), static_cast<unsigned long long>(o.steps),
                 static_cast<unsigned long long>(o.seed), o.budget);
     std::fflush(stdout);
-    std::ofstream csv(o.out / "metrics.csv");
-    csv << learner_metrics_header;
     std::optional<process::RegionFigures> regions;
     const Evaluations evaluations{.every = o.eval_every, .episodes = o.eval_episodes, .seed = 1'000'000 + o.seed};
+    nlohmann::json run_settings = {{"game", Game::name},
+                                   {"algo", Algorithm::name},
+                                   {"seed", o.seed},
+                                   {"steps", o.steps},
+                                   {"data_seed", o.data_seed},
+                                   {"episodes", o.episodes},
+                                   {"pi1_epsilon", o.pi1_epsilon},
+                                   {"eval_every", o.eval_every},
+                                   {"eval_episodes", o.eval_episodes},
+                                   {"settings", learner_settings_json(settings)}};
+    run_settings["settings"]["ppo"].erase("threads");  // results do not depend on it
     const TrainingLoop loop{.env_steps = [&] { return learner.env_steps(); },
                             .iterate =
                                 [&] {
@@ -140,8 +149,9 @@ int run_hoil(const AtariOptions& o) {
                                 },
                             .evaluate = [&] { return learner.evaluate(whole_games<Game>(), evaluations.episodes, evaluations.seed); },
                             .save_best = [&] { learner.save_policy(o.out / "policy"); },
-                            .extra = [&] { return learner_metrics_columns(learner.queries(), regions); }};
-    const TrainingResult r = loop.run(o.steps, evaluations, csv, [&] { return learner.finished(); });
+                            .extra = [&] { return learner_metrics_columns(learner.queries(), regions); },
+                            .checkpoints = learner_checkpoints(learner, regions, o.out, o.checkpoint, run_settings, o.algo)};
+    const TrainingResult r = loop.run(o.steps, evaluations, o.out / "metrics.csv", learner_metrics_header, [&] { return learner.finished(); });
     learner.save_policy(o.out / "policy_final");
     const Statistics expert_score = statistics(play_expert<Game>(o.eval_episodes, evaluations.seed).scores);
     typename Game::Expert pi1_player(Rng::derive(o.data_seed, 5).next(), o.pi1_epsilon);
@@ -168,6 +178,7 @@ int run_hoil(const AtariOptions& o) {
         {"environment", environment_settings(arcade::AtariSettings{})},
         {"command_line", o.command_line}});
     std::ofstream(o.out / "summary.json") << summary.dump(2) << '\n';
+    std::filesystem::remove(o.out / "checkpoint");  // the run is complete: nothing left to resume
     std::printf("done: %s on %s, final eval score %.1f +- %.1f (expert %.1f, pi_1 %.1f, ratio %.2f), best %.1f at %llu "
                 "steps, %llu queries, %.0f s;\nwrote %s/{policy (best),policy_final,metrics.csv,summary.json}\n",
                 std::string(Algorithm::name).c_str(), std::string(Game::name).c_str(), r.last.mean, r.last.std,

@@ -31,6 +31,7 @@
 #include <hoil/env/arcade.hpp>
 
 #include "../pipeline.hpp"
+#include "../checkpoint_cli.hpp"
 #include "atari_ppo.hpp"
 #include "hoil_run.hpp"
 #include "options.hpp"
@@ -89,9 +90,18 @@ int run_ppo(const AtariOptions& o) {
               std::string(Game::name).c_str(), arcade::ram_size, Game::action_count,
               static_cast<unsigned long long>(o.steps), static_cast<unsigned long long>(o.seed), atari_copies);
   const Evaluations evaluations{.every = o.eval_every, .episodes = o.eval_episodes, .seed = 1'000'000 + o.seed};
+  nlohmann::json run_settings = {{"game", Game::name},
+                                 {"algo", "ppo"},
+                                 {"steps", o.steps},
+                                 {"seed", o.seed},
+                                 {"eval_every", o.eval_every},
+                                 {"eval_episodes", o.eval_episodes},
+                                 {"ppo", ppo_settings_json(settings)}};
+  run_settings["ppo"].erase("threads");  // results do not depend on it
   const TrainingResult r = train_ppo(
       agent, o.steps, evaluations,
-      [&] { return agent.evaluate(View(whole_games<Game>()), evaluations.episodes, evaluations.seed); }, o.out);
+      [&] { return agent.evaluate(View(whole_games<Game>()), evaluations.episodes, evaluations.seed); }, o.out,
+      o.checkpoint, run_settings);
   const Statistics expert = statistics(play_expert<Game>(o.eval_episodes, evaluations.seed).scores);
   nlohmann::json summary = training_summary(r, agent.env_steps(), o.eval_episodes);
   summary.update({
@@ -136,6 +146,8 @@ int main(int argc, char** argv) {
   app.add_option("--threads", o.threads, "threads stepping the 8 copies (results do not depend on it)")
       ->check(CLI::PositiveNumber);
   app.add_option("--out", o.out, "output folder");
+  std::filesystem::path resume;
+  add_checkpoint_options(app, o.checkpoint, resume);
   CLI11_PARSE(app, argc, argv);
   if (list_games) {
     for (const auto name : arcade::game_names) std::printf("%s\n", std::string(name).c_str());
@@ -143,9 +155,9 @@ int main(int argc, char** argv) {
   }
   for (int i = 0; i < argc; ++i) o.command_line += (i ? " " : "") + std::string(argv[i]);
   try {
-    if (o.game.empty() || o.algo.empty() || o.out.empty()) {
-      throw invalid_argument("--game, --algo and --out are required (or --list-games)");
-    }
+    if (o.game.empty() || o.algo.empty()) throw invalid_argument("--game, --algo and --out are required (or --list-games)");
+    resolve_output_folder(o.out, resume, o.checkpoint);
+    if (o.checkpoint.resume && o.algo == "expert") throw invalid_argument("--resume: --algo expert trains nothing");
     (void)process::QueryBudget::ratio(o.budget);
     if (!(o.pi1_epsilon >= 0 && o.pi1_epsilon <= 1)) {
       throw invalid_argument(hoil::detail::concat("--pi1-epsilon ", o.pi1_epsilon, " is outside [0, 1]"));
@@ -161,6 +173,9 @@ int main(int argc, char** argv) {
       }
       return AtariAlgorithms::dispatch(o.algo, [&](auto algorithm) { return run_hoil<Game, typename decltype(algorithm)::type>(o); });
     });
+  } catch (const Interrupted& e) {
+    std::fprintf(stderr, "hoil-atari: %s\n", e.what());
+    return 130;
   } catch (const hoil::error& e) {
     std::fprintf(stderr, "hoil-atari: %s\n", e.what());
     return 2;

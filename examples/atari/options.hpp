@@ -6,6 +6,8 @@
 #include <filesystem>
 #include <string>
 
+#include "../training_loop.hpp"
+
 namespace hoil::examples {
 
 struct AtariOptions {
@@ -21,6 +23,7 @@ struct AtariOptions {
   std::uint64_t eval_every = 100'000;
   std::size_t eval_episodes = 10;
   std::size_t threads = 1;
+  CheckpointOptions checkpoint;
   std::filesystem::path out;
   std::string command_line;
 };

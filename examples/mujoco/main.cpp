@@ -6,7 +6,10 @@
 // then trains pi_2 on O_L with the chosen algorithm, printing progress, and writes
 // DIR/metrics.csv (env_steps, wall_seconds, eval_return_mean, eval_return_std, queries and the
 // H/O/N figures), DIR/summary.json and DIR/policy. Names, the budget and the work folder are
-// checked before anything trains.
+// checked before anything trains. DIR/checkpoint is written every --checkpoint-every steps and
+// on SIGINT/SIGTERM, and `--resume DIR` with the same options continues pi_2's run bit for bit
+// (IWRE, GAIL, IW, GAIL-Rand, IW-Rand and PPO so far); an interrupted expert or pi_1 training
+// in the work folder continues from its own checkpoint when the command is run again.
 #include <CLI/CLI.hpp>
 
 #include <algorithm>
@@ -17,6 +20,7 @@
 #include <hoil/env/mujoco/tasks.hpp>
 #include <hoil/process/query_budget.hpp>
 
+#include "../checkpoint_cli.hpp"
 #include "options.hpp"
 
 namespace hoil::examples {
@@ -38,7 +42,7 @@ int main(int argc, char** argv) {
   app.add_option("--seed", o.seed, "pi_2's random seed");
   app.add_option("--steps", o.steps, "pi_2's environment steps")->check(CLI::PositiveNumber);
   app.add_option("--budget", o.budget, "query budget as a ratio of pi_2's samples, in (0, 1]");
-  app.add_option("--out", o.out, "this run's output folder")->required();
+  app.add_option("--out", o.out, "this run's output folder");
   app.add_option("--work", o.work, "folder caching the expert, pi_1 and the datasets (default: --out)");
   app.add_option("--data-seed", o.data_seed, "seed of the expert, pi_1 and the datasets");
   app.add_option("--expert-steps", o.expert_steps, "expert PPO steps (default: the task's)");
@@ -49,10 +53,13 @@ int main(int argc, char** argv) {
   app.add_option("--threads", o.threads, "threads stepping environment copies")->check(CLI::PositiveNumber);
   app.add_option("--adopt-latent", o.adopt_latent_demonstrations,
                  "IWRE: queried samples labelled H also join D2's positives (1) or teach D2 only through the query buffer (0, default)");
+  std::filesystem::path resume;
+  add_checkpoint_options(app, o.checkpoint, resume);
   CLI11_PARSE(app, argc, argv);
   for (int i = 0; i < argc; ++i) o.command_line += (i ? " " : "") + std::string(argv[i]);
-  if (o.work.empty()) o.work = o.out;
   try {
+    resolve_output_folder(o.out, resume, o.checkpoint);
+    if (o.work.empty()) o.work = o.out;
     // Every name and range before any training.
     hoil::with_algorithm(o.algo, [](auto) {});
     (void)hoil::process::QueryBudget::ratio(o.budget);
@@ -64,6 +71,9 @@ int main(int argc, char** argv) {
       else if constexpr (std::is_same_v<Task, hoil::mujoco::ReacherTask>) return run_reacher(o);
       else return run_humanoid(o);
     });
+  } catch (const Interrupted& e) {
+    std::fprintf(stderr, "hoil-mujoco: %s\n", e.what());
+    return 130;
   } catch (const hoil::error& e) {
     std::fprintf(stderr, "hoil-mujoco: %s\n", e.what());
     return 2;

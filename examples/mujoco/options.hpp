@@ -6,6 +6,8 @@
 #include <filesystem>
 #include <string>
 
+#include "../training_loop.hpp"
+
 namespace hoil::examples {
 
 struct MujocoOptions {
@@ -24,6 +26,7 @@ struct MujocoOptions {
   std::size_t eval_episodes = 10;
   std::size_t threads = 1;
   bool adopt_latent_demonstrations = false;  // IWRE: LearnerSettings::adopt_latent_demonstrations
+  CheckpointOptions checkpoint;      // pi_2's run; the expert's and pi_1's training resume by themselves
   std::string command_line;
 };
 

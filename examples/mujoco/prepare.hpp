@@ -73,6 +73,12 @@ data::Dataset read_cached(const std::filesystem::path& path, std::initializer_li
 
 }  // namespace detail
 
+// A cached step (the expert, pi_1) checkpoints like the run; one stopped part-way continues from
+// its checkpoint the next time the work folder is prepared.
+inline CheckpointOptions cached_step_checkpoints(const MujocoOptions& o, const std::filesystem::path& dir) {
+  return {.every = o.checkpoint.every, .resume = std::filesystem::exists(dir / "checkpoint")};
+}
+
 template <typename Task>
 Prepared prepare(const MujocoOptions& o) {
   using Env = mujoco::Environment<Task>;
@@ -97,7 +103,7 @@ Prepared prepare(const MujocoOptions& o) {
     std::printf("[1/4] expert -> %s\n", expert_dir.c_str());
     train_expert<Task>({.steps = expert_steps, .seed = o.data_seed, .copies = 1, .threads = o.threads,
                         .eval_every = o.eval_every, .eval_episodes = o.eval_episodes, .normalize_rewards = {},
-                        .out = expert_dir});
+                        .checkpoint = cached_step_checkpoints(o, expert_dir), .out = expert_dir});
   }
   ExpertAgent<Task> expert(std::vector<FullView<Env>>(1), ppo_defaults(Task::name), 0, 1);
   expert.load_policy(expert_dir / "policy");
@@ -121,7 +127,8 @@ Prepared prepare(const MujocoOptions& o) {
   if (!std::filesystem::exists(pi1_dir / "policy")) {
     std::printf("[3/4] pi_1 -> %s\n", pi1_dir.c_str());
     train_gail<Task, ExpertSide>({.view = "expert", .steps = pi1_steps, .seed = pi1_seed, .eval_every = o.eval_every,
-                                  .eval_episodes = o.eval_episodes, .keep_best = false, .out = pi1_dir},
+                                  .eval_episodes = o.eval_episodes, .keep_best = false,
+                                  .checkpoint = cached_step_checkpoints(o, pi1_dir), .out = pi1_dir},
                                  process::instances(demos, View::expert));
   }
   using Pi1 = typename GailOnView<Task, ExpertSide>::Learner;

@@ -42,10 +42,21 @@ int run_learner(const MujocoOptions& o, const Prepared& prepared) {
   Learner<Algorithm, Env> learner(std::vector<Env>(1), prepared.data, settings, o.seed, o.steps);
 
   std::filesystem::create_directories(o.out);
-  std::ofstream csv(o.out / "metrics.csv");
-  csv << learner_metrics_header;
   std::optional<process::RegionFigures> regions;
   const Evaluations evaluations{.every = o.eval_every, .episodes = o.eval_episodes, .seed = 2'000'000};
+  nlohmann::json run_settings = {{"task", Task::name},
+                                 {"algo", Algorithm::name},
+                                 {"seed", o.seed},
+                                 {"steps", o.steps},
+                                 {"data_seed", o.data_seed},
+                                 {"work", std::filesystem::absolute(o.work).lexically_normal().string()},
+                                 {"expert_steps", o.expert_steps},
+                                 {"pi1_steps", o.pi1_steps},
+                                 {"episodes", o.episodes},
+                                 {"eval_every", o.eval_every},
+                                 {"eval_episodes", o.eval_episodes},
+                                 {"settings", learner_settings_json(settings)}};
+  run_settings["settings"]["ppo"].erase("threads");  // results do not depend on it
   const TrainingLoop loop{
       .env_steps = [&] { return learner.env_steps(); },
       .iterate =
@@ -55,8 +66,9 @@ int run_learner(const MujocoOptions& o, const Prepared& prepared) {
           },
       .evaluate = [&] { return learner.evaluate(Env{}, evaluations.episodes, evaluations.seed); },
       .save_best = {},
-      .extra = [&] { return learner_metrics_columns(learner.queries(), regions); }};
-  const TrainingResult r = loop.run(o.steps, evaluations, csv, [&] { return learner.finished(); });
+      .extra = [&] { return learner_metrics_columns(learner.queries(), regions); },
+      .checkpoints = learner_checkpoints(learner, regions, o.out, o.checkpoint, run_settings, o.algo)};
+  const TrainingResult r = loop.run(o.steps, evaluations, o.out / "metrics.csv", learner_metrics_header, [&] { return learner.finished(); });
   learner.save_policy(o.out / "policy");
 
   const double steps = double(learner.env_steps());
@@ -78,6 +90,7 @@ int run_learner(const MujocoOptions& o, const Prepared& prepared) {
                                   {"settings", learner_settings_json(settings)},
                                   {"command_line", o.command_line}};
   std::ofstream(o.out / "summary.json") << summary.dump(2) << '\n';
+  std::filesystem::remove(o.out / "checkpoint");  // the run is complete: nothing left to resume
   std::printf("done: %s on %s, final eval return %.1f +- %.1f (expert %.1f, pi_1 %.1f), %llu queries, %.0f s; wrote %s\n",
               std::string(Algorithm::name).c_str(), std::string(Task::name).c_str(), r.last.mean, r.last.std,
               prepared.expert_return, prepared.pi1_return, static_cast<unsigned long long>(learner.queries()),

@@ -8,8 +8,9 @@ processes, resumable, with one combined CSV.
 Each cell runs `hoil-mujoco --task T --algo A --seed S --budget B --steps N --out CELL --work WORK`
 with CELL = RESULTS/T/A/budget-B/seed-S and WORK = RESULTS/T/work (the task's cached expert,
 demonstrations, pi_1 and initial data, shared by its cells). A cell is finished when its
-summary.json holds a final return; finished cells are skipped, so an interrupted sweep resumes
-where it stopped (a finished cell whose recorded command differs from this sweep's stops it
+summary.json holds a final return; finished cells are skipped, and a cell stopped part-way
+continues from its checkpoint (--resume), so an interrupted sweep resumes where it stopped (a
+finished cell whose recorded command differs from this sweep's stops it
 before anything runs). At most --jobs cells run at once (default: the number of cores); while a
 task's work folder is not prepared, one of its cells prepares it before the others start.
 Each cell's output goes to CELL/log.txt. At the end RESULTS/results.csv holds one row per
@@ -83,8 +84,12 @@ class Cell:
     def other_settings(self, summary, binary, steps, extra):
         """The command line recorded in a finished cell's summary, when its options differ from this sweep's."""
         recorded = str(summary.get("command_line", ""))
+        words = recorded.split(" ")
+        if "--resume" in words[:-1]:  # a cell resumed from its checkpoint ran the same command
+            at = words.index("--resume")
+            words = words[:at] + words[at + 2:]
         wanted = " ".join(self.command(binary, steps, extra)[1:])
-        return None if recorded.split(" ", 1)[1:] == [wanted] else recorded
+        return None if words[1:] == wanted.split(" ") else recorded
 
     def command(self, binary, steps, extra):
         return [str(binary), "--task", self.task, "--algo", self.algo, "--seed", str(self.seed), "--budget",
@@ -94,8 +99,13 @@ class Cell:
 def run_cell(cell, binary, steps, extra, progress):
     cell.folder.mkdir(parents=True, exist_ok=True)
     start = time.monotonic()
-    with open(cell.folder / "log.txt", "w") as log:
-        code = subprocess.call(cell.command(binary, steps, extra), stdout=log, stderr=subprocess.STDOUT)
+    command = cell.command(binary, steps, extra)
+    # A cell stopped part-way (killed, or a sweep interrupted) continues from its checkpoint.
+    resuming = (cell.folder / "checkpoint").exists()
+    if resuming:
+        command += ["--resume", str(cell.folder)]
+    with open(cell.folder / "log.txt", "a" if resuming else "w") as log:
+        code = subprocess.call(command, stdout=log, stderr=subprocess.STDOUT)
     seconds = time.monotonic() - start
     ok = code == 0 and cell.summary() is not None
     progress(cell, ok, seconds, f"exit {code}; see {cell.folder / 'log.txt'}")

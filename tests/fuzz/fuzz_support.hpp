@@ -105,4 +105,16 @@ inline std::span<const std::byte> as_bytes(const std::uint8_t* data, std::size_t
   return std::as_bytes(std::span(data, size));
 }
 
+// What the archive-reading targets do with an input: `exercise` the archive with its framing
+// repaired, or the bytes as they are when they are too short to frame.
+template <typename Exercise>
+void exercise_framed(const std::uint8_t* data, std::size_t size, Exercise&& exercise) {
+  const std::span<const std::byte> input = as_bytes(data, size);
+  if (const std::vector<std::byte> framed = framed_archive(input); !framed.empty()) {
+    exercise(std::span<const std::byte>(framed));
+  } else {
+    exercise(input);
+  }
+}
+
 }  // namespace hoil::fuzz

@@ -105,11 +105,6 @@ void exercise(std::span<const std::byte> bytes) {
 }  // namespace
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
-  const std::span<const std::byte> input = hoil::fuzz::as_bytes(data, size);
-  if (const std::vector<std::byte> framed = hoil::fuzz::framed_archive(input); !framed.empty()) {
-    exercise(framed);
-  } else {
-    exercise(input);
-  }
+  hoil::fuzz::exercise_framed(data, size, exercise);
   return 0;
 }

@@ -1,13 +1,16 @@
 // Writes the fuzz targets' seed corpora with hoil's own writers: hoil_fuzz_seeds FOLDER makes
-// FOLDER/archive, FOLDER/parameters and FOLDER/dataset, a few small valid files each. Small on
+// FOLDER/archive, FOLDER/parameters, FOLDER/dataset and FOLDER/checkpoint, a few small valid
+// files each. Small on
 // purpose: a mutation of a small file reaches every part of it, and runs faster.
 #include <cstdint>
 #include <cstdio>
 #include <exception>
 #include <filesystem>
+#include <span>
 #include <string>
 #include <vector>
 
+#include "checkpoint_parts.hpp"
 #include "fixtures.hpp"
 #include "hoil/core/archive.hpp"
 #include "hoil/data/writer.hpp"
@@ -21,6 +24,29 @@ namespace {
 
 namespace fs = std::filesystem;
 using Net = hoil::nn::Mlp<float, hoil::nn::Tanh, 3, 4, 2>;
+
+// One checkpoint of every part hoil_fuzz_checkpoint loads, fresh and after an iteration.
+void checkpoints(const fs::path& folder) {
+  for (int iterations = 0; iterations < 2; ++iterations) {
+    auto hopper = hoil::fuzz::hopper_agent();
+    auto bricks = hoil::fuzz::bricks_agent();
+    for (int i = 0; i < iterations; ++i) hopper.iterate(), bricks.iterate();
+    hoil::ArchiveWriter writer;
+    hopper.save_state(writer, "hopper/");
+    bricks.save_state(writer, "bricks/");
+    hoil::fuzz::discriminator().save_state(writer, "d2/");
+    hoil::process::RewardNormalizer bounds;
+    if (iterations > 0) {
+      std::vector<float> rewards{-1.0F, 3.0F};
+      bounds.normalize(std::span<float>(rewards));
+    }
+    bounds.save_state(writer, "reward_bounds");
+    auto channel = hoil::fuzz::channel();
+    channel.add_learner_samples(std::uint64_t(10 * iterations));
+    channel.save_state(writer, "channel/");
+    writer.write(folder / ("parts-" + std::to_string(iterations) + ".checkpoint"));
+  }
+}
 
 void archives(const fs::path& folder) {
   hoil::ArchiveWriter all;
@@ -76,10 +102,11 @@ int main(int argc, char** argv) {
   }
   try {
     const fs::path root = argv[1];
-    for (const char* target : {"archive", "parameters", "dataset"}) fs::create_directories(root / target);
+    for (const char* target : {"archive", "parameters", "dataset", "checkpoint"}) fs::create_directories(root / target);
     archives(root / "archive");
     parameters(root / "parameters");
     datasets(root / "dataset");
+    checkpoints(root / "checkpoint");
   } catch (const std::exception& e) {
     std::fprintf(stderr, "hoil_fuzz_seeds: %s\n", e.what());
     return 1;

@@ -28,6 +28,13 @@ public:
   using error::error;
 };
 
+// A value that turned non-finite during training (an observation, a reward, a loss, a
+// gradient): the message names where. Nothing is written after it, so the last checkpoint holds.
+class numeric_error : public error {
+public:
+  using error::error;
+};
+
 namespace detail {
 
 template <typename... Parts>

@@ -6,8 +6,11 @@
 #pragma once
 
 #include <cstdint>
+#include <string_view>
 #include <utility>
 
+#include "hoil/core/archive.hpp"
+#include "hoil/core/checkpoint.hpp"
 #include "hoil/core/environment.hpp"
 
 namespace hoil {
@@ -54,6 +57,18 @@ public:
   void reset(std::uint64_t seed) { environment_.reset(seed); }
   StepResult step(const typename action_space::value_type& action) { return environment_.step(action); }
   [[nodiscard]] typename observation_space::value_type observation() const { return Side::observe(environment_); }
+
+  // The wrapped environment's checkpoint, where it has one.
+  void save_state(ArchiveWriter& writer, std::string_view prefix) const
+    requires Checkpointable<E>
+  {
+    environment_.save_state(writer, prefix);
+  }
+  void load_state(const ArchiveReader& reader, std::string_view prefix)
+    requires Checkpointable<E>
+  {
+    environment_.load_state(reader, prefix);
+  }
 
 private:
   E environment_;

@@ -76,8 +76,8 @@ struct importance_weights_node : elementwise_base {
     HOIL_LOSS_INLINE void backprop(const Eigen::ArrayBase<Up>&, Sink&) const noexcept {}
 
   private:
-    void normalise(const constant_leaf<T>& d1_logits, evaluation_context<T>& context) {
-      const std::span<const T> z = d1_logits.input;
+    void normalise(const constant_leaf<T>& leaf, evaluation_context<T>& context) {
+      const std::span<const T> z = leaf.input;
       for (std::size_t k = 0; k < context.cached; ++k) {
         const auto& c = context.cache[k];
         if (c.data == z.data() && c.size == z.size() && c.log_bound == log_bound) {
@@ -93,7 +93,7 @@ struct importance_weights_node : elementwise_base {
       T m = -std::numeric_limits<T>::infinity();
       detail::accumulator_t sum = 0;
       detail::for_each_block(z.size(), [&](const block_range& r) {
-        const block_array<T> a = d1_logits.block(r).min(log_bound);
+        const block_array<T> a = leaf.block(r).min(log_bound);
         const T grown = std::max(m, a.maxCoeff());
         if (grown > m) sum *= std::exp(static_cast<detail::accumulator_t>(m) - static_cast<detail::accumulator_t>(grown));
         m = grown;

@@ -113,7 +113,7 @@ struct rejection_term {
     // over the same maths is not helped by the attribute, so it only removes the abstraction's cost.
     HOIL_LOSS_FLATTEN void reduce() {
       using acc_t = detail::accumulator_t;
-      const rejection_options<scalar>& options = term_.options;
+      const rejection_options<scalar>& settings = term_.options;
       acc_t g_sum = 0;
       acc_t lg_sum = 0;
       std::size_t m = 0;
@@ -136,30 +136,30 @@ struct rejection_term {
                 ...);
           });
       const acc_t mm = static_cast<acc_t>(m);
-      const acc_t short_by = static_cast<acc_t>(options.coverage) - g_sum / mm;
+      const acc_t short_by = static_cast<acc_t>(settings.coverage) - g_sum / mm;
       // Not std::max: a NaN coverage must stay NaN so that the bad input is reported.
       const acc_t h = short_by > 0 || std::isnan(short_by) ? short_by : 0;
-      const acc_t lambda = static_cast<acc_t>(options.lambda);
-      const acc_t scale = term_.scale;
+      const acc_t lambda = static_cast<acc_t>(settings.lambda);
+      const acc_t term_scale = term_.scale;
       acc_t value = term_.penalty ? lambda * h * h : 0;
-      rescaled_ = term_.risk && options.form == rejection_form::paper &&
+      rescaled_ = term_.risk && settings.form == rejection_form::paper &&
                   g_sum < mm * std::sqrt(static_cast<acc_t>(std::numeric_limits<scalar>::min()));
       if (rescaled_) {
         rescaled_sums(g_sum, lg_sum);
-        a_ = static_cast<scalar>(scale / g_sum);
+        a_ = static_cast<scalar>(term_scale / g_sum);
         offset_ = static_cast<scalar>(lg_sum / g_sum);
         value += lg_sum / g_sum;
       } else if (term_.risk) {
-        const acc_t denominator = options.form == rejection_form::paper ? g_sum : mm;
-        a_ = static_cast<scalar>(scale / denominator);
-        offset_ = options.form == rejection_form::paper ? static_cast<scalar>(lg_sum / g_sum) : scalar(0);
+        const acc_t denominator = settings.form == rejection_form::paper ? g_sum : mm;
+        a_ = static_cast<scalar>(term_scale / denominator);
+        offset_ = settings.form == rejection_form::paper ? static_cast<scalar>(lg_sum / g_sum) : scalar(0);
         value += lg_sum / denominator;
       } else {
         a_ = 0;
         offset_ = 0;
       }
-      b_ = term_.penalty ? static_cast<scalar>(scale * 2 * lambda * h / mm) : scalar(0);
-      result_ = static_cast<scalar>(scale * value);
+      b_ = term_.penalty ? static_cast<scalar>(term_scale * 2 * lambda * h / mm) : scalar(0);
+      result_ = static_cast<scalar>(term_scale * value);
       std::size_t k = 0;
       segments_.apply(
           [&](const auto&... s) {

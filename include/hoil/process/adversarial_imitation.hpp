@@ -14,15 +14,20 @@
 #include <cstddef>
 #include <cstdint>
 #include <span>
+#include <string>
+#include <string_view>
 #include <utility>
 #include <vector>
 
+#include "hoil/core/archive.hpp"
+#include "hoil/core/checkpoint.hpp"
 #include "hoil/core/error.hpp"
 #include "hoil/core/matrix.hpp"
 #include "hoil/core/network.hpp"
 #include "hoil/core/random.hpp"
 #include "hoil/loss/objectives.hpp"
 #include "hoil/nn/adam.hpp"
+#include "hoil/nn/serialize.hpp"
 #include "hoil/process/minibatches.hpp"
 #include "hoil/process/learner_settings.hpp"
 #include "hoil/process/reward_normalizer.hpp"
@@ -69,6 +74,34 @@ public:
 
   [[nodiscard]] Agent& agent() noexcept { return agent_; }
   [[nodiscard]] Discriminator& discriminator() noexcept { return discriminator_; }
+
+  // For checkpoints, between iterations: the agent's whole state, D with its optimiser, the
+  // reward bounds, the generator and the iteration count (the positives are the constructor's).
+  void save_state(ArchiveWriter& writer, std::string_view prefix) const {
+    const std::string p(prefix);
+    agent_.save_state(writer, p + "agent/");
+    nn::write_parameters(writer, p + "discriminator/", discriminator_);
+    optimizer_.save_state(writer, p + "discriminator_optimizer/");
+    reward_normalizer_.save_state(writer, p + "reward_bounds");
+    save_rng(writer, p + "rng", rng_);
+    writer.add_scalar<std::uint64_t>(p + "iterations", iterations_);
+  }
+  void load_state(const ArchiveReader& reader, std::string_view prefix) {
+    const std::string p(prefix);
+    auto parameters = nn::read_parameters(reader, p + "discriminator/", discriminator_);
+    auto optimizer = optimizer_;
+    optimizer.load_state(reader, p + "discriminator_optimizer/");
+    RewardNormalizer reward_normalizer;
+    reward_normalizer.load_state(reader, p + "reward_bounds");
+    const Rng rng = read_rng(reader, p + "rng");
+    const auto iterations = reader.scalar<std::uint64_t>(p + "iterations");
+    agent_.load_state(reader, p + "agent/");  // checks all its fields before changing any
+    nn::commit_parameters(discriminator_, parameters);
+    optimizer_ = std::move(optimizer);
+    reward_normalizer_ = reward_normalizer;
+    rng_ = rng;
+    iterations_ = iterations;
+  }
 
   // D's probabilities that the instances (columns) are expert-like.
   void probabilities(const Matrix<T>& instances, std::vector<T>& out) {

@@ -23,10 +23,14 @@
 #include <filesystem>
 #include <numeric>
 #include <span>
+#include <string>
+#include <string_view>
 #include <type_traits>
 #include <utility>
 #include <vector>
 
+#include "hoil/core/archive.hpp"
+#include "hoil/core/checkpoint.hpp"
 #include "hoil/core/environment.hpp"
 #include "hoil/core/error.hpp"
 #include "hoil/core/matrix.hpp"
@@ -118,6 +122,79 @@ public:
     return agent_.evaluate(View(std::move(environment)), episodes, seed);
   }
   void save_policy(const std::filesystem::path& path) const { agent_.save_policy(path); }
+
+  // For checkpoints, between iterations: pi_2 (rl::Ppo's whole state), the four classifiers,
+  // D2's positives with their D1 logits, the query buffer, the reward bounds, the generator,
+  // and the channel's counts. The data and the settings are the constructor's. Every field is
+  // checked before anything changes.
+  void save_state(ArchiveWriter& writer, std::string_view prefix) const {
+    const std::string p(prefix);
+    agent_.save_state(writer, p + "pi2/");
+    d1_.save_state(writer, p + "d1/");
+    g1_.save_state(writer, p + "g1/");
+    d2_.save_state(writer, p + "d2/");
+    g2_.save_state(writer, p + "g2/");
+    save_rng(writer, p + "rng", rng_);
+    writer.add_scalar<std::uint64_t>(p + "iterations", iterations_);
+    reward_normalizer_.save_state(writer, p + "reward_bounds");
+    writer.add_scalar<std::uint64_t>(p + "positive_count", std::uint64_t(positives_.cols()));
+    writer.add<T>(p + "positives", std::span<const T>(positives_.data(), std::size_t(positives_.size())));
+    writer.add<T>(p + "positive_d1_logits", positive_d1_logits_);
+    std::vector<std::uint8_t> labels(buffer_labels_.size());
+    std::ranges::transform(buffer_labels_, labels.begin(), [](Region r) { return std::uint8_t(int(r) + 1); });
+    writer.add<std::uint8_t>(p + "buffer_labels", labels);
+    writer.add<T>(p + "buffer", std::span<const T>(buffer_.data(), std::size_t(buffer_.size())));
+    rollouts_.channel().save_state(writer, p + "channel/");
+  }
+  void load_state(const ArchiveReader& reader, std::string_view prefix) {
+    const std::string p(prefix);
+    const auto rows = std::size_t(positives_.rows());
+    const std::size_t initial = std::size_t(data_.initial_learner.cols());
+    // The staged learner side: classifiers, pools and counts are checked before pi_2 loads.
+    auto d1 = d1_, g1 = g1_, d2 = d2_, g2 = g2_;
+    d1.load_state(reader, p + "d1/");
+    g1.load_state(reader, p + "g1/");
+    d2.load_state(reader, p + "d2/");
+    g2.load_state(reader, p + "g2/");
+    const Rng rng = read_rng(reader, p + "rng");
+    const auto iterations = reader.scalar<std::uint64_t>(p + "iterations");
+    RewardNormalizer reward_normalizer;
+    reward_normalizer.load_state(reader, p + "reward_bounds");
+    const auto positive_count = read_count(reader, p + "positive_count", std::uint64_t(1) << 40);
+    if (positive_count < initial) {
+      reader.fail_field(p + "positive_count", hoil::detail::concat("is ", positive_count, "; D2 starts with the ", initial,
+                                                                   " initial-data instances"));
+    }
+    const auto positives = reader.finite_values<T>(p + "positives", positive_count * rows);
+    auto positive_d1_logits = reader.finite_values<T>(p + "positive_d1_logits", positive_count);
+    const auto labels = reader.values<std::uint8_t>(p + "buffer_labels");
+    if (labels.size() >= std::max<std::size_t>(settings_.query_buffer, 1)) {
+      reader.fail_field(p + "buffer_labels", hoil::detail::concat("holds ", labels.size(), " labels; the buffer empties at ",
+                                                                  settings_.query_buffer));
+    }
+    const auto buffer = reader.finite_values<T>(p + "buffer", labels.size() * rows);
+    std::vector<Region> buffer_labels(labels.size());
+    for (std::size_t i = 0; i < labels.size(); ++i) {
+      if (labels[i] > 2) reader.fail_field(p + "buffer_labels", hoil::detail::concat("[", i, "] is ", int(labels[i]), "; expected 0, 1 or 2"));
+      buffer_labels[i] = Region(int(labels[i]) - 1);
+    }
+    CoexistenceChannel<ExpertSpace> channel(rollouts_.channel().budget());
+    channel.load_state(reader, p + "channel/");
+    agent_.load_state(reader, p + "pi2/");  // checks all its fields before changing any
+
+    d1_ = std::move(d1);
+    g1_ = std::move(g1);
+    d2_ = std::move(d2);
+    g2_ = std::move(g2);
+    rng_ = rng;
+    iterations_ = iterations;
+    reward_normalizer_ = reward_normalizer;
+    positives_ = Eigen::Map<const Matrix<T>>(positives.data(), Eigen::Index(rows), Eigen::Index(positive_count));
+    positive_d1_logits_ = std::move(positive_d1_logits);
+    buffer_ = Eigen::Map<const Matrix<T>>(buffer.data(), Eigen::Index(rows), Eigen::Index(labels.size()));
+    buffer_labels_ = std::move(buffer_labels);
+    rollouts_.channel().load_state(reader, p + "channel/");
+  }
 
   // sigmoid(D1), sigmoid(g1) of O_E instances and sigmoid(D2), sigmoid(g2) of O_L instances.
   void expert_side(const Matrix<T>& instances, std::vector<float>& d1, std::vector<float>& g1) {

@@ -12,12 +12,16 @@
 #include <algorithm>
 #include <cstdint>
 #include <span>
+#include <string>
+#include <string_view>
 #include <type_traits>
 #include <vector>
 
+#include "hoil/core/archive.hpp"
 #include "hoil/core/matrix.hpp"
 #include "hoil/core/network.hpp"
 #include "hoil/nn/adam.hpp"
+#include "hoil/nn/serialize.hpp"
 #include "hoil/process/probabilities.hpp"
 #include "hoil/rl/running_normalizer.hpp"
 
@@ -76,6 +80,25 @@ public:
   }
 
   [[nodiscard]] Net& network() noexcept { return net_; }
+
+  // For checkpoints: the network, its optimiser and the input statistics.
+  void save_state(ArchiveWriter& writer, std::string_view prefix) const {
+    const std::string p(prefix);
+    nn::write_parameters(writer, p + "network/", net_);
+    optimizer_.save_state(writer, p + "optimizer/");
+    normalizer_.save_state(writer, p + "normalizer/");
+  }
+  void load_state(const ArchiveReader& reader, std::string_view prefix) {
+    const std::string p(prefix);
+    auto parameters = nn::read_parameters(reader, p + "network/", net_);
+    auto optimizer = optimizer_;
+    optimizer.load_state(reader, p + "optimizer/");
+    auto normalizer = normalizer_;
+    normalizer.load_state(reader, p + "normalizer/");
+    nn::commit_parameters(net_, parameters);
+    optimizer_ = std::move(optimizer);
+    normalizer_ = std::move(normalizer);
+  }
 
 private:
   Net net_;

@@ -12,8 +12,11 @@
 #include <cstddef>
 #include <cstdint>
 #include <span>
+#include <string>
+#include <string_view>
 #include <vector>
 
+#include "hoil/core/archive.hpp"
 #include "hoil/core/error.hpp"
 #include "hoil/core/expert_view_store.hpp"
 #include "hoil/core/observation_space.hpp"
@@ -93,6 +96,22 @@ public:
 
   // Forgets the stored views of finished rollouts (their handles stop working).
   void clear_store() noexcept { store_.clear(); }
+
+  // For checkpoints, between rollouts: the counts (the store is refilled by the next rollout).
+  // A saved count of queries past the budget is refused.
+  void save_state(ArchiveWriter& writer, std::string_view prefix) const {
+    writer.add<std::uint64_t>(std::string(prefix) + "counts", std::vector<std::uint64_t>{queries_, learner_samples_});
+  }
+  void load_state(const ArchiveReader& reader, std::string_view prefix) {
+    const std::string name = std::string(prefix) + "counts";
+    const auto counts = reader.values<std::uint64_t>(name, 2);
+    if (counts[0] > budget_.allowed(counts[1])) {
+      reader.fail_field(name, hoil::detail::concat("holds ", counts[0], " queries after ", counts[1],
+                                                   " samples, past the budget (", budget_.describe(), ")"));
+    }
+    queries_ = counts[0];
+    learner_samples_ = counts[1];
+  }
 
 private:
   QueryBudget budget_;

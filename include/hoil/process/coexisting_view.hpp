@@ -9,9 +9,12 @@
 #pragma once
 
 #include <cstdint>
+#include <string_view>
 #include <type_traits>
 #include <utility>
 
+#include "hoil/core/archive.hpp"
+#include "hoil/core/checkpoint.hpp"
 #include "hoil/core/environment.hpp"
 #include "hoil/core/expert_view_store.hpp"
 
@@ -58,6 +61,18 @@ public:
 
   [[nodiscard]] typename observation_space::value_type observation() const {
     return environment_.learner_view(environment_.state());
+  }
+
+  // The environment's checkpoint, where it has one (the tape is empty between rollouts).
+  void save_state(ArchiveWriter& writer, std::string_view prefix) const
+    requires Checkpointable<E>
+  {
+    environment_.save_state(writer, prefix);
+  }
+  void load_state(const ArchiveReader& reader, std::string_view prefix)
+    requires Checkpointable<E>
+  {
+    environment_.load_state(reader, prefix);
   }
 
 private:

@@ -9,18 +9,24 @@
 #include <cmath>
 #include <limits>
 #include <span>
+#include <string_view>
+#include <vector>
 
+#include "hoil/core/archive.hpp"
 #include "hoil/core/error.hpp"
 
 namespace hoil::process {
 
 class RewardNormalizer {
 public:
-  // Widens the bounds with `rewards`, then rewrites them normalised. Throws on a non-finite reward.
+  // Widens the bounds with `rewards`, then rewrites them normalised. Throws numeric_error on a
+  // non-finite reward.
   template <typename T>
   void normalize(std::span<T> rewards) {
     for (const T r : rewards) {
-      if (!std::isfinite(static_cast<double>(r))) throw error("RewardNormalizer: a reward is not finite");
+      if (!std::isfinite(static_cast<double>(r))) {
+        throw numeric_error(hoil::detail::concat("RewardNormalizer: a reward (from the discriminator's logit) is not finite: ", r));
+      }
       low_ = std::min(low_, static_cast<double>(r));
       high_ = std::max(high_, static_cast<double>(r));
     }
@@ -30,6 +36,20 @@ public:
 
   [[nodiscard]] double low() const noexcept { return low_; }
   [[nodiscard]] double high() const noexcept { return high_; }
+
+  // For checkpoints. The bounds are infinite until the first reward, and low <= high after.
+  void save_state(ArchiveWriter& writer, std::string_view name) const {
+    writer.add<double>(name, std::vector<double>{low_, high_});
+  }
+  void load_state(const ArchiveReader& reader, std::string_view name) {
+    const auto bounds = reader.values<double>(name, 2);
+    const bool unset = bounds[0] == std::numeric_limits<double>::infinity() && bounds[1] == -bounds[0];
+    if (!unset && !(std::isfinite(bounds[0]) && std::isfinite(bounds[1]) && bounds[0] <= bounds[1])) {
+      reader.fail_field(name, hoil::detail::concat("is [", bounds[0], ", ", bounds[1], "]; expected finite bounds, low <= high"));
+    }
+    low_ = bounds[0];
+    high_ = bounds[1];
+  }
 
 private:
   double low_ = std::numeric_limits<double>::infinity();

@@ -8,9 +8,12 @@
 #include <cstddef>
 #include <cstdint>
 #include <filesystem>
+#include <string>
+#include <string_view>
 #include <utility>
 #include <vector>
 
+#include "hoil/core/archive.hpp"
 #include "hoil/core/environment.hpp"
 #include "hoil/core/single_view.hpp"
 #include "hoil/process/hoil_data.hpp"
@@ -55,6 +58,10 @@ public:
     return agent_.evaluate(View(std::move(environment)), episodes, seed);
   }
   void save_policy(const std::filesystem::path& path) const { agent_.save_policy(path); }
+
+  // For checkpoints: pi_2's whole state (rl::Ppo).
+  void save_state(ArchiveWriter& writer, std::string_view prefix) const { agent_.save_state(writer, std::string(prefix) + "pi2/"); }
+  void load_state(const ArchiveReader& reader, std::string_view prefix) { agent_.load_state(reader, std::string(prefix) + "pi2/"); }
 
 private:
   Agent agent_;

@@ -28,6 +28,7 @@
 #include <vector>
 
 #include "hoil/core/archive.hpp"
+#include "hoil/core/checkpoint.hpp"
 #include "hoil/core/environment.hpp"
 #include "hoil/core/error.hpp"
 #include "hoil/core/matrix.hpp"
@@ -167,7 +168,8 @@ public:
     reward_model(view);
     for (const T r : rewards_) {
       if (!std::isfinite(static_cast<double>(r))) {
-        throw error("hoil::rl::Ppo: the reward model produced a non-finite reward");
+        throw numeric_error(hoil::detail::concat("hoil::rl::Ppo: the reward model produced a non-finite reward (", r,
+                                                 ") in the rollout after ", env_steps_, " env steps"));
       }
     }
     report.mean_reward = std::accumulate(rewards_.begin(), rewards_.end(), 0.0) / double(rewards_.size());
@@ -222,6 +224,89 @@ public:
     normalizer_ = normalizer;
   }
 
+  // Everything the next iteration depends on, at an iteration boundary: networks, head,
+  // optimizers, normalisers, every generator, each environment copy's state and episode
+  // bookkeeping, and the counters. A run restored from it continues bit for bit (the rollout
+  // buffers are rewritten by each iteration before they are read). The settings and the step
+  // budget are the caller's to restore, as at construction.
+  void save_state(ArchiveWriter& writer, std::string_view prefix) const
+    requires Checkpointable<Env>
+  {
+    const std::string p(prefix);
+    nn::write_parameters(writer, p + "policy/", policy_);
+    nn::write_parameters(writer, p + "value/", value_);
+    nn::write_parameters(writer, p + "head/", head_);
+    policy_optimizer_.save_state(writer, p + "policy_optimizer/");
+    head_optimizer_.save_state(writer, p + "head_optimizer/");
+    value_optimizer_.save_state(writer, p + "value_optimizer/");
+    normalizer_.save_state(writer, p + "normalizer/");
+    return_statistics_.save_state(writer, p + "return_statistics/");
+    save_rng(writer, p + "rng", rng_);
+    save_rngs(writer, p + "copy_rng/", copy_rngs_);
+    writer.add<double>(p + "episode_returns", episode_returns_);
+    writer.add<double>(p + "discounted_returns", discounted_returns_);
+    writer.add_scalar<std::uint64_t>(p + "env_steps", env_steps_);
+    writer.add_scalar<std::uint64_t>(p + "iterations", iterations_);
+    writer.add_scalar<double>(p + "wall_seconds", wall_seconds_);
+    for (std::size_t n = 0; n < environments_.size(); ++n) {
+      environments_[n].save_state(writer, p + "env/" + std::to_string(n) + "/");
+    }
+  }
+
+  // Checks every field (an agent of another architecture, copy count or scalar type is
+  // refused, naming the field) before changing anything.
+  void load_state(const ArchiveReader& reader, std::string_view prefix)
+    requires Checkpointable<Env>
+  {
+    const std::string p(prefix);
+    const std::size_t copies = environments_.size();
+    auto policy = nn::read_parameters(reader, p + "policy/", policy_);
+    auto value = nn::read_parameters(reader, p + "value/", value_);
+    auto head = nn::read_parameters(reader, p + "head/", head_);
+    auto policy_optimizer = policy_optimizer_, head_optimizer = head_optimizer_, value_optimizer = value_optimizer_;
+    policy_optimizer.load_state(reader, p + "policy_optimizer/");
+    head_optimizer.load_state(reader, p + "head_optimizer/");
+    value_optimizer.load_state(reader, p + "value_optimizer/");
+    auto normalizer = normalizer_, return_statistics = return_statistics_;
+    normalizer.load_state(reader, p + "normalizer/");
+    return_statistics.load_state(reader, p + "return_statistics/");
+    Rng rng = read_rng(reader, p + "rng");
+    auto copy_rngs = read_rngs(reader, p + "copy_rng/", copies);
+    auto episode_returns = reader.finite_values<double>(p + "episode_returns", copies);
+    auto discounted_returns = reader.finite_values<double>(p + "discounted_returns", copies);
+    const auto env_steps = reader.scalar<std::uint64_t>(p + "env_steps");
+    const auto iterations = reader.scalar<std::uint64_t>(p + "iterations");
+    if (env_steps != iterations * settings_.rollout_steps * copies) {
+      reader.fail_field(p + "env_steps", hoil::detail::concat("is ", env_steps, " after ", iterations, " iterations of ",
+                                                              settings_.rollout_steps, " x ", copies, " steps"));
+    }
+    const double wall_seconds = reader.finite_values<double>(p + "wall_seconds", 1).front();
+    // Each copy's fields are checked on a copy of it first; the copies themselves are then loaded
+    // in place, since a copy of an environment need not be the environment (a CoexistingView's
+    // copy records onto no tape).
+    for (std::size_t n = 0; n < copies; ++n) {
+      Env staged = environments_[n];
+      staged.load_state(reader, p + "env/" + std::to_string(n) + "/");
+    }
+
+    nn::commit_parameters(policy_, policy);
+    nn::commit_parameters(value_, value);
+    nn::commit_parameters(head_, head);
+    policy_optimizer_ = std::move(policy_optimizer);
+    head_optimizer_ = std::move(head_optimizer);
+    value_optimizer_ = std::move(value_optimizer);
+    normalizer_ = std::move(normalizer);
+    return_statistics_ = std::move(return_statistics);
+    rng_ = rng;
+    copy_rngs_ = std::move(copy_rngs);
+    episode_returns_ = std::move(episode_returns);
+    discounted_returns_ = std::move(discounted_returns);
+    env_steps_ = env_steps;
+    iterations_ = iterations;
+    wall_seconds_ = wall_seconds;
+    for (std::size_t n = 0; n < copies; ++n) environments_[n].load_state(reader, p + "env/" + std::to_string(n) + "/");
+  }
+
   // Adds raw observations (columns) to the running normaliser's statistics, as collecting does:
   // for training the policy on data before any rollout (behaviour cloning).
   void observe(const Matrix<Input>& raw) {
@@ -274,6 +359,16 @@ private:
     const auto observation = env.observation();
     require_size("hoil::rl::Ppo: observation size", std::ranges::size(observation), features);
     std::ranges::copy(observation, raw.col(column).data());
+    if constexpr (std::is_floating_point_v<Element>) {
+      const auto values = raw.col(column);
+      if (!values.allFinite()) [[unlikely]] {
+        Eigen::Index bad = 0;
+        while (std::isfinite(double(values(bad)))) ++bad;
+        throw numeric_error(hoil::detail::concat("hoil::rl::Ppo: environment copy ", column % Eigen::Index(environments_.size()),
+                                                 " gave a non-finite observation (entry ", bad, " is ", values(bad),
+                                                 ") after ", env_steps_, " env steps"));
+      }
+    }
   }
 
   // The network's input for raw observations (standardised when floating point and enabled).
@@ -299,9 +394,11 @@ private:
       }
       const Matrix<Input>& input = network_input(step_observations);
       const Matrix<T>& out = policy_.forward(input);
+      require_finite_outputs(out, "policy network", t);
       head_.sample(out, rng_, step_actions);
       head_.log_prob(out, step_actions, logp);
       const Matrix<T>& v = value_.forward(input);
+      require_finite_outputs(v, "value network", t);
       const auto first = Eigen::Index(t * copies);
       raw_observations_.middleCols(first, Eigen::Index(copies)) = step_observations;
       actions_.middleCols(first, Eigen::Index(copies)) = step_actions;
@@ -319,7 +416,8 @@ private:
         const std::size_t i = t * copies + n;
         const StepResult& r = step_results_[n];
         if (!std::isfinite(r.reward)) {
-          throw error(hoil::detail::concat("hoil::rl::Ppo: environment copy ", n, " returned a non-finite reward"));
+          throw numeric_error(hoil::detail::concat("hoil::rl::Ppo: environment copy ", n, " returned a non-finite reward (",
+                                                   r.reward, ") at env step ", env_steps_ + i + 1));
         }
         values_[i] = v(0, Eigen::Index(n));
         log_probs_[i] = logp(0, Eigen::Index(n));
@@ -346,6 +444,19 @@ private:
     const Matrix<T>& last = value_.forward(network_input(step_observations));
     last_values_.assign(last.data(), last.data() + last.size());
     if (report.episodes_finished > 0) report.episode_return_mean = finished_return_sum / double(report.episodes_finished);
+  }
+
+  // A network that outputs NaN or infinity (a weight gone non-finite) stops the run here, where
+  // it is still clear which network it was.
+  void require_finite_outputs(const Matrix<T>& out, const char* network, std::size_t t) const {
+    if (out.allFinite()) [[likely]] return;
+    Eigen::Index row = 0, copy = 0;
+    while (std::isfinite(double(out(row, copy)))) {
+      if (++row == out.rows()) row = 0, ++copy;
+    }
+    throw numeric_error(hoil::detail::concat("hoil::rl::Ppo: the ", network, " output ", out(row, copy), " (row ", row,
+                                             ") for environment copy ", copy, " at env step ",
+                                             env_steps_ + t * environments_.size() + std::size_t(copy) + 1));
   }
 
   // r / sqrt(var(R) + eps), clipped, with R = gamma R + r the discounted return of each copy,
@@ -422,8 +533,18 @@ private:
         head_.backward(out, actions, Eigen::Map<const Matrix<T>>(dlogp.data(), 1, Eigen::Index(m)),
                        Eigen::Map<const Matrix<T>>(dentropy.data(), 1, Eigen::Index(m)), dout);
         policy_.backward(dout);
-        norm_sum += clip_gradient_norm<T>({policy_.gradients(), head_.gradients(), value_.gradients()},
-                                          settings_.max_gradient_norm);
+        if (!std::isfinite(double(loss))) [[unlikely]] {
+          throw numeric_error(hoil::detail::concat("hoil::rl::Ppo: the PPO loss is ", loss, " in epoch ", epoch,
+                                                   " of the update after ", env_steps_ + total, " env steps"));
+        }
+        const double norm = clip_gradient_norm<T>({policy_.gradients(), head_.gradients(), value_.gradients()},
+                                                  settings_.max_gradient_norm);
+        if (!std::isfinite(norm)) [[unlikely]] {
+          throw numeric_error(hoil::detail::concat("hoil::rl::Ppo: the gradient of the policy, head and value networks has norm ",
+                                                   norm, " in epoch ", epoch, " of the update after ", env_steps_ + total,
+                                                   " env steps"));
+        }
+        norm_sum += norm;
         policy_optimizer_.step(policy_.parameters(), policy_.gradients());
         if (!head_.parameters().empty()) head_optimizer_.step(head_.parameters(), head_.gradients());
         value_optimizer_.step(value_.parameters(), value_.gradients());

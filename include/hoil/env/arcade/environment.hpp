@@ -9,11 +9,16 @@
 // only a reset after the game ended (or truncated) starts a new one. Rewards are the game's own.
 #pragma once
 
+#include <algorithm>
 #include <cstddef>
 #include <cstdint>
 #include <string>
+#include <string_view>
 #include <utility>
+#include <vector>
 
+#include "hoil/core/archive.hpp"
+#include "hoil/core/checkpoint.hpp"
 #include "hoil/core/environment.hpp"
 #include "hoil/core/error.hpp"
 #include "hoil/core/random.hpp"
@@ -111,6 +116,37 @@ public:
   [[nodiscard]] const state_type& state() const noexcept { return state_; }
   [[nodiscard]] const expert_space::value_type& expert_view(const state_type& s) const noexcept { return s.frames; }
   [[nodiscard]] const learner_space::value_type& learner_view(const state_type& s) const noexcept { return s.ram; }
+
+  // For checkpoints, where the console has one: the console, the observed RAM and frame stack,
+  // and the episode's bookkeeping (the screens are redrawn before they are read).
+  void save_state(ArchiveWriter& writer, std::string_view prefix) const
+    requires Checkpointable<C>
+  {
+    const std::string p(prefix);
+    console_.save_state(writer, p + "console/");
+    writer.add<std::uint8_t>(p + "ram", state_.ram);
+    writer.add<std::uint8_t>(p + "frames", state_.frames);
+    writer.add_scalar<std::uint64_t>(p + "steps", std::uint64_t(steps_));
+    writer.add<std::uint8_t>(p + "flags", std::vector<std::uint8_t>{running_, continue_game_});
+  }
+  void load_state(const ArchiveReader& reader, std::string_view prefix)
+    requires Checkpointable<C>
+  {
+    const std::string p(prefix);
+    C console = console_;
+    console.load_state(reader, p + "console/");
+    const auto ram = reader.values<std::uint8_t>(p + "ram", state_.ram.size());
+    const auto frames = reader.values<std::uint8_t>(p + "frames", state_.frames.size());
+    const auto steps = read_count(reader, p + "steps", std::uint64_t(settings_.max_episode_steps));
+    const auto flags = reader.values<std::uint8_t>(p + "flags", 2);
+    if (flags[0] > 1 || flags[1] > 1) reader.fail_field(p + "flags", "holds a value other than 0 and 1");
+    console_ = std::move(console);
+    std::ranges::copy(ram, state_.ram.begin());
+    std::ranges::copy(frames, state_.frames.begin());
+    steps_ = int(steps);
+    running_ = flags[0] == 1;
+    continue_game_ = flags[1] == 1;
+  }
 
   [[nodiscard]] const C& console() const noexcept { return console_; }
   [[nodiscard]] const AtariSettings& settings() const noexcept { return settings_; }

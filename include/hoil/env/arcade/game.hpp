@@ -6,10 +6,13 @@
 
 #include <array>
 #include <concepts>
+#include <algorithm>
 #include <cstddef>
 #include <cstdint>
+#include <string>
 #include <string_view>
 
+#include "hoil/core/archive.hpp"
 #include "hoil/core/error.hpp"
 #include "hoil/core/random.hpp"
 #include "hoil/env/arcade/console.hpp"
@@ -57,6 +60,15 @@ public:
   [[nodiscard]] int score() const noexcept { return Game::score(ram_); }
   void screen(Screen& out) const noexcept { Game::render(ram_, out); }
   [[nodiscard]] const RamBytes& ram() const noexcept { return ram_; }
+
+  // The RAM is the whole state. Its bytes are checked only by the archive's checksum.
+  void save_state(ArchiveWriter& writer, std::string_view prefix) const {
+    writer.add<std::uint8_t>(std::string(prefix) + "ram", ram_);
+  }
+  void load_state(const ArchiveReader& reader, std::string_view prefix) {
+    const auto ram = reader.values<std::uint8_t>(std::string(prefix) + "ram", ram_size);
+    std::ranges::copy(ram, ram_.begin());
+  }
 
 private:
   RamBytes ram_{};

@@ -8,15 +8,20 @@
 #include <cstddef>
 #include <cstdint>
 #include <span>
+#include <string>
+#include <string_view>
 #include <utility>
 
 #include <mujoco/mujoco.h>
 
+#include "hoil/core/archive.hpp"
+#include "hoil/core/checkpoint.hpp"
 #include "hoil/core/environment.hpp"
 #include "hoil/core/error.hpp"
 #include "hoil/core/random.hpp"
 #include "hoil/core/spaces/box.hpp"
 #include "hoil/core/spaces/index_split.hpp"
+#include "hoil/env/mujoco/data_state.hpp"
 #include "hoil/env/mujoco/model.hpp"
 #include "hoil/env/mujoco/task.hpp"
 
@@ -130,6 +135,32 @@ public:
     std::copy(qvel.begin(), qvel.end(), data->qvel);
     refresh();
     running_ = true;
+  }
+
+  // For checkpoints: the simulation (see data_state.hpp), the observation, the generator and
+  // the episode's step count. Loading checks every field before changing anything.
+  void save_state(ArchiveWriter& writer, std::string_view prefix) const {
+    const std::string p(prefix);
+    save_data(writer, p + "mjdata/", *data_.get());
+    writer.add<float>(p + "observation", state_);
+    save_rng(writer, p + "rng", rng_);
+    writer.add_scalar<std::uint64_t>(p + "elapsed_steps", std::uint64_t(elapsed_));
+    writer.add_scalar<std::uint8_t>(p + "running", running_ ? 1 : 0);
+  }
+  void load_state(const ArchiveReader& reader, std::string_view prefix) {
+    const std::string p(prefix);
+    Data data(*model_, data_);
+    load_data(reader, p + "mjdata/", *model_, *data.get());
+    const auto observation = reader.finite_values<float>(p + "observation", observation_size);
+    const Rng rng = read_rng(reader, p + "rng");
+    const auto elapsed = read_count(reader, p + "elapsed_steps", std::uint64_t(Task::time_limit));
+    const auto running = reader.scalar<std::uint8_t>(p + "running");
+    if (running > 1) reader.fail_field(p + "running", hoil::detail::concat("is ", int(running), "; expected 0 or 1"));
+    data_ = std::move(data);
+    std::ranges::copy(observation, state_.begin());
+    rng_ = rng;
+    elapsed_ = int(elapsed);
+    running_ = running == 1;
   }
 
   // The full observation (Gymnasium's), which is the state both views are taken from.

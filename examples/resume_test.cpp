@@ -1,0 +1,169 @@
+// Kill-and-resume test of a training example: a run killed with SIGKILL (twice, at moments drawn
+// from a seed, one of them possibly during a checkpoint's write) and resumed each time must end
+// with the same files as a run never interrupted: policy (and policy_final) byte for byte, and
+// metrics.csv apart from its wall_seconds column. A run stopped by SIGINT writes its checkpoint,
+// exits with 130 and resumes the same way. A fresh run into a folder holding a checkpoint, and a
+// resume with other settings, are refused.
+//
+//   hoil_test_resume WORKDIR PROGRAM ARGS...     (the test adds --out DIR or --resume DIR)
+#include <sys/stat.h>
+#include <sys/wait.h>
+#include <signal.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <sstream>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include <hoil/core/random.hpp>
+
+#include "check.hpp"
+
+namespace {
+
+namespace fs = std::filesystem;
+using Clock = std::chrono::steady_clock;
+
+std::vector<std::string> base_command;
+
+pid_t spawn(const std::vector<std::string>& extra, const fs::path& log) {
+  std::vector<std::string> words = base_command;
+  words.insert(words.end(), extra.begin(), extra.end());
+  const pid_t pid = fork();
+  if (pid == 0) {
+    std::FILE* out = std::freopen(log.c_str(), "a", stdout);
+    if (out == nullptr || dup2(fileno(stdout), STDERR_FILENO) < 0) _exit(126);
+    std::vector<char*> argv;
+    for (auto& w : words) argv.push_back(w.data());
+    argv.push_back(nullptr);
+    execv(argv[0], argv.data());
+    _exit(127);
+  }
+  return pid;
+}
+
+int wait_exit(pid_t pid) {
+  int status = 0;
+  waitpid(pid, &status, 0);
+  if (WIFSIGNALED(status)) return 128 + WTERMSIG(status);
+  return WEXITSTATUS(status);
+}
+
+int run(const std::vector<std::string>& extra, const fs::path& log) { return wait_exit(spawn(extra, log)); }
+
+// The inode of DIR/checkpoint, 0 while there is none: each atomic write renames a new file over it.
+ino_t checkpoint_inode(const fs::path& dir) {
+  struct stat info {};
+  return stat((dir / "checkpoint").c_str(), &info) == 0 ? info.st_ino : 0;
+}
+
+// Waits until the checkpoint is a newer file than `seen` (or the process ended); true if it is.
+bool wait_for_new_checkpoint(const fs::path& dir, ino_t seen, pid_t pid) {
+  const auto deadline = Clock::now() + std::chrono::minutes(5);
+  while (Clock::now() < deadline) {
+    const ino_t now = checkpoint_inode(dir);
+    if (now != 0 && now != seen) return true;
+    if (waitpid(pid, nullptr, WNOHANG) == pid) return false;
+    std::this_thread::sleep_for(std::chrono::milliseconds(2));
+  }
+  return false;
+}
+
+std::string read(const fs::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+// metrics.csv without its second column (wall_seconds), which is the only one timing changes.
+std::string metrics_without_time(const fs::path& dir) {
+  std::istringstream in(read(dir / "metrics.csv"));
+  std::string line, out;
+  while (std::getline(in, line)) {
+    const auto first = line.find(',');
+    const auto second = line.find(',', first + 1);
+    out += line.substr(0, first) + line.substr(second) + '\n';
+  }
+  return out;
+}
+
+void check_same_results(const fs::path& reference, const fs::path& resumed, const char* what) {
+  int policies = 0;
+  for (const char* file : {"policy", "policy_final"}) {
+    if (!fs::exists(reference / file)) continue;
+    ++policies;
+    HOIL_CHECK_MSG(read(reference / file) == read(resumed / file),
+                   std::string(what) + ": " + file + " differs from the uninterrupted run's");
+  }
+  HOIL_CHECK_MSG(policies > 0, std::string(what) + ": the uninterrupted run wrote no policy");
+  const std::string a = metrics_without_time(reference), b = metrics_without_time(resumed);
+  HOIL_CHECK_MSG(a == b, std::string(what) + ": metrics.csv differs from the uninterrupted run's:\n" + a + "vs\n" + b);
+  HOIL_CHECK_MSG(!fs::exists(resumed / "checkpoint"), std::string(what) + ": the finished run left its checkpoint");
+}
+
+bool log_contains(const fs::path& log, const std::string& text) { return read(log).find(text) != std::string::npos; }
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  return hoil::test::run("resume", [&] {
+    if (argc < 3) throw std::runtime_error("usage: hoil_test_resume WORKDIR PROGRAM ARGS...");
+    const fs::path work = argv[1];
+    base_command.assign(argv + 2, argv + argc);
+    fs::remove_all(work);
+    fs::create_directories(work);
+    const fs::path log = work / "log.txt";
+
+    const fs::path reference = work / "uninterrupted";
+    HOIL_CHECK(run({"--out", reference.string()}, log) == 0);
+
+    // Killed twice, each time at a moment drawn from the seed after a new checkpoint appeared.
+    const fs::path killed = work / "killed";
+    hoil::Rng rng(20261213);
+    pid_t pid = spawn({"--out", killed.string()}, log);
+    for (int kill_round = 0; kill_round < 2; ++kill_round) {
+      const bool checkpointed = wait_for_new_checkpoint(killed, checkpoint_inode(killed), pid);
+      HOIL_CHECK_MSG(checkpointed, "the run ended or stalled before writing a checkpoint");
+      if (!checkpointed) return;
+      std::this_thread::sleep_for(std::chrono::microseconds(rng.below(300'000)));
+      kill(pid, SIGKILL);
+      HOIL_CHECK(wait_exit(pid) == 128 + SIGKILL);
+      pid = spawn({"--resume", killed.string()}, log);
+    }
+    HOIL_CHECK_MSG(wait_exit(pid) == 0, "the resumed run failed; see " + log.string());
+    check_same_results(reference, killed, "killed twice and resumed");
+
+    // SIGINT: the run writes a checkpoint, says how to continue, and exits with 130.
+    const fs::path interrupted = work / "interrupted";
+    pid = spawn({"--out", interrupted.string()}, log);
+    HOIL_CHECK(wait_for_new_checkpoint(interrupted, 0, pid));
+    kill(pid, SIGINT);
+    HOIL_CHECK_MSG(wait_exit(pid) == 130, "a run stopped by SIGINT should exit with 130");
+    HOIL_CHECK(log_contains(log, "continue with the same command and --resume"));
+
+    // A fresh run into that folder would overwrite it; a resume with other settings would not
+    // continue the same run. Both are refused before anything is written.
+    const std::string before = read(interrupted / "checkpoint");
+    HOIL_CHECK(run({"--out", interrupted.string()}, log) == 2);
+    HOIL_CHECK(log_contains(log, "holds the checkpoint of an unfinished run"));
+    HOIL_CHECK(run({"--resume", interrupted.string(), "--seed", "99"}, log) == 2);
+    HOIL_CHECK(log_contains(log, "was written by a run with other settings"));
+    HOIL_CHECK(log_contains(log, "seed: 1 vs 99"));
+    HOIL_CHECK_MSG(read(interrupted / "checkpoint") == before, "a refused command changed the checkpoint");
+
+    // A truncated checkpoint is refused, naming the file; the run then resumes from a good one.
+    {
+      std::ofstream(interrupted / "checkpoint", std::ios::binary | std::ios::trunc) << before.substr(0, before.size() / 2);
+    }
+    HOIL_CHECK(run({"--resume", interrupted.string()}, log) == 2);
+    HOIL_CHECK(log_contains(log, (interrupted / "checkpoint").string()));
+    std::ofstream(interrupted / "checkpoint", std::ios::binary | std::ios::trunc) << before;
+    HOIL_CHECK(run({"--resume", interrupted.string()}, log) == 0);
+    check_same_results(reference, interrupted, "stopped by SIGINT and resumed");
+  });
+}
