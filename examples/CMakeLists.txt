@@ -43,6 +43,11 @@ if(HOIL_BUILD_TESTS)
   add_test(NAME example_expert_resume
            COMMAND hoil_test_resume ${CMAKE_CURRENT_BINARY_DIR}/example_expert_resume $<TARGET_FILE:hoil-expert>
                    --task Hopper --steps 40000 --eval-every 8192 --eval-episodes 2 --checkpoint-every 4096)
+  add_test(NAME example_gail_resume
+           COMMAND hoil_test_resume ${CMAKE_CURRENT_BINARY_DIR}/example_gail_resume $<TARGET_FILE:hoil-gail>
+                   --task Reacher --demos ${expert_dir}/demos.h5 --episodes 3 --view expert --steps 24576
+                   --eval-every 8192 --eval-episodes 2 --checkpoint-every 2048)
+  set_tests_properties(example_gail_resume PROPERTIES FIXTURES_REQUIRED reacher_demos)
   add_test(NAME example_unknown_task COMMAND hoil-expert --task Cheetah --out ${CMAKE_CURRENT_BINARY_DIR}/unused)
   set_tests_properties(example_unknown_task PROPERTIES PASS_REGULAR_EXPRESSION "unknown MuJoCo task 'Cheetah'")
 endif()
