@@ -112,6 +112,15 @@ if(HOIL_BUILD_TESTS)
                    --task Reacher --expert-steps 4096 --pi1-steps 2048 --episodes 3 --eval-episodes 2 --work ${mujoco_dir}
                    --algo iwre --steps 24576 --budget 0.5 --eval-every 8192 --checkpoint-every 2048)
   set_tests_properties(example_mujoco_iwre_resume PROPERTIES FIXTURES_REQUIRED mujoco_reacher)
+  # The learners with their own models and rollouts (BC's epochs take no env steps, so it
+  # checkpoints on a signal only).
+  foreach(algo tpil gama lbc)
+    add_test(NAME example_mujoco_${algo}_resume
+             COMMAND hoil_test_resume ${CMAKE_CURRENT_BINARY_DIR}/example_mujoco_${algo}_resume $<TARGET_FILE:hoil-mujoco>
+                     --task Reacher --expert-steps 4096 --pi1-steps 2048 --episodes 3 --eval-episodes 2 --work ${mujoco_dir}
+                     --algo ${algo} --steps 16384 --budget 0.5 --eval-every 8192 --checkpoint-every 2048)
+    set_tests_properties(example_mujoco_${algo}_resume PROPERTIES FIXTURES_REQUIRED mujoco_reacher)
+  endforeach()
   add_test(NAME example_compare COMMAND hoil-compare ${mujoco_dir} --csv ${mujoco_dir}/table.csv --plot ${mujoco_dir}/curves.svg)
   set_tests_properties(example_compare PROPERTIES FIXTURES_REQUIRED mujoco_reacher_runs
                        PASS_REGULAR_EXPRESSION "Reacher +gail +1 .*\nReacher +iwre +1")

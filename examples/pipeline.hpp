@@ -132,43 +132,35 @@ inline std::string learner_metrics_columns(std::uint64_t queries, const std::opt
 }
 
 // The checkpoints of a HOIL learner's run: the learner's state and the last H/O/N figures (the
-// metrics' last columns). A learner that cannot checkpoint yet gets none, and a resume of one is
-// refused.
+// metrics' last columns).
 template <typename L>
 Checkpoints learner_checkpoints(L& learner, std::optional<process::RegionFigures>& regions,
                                 const std::filesystem::path& out, const CheckpointOptions& options,
-                                const nlohmann::json& settings, std::string_view algo) {
-  if constexpr (Checkpointable<L>) {
-    return {.file = out / "checkpoint",
-            .every = options.every,
-            .resume = options.resume,
-            .settings = settings,
-            .save =
-                [&learner, &regions](ArchiveWriter& writer) {
-                  learner.save_state(writer, "learner/");
-                  std::vector<double> figures{regions ? 1.0 : 0.0};
-                  for (std::size_t k = 0; k < 3; ++k) figures.push_back(regions ? regions->accuracy[k] : 0.0);
-                  for (std::size_t k = 0; k < 3; ++k) figures.push_back(regions ? regions->ratio[k] : 0.0);
-                  writer.add<double>("regions", figures);
-                },
-            .load =
-                [&learner, &regions](const ArchiveReader& reader) {
-                  const auto figures = reader.values<double>("regions", 7);
-                  learner.load_state(reader, "learner/");
-                  regions.reset();
-                  if (figures[0] == 1.0) {
-                    regions.emplace();
-                    for (std::size_t k = 0; k < 3; ++k) regions->accuracy[k] = figures[1 + k];
-                    for (std::size_t k = 0; k < 3; ++k) regions->ratio[k] = figures[4 + k];
-                  }
-                }};
-  } else {
-    if (options.resume) {
-      throw invalid_argument(hoil::detail::concat("--resume: --algo ", algo, " does not checkpoint yet (iwre, gail, iw, "
-                                                  "gail-rand, iw-rand and ppo do); start it again"));
-    }
-    return {};
-  }
+                                const nlohmann::json& settings) {
+  static_assert(Checkpointable<L>, "learner_checkpoints: the learner needs save_state and load_state");
+  return {.file = out / "checkpoint",
+          .every = options.every,
+          .resume = options.resume,
+          .settings = settings,
+          .save =
+              [&learner, &regions](ArchiveWriter& writer) {
+                learner.save_state(writer, "learner/");
+                std::vector<double> figures{regions ? 1.0 : 0.0};
+                for (std::size_t k = 0; k < 3; ++k) figures.push_back(regions ? regions->accuracy[k] : 0.0);
+                for (std::size_t k = 0; k < 3; ++k) figures.push_back(regions ? regions->ratio[k] : 0.0);
+                writer.add<double>("regions", figures);
+              },
+          .load =
+              [&learner, &regions](const ArchiveReader& reader) {
+                const auto figures = reader.values<double>("regions", 7);
+                learner.load_state(reader, "learner/");
+                regions.reset();
+                if (figures[0] == 1.0) {
+                  regions.emplace();
+                  for (std::size_t k = 0; k < 3; ++k) regions->accuracy[k] = figures[1 + k];
+                  for (std::size_t k = 0; k < 3; ++k) regions->ratio[k] = figures[4 + k];
+                }
+              }};
 }
 
 // What a summary.json records of PPO's settings and of a HOIL learner's.

@@ -150,7 +150,7 @@ int run_hoil(const AtariOptions& o) {
                             .evaluate = [&] { return learner.evaluate(whole_games<Game>(), evaluations.episodes, evaluations.seed); },
                             .save_best = [&] { learner.save_policy(o.out / "policy"); },
                             .extra = [&] { return learner_metrics_columns(learner.queries(), regions); },
-                            .checkpoints = learner_checkpoints(learner, regions, o.out, o.checkpoint, run_settings, o.algo)};
+                            .checkpoints = learner_checkpoints(learner, regions, o.out, o.checkpoint, run_settings)};
     const TrainingResult r = loop.run(o.steps, evaluations, o.out / "metrics.csv", learner_metrics_header, [&] { return learner.finished(); });
     learner.save_policy(o.out / "policy_final");
     const Statistics expert_score = statistics(play_expert<Game>(o.eval_episodes, evaluations.seed).scores);

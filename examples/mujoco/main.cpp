@@ -7,9 +7,9 @@
 // DIR/metrics.csv (env_steps, wall_seconds, eval_return_mean, eval_return_std, queries and the
 // H/O/N figures), DIR/summary.json and DIR/policy. Names, the budget and the work folder are
 // checked before anything trains. DIR/checkpoint is written every --checkpoint-every steps and
-// on SIGINT/SIGTERM, and `--resume DIR` with the same options continues pi_2's run bit for bit
-// (IWRE, GAIL, IW, GAIL-Rand, IW-Rand and PPO so far); an interrupted expert or pi_1 training
-// in the work folder continues from its own checkpoint when the command is run again.
+// on SIGINT/SIGTERM, and `--resume DIR` with the same options continues pi_2's run bit for bit;
+// an interrupted expert or pi_1 training in the work folder continues from its own checkpoint
+// when the command is run again.
 #include <CLI/CLI.hpp>
 
 #include <algorithm>

@@ -67,7 +67,7 @@ int run_learner(const MujocoOptions& o, const Prepared& prepared) {
       .evaluate = [&] { return learner.evaluate(Env{}, evaluations.episodes, evaluations.seed); },
       .save_best = {},
       .extra = [&] { return learner_metrics_columns(learner.queries(), regions); },
-      .checkpoints = learner_checkpoints(learner, regions, o.out, o.checkpoint, run_settings, o.algo)};
+      .checkpoints = learner_checkpoints(learner, regions, o.out, o.checkpoint, run_settings)};
   const TrainingResult r = loop.run(o.steps, evaluations, o.out / "metrics.csv", learner_metrics_header, [&] { return learner.finished(); });
   learner.save_policy(o.out / "policy");
 

@@ -55,6 +55,32 @@ void commit_parameters(P& part, const std::vector<typename P::scalar_type>& valu
   std::ranges::copy(values, part.parameters().begin());
 }
 
+// For checkpoints: a part and the optimizer that trains it, under one prefix. read_trained
+// checks both and returns them staged; commit() puts them in place.
+template <Parameterised P, typename Opt>
+void write_trained(ArchiveWriter& writer, std::string_view prefix, const P& part, const Opt& optimizer) {
+  write_parameters(writer, std::string(prefix), part);
+  optimizer.save_state(writer, std::string(prefix) + "optimizer/");
+}
+
+template <Parameterised P, typename Opt>
+struct StagedTrained {
+  std::vector<typename P::scalar_type> parameters;
+  Opt optimizer;
+  void commit(P& part, Opt& target) {
+    commit_parameters(part, parameters);
+    target = std::move(optimizer);
+  }
+};
+
+template <Parameterised P, typename Opt>
+[[nodiscard]] StagedTrained<P, Opt> read_trained(const ArchiveReader& reader, std::string_view prefix, const P& part,
+                                                 const Opt& optimizer) {
+  StagedTrained<P, Opt> staged{read_parameters(reader, std::string(prefix), part), optimizer};
+  staged.optimizer.load_state(reader, std::string(prefix) + "optimizer/");
+  return staged;
+}
+
 template <typename Net>
 void save(const std::filesystem::path& path, const Net& network) {
   static_assert(check_network<Net>());

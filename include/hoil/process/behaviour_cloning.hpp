@@ -5,6 +5,8 @@
 // MuJoCo"); discrete actions: cross-entropy of the logits against the action's index.
 #pragma once
 
+#include <string_view>
+#include <string>
 #include <algorithm>
 #include <cmath>
 #include <cstddef>
@@ -12,6 +14,8 @@
 #include <numeric>
 #include <vector>
 
+#include "hoil/core/checkpoint.hpp"
+#include "hoil/core/archive.hpp"
 #include "hoil/core/error.hpp"
 #include "hoil/core/matrix.hpp"
 #include "hoil/core/random.hpp"
@@ -75,6 +79,19 @@ public:
       epoch_loss /= double(batches);
     }
     return epoch_loss;
+  }
+
+  // For checkpoints: the optimizer and the shuffling generator.
+  void save_state(ArchiveWriter& writer, std::string_view prefix) const {
+    optimizer_.save_state(writer, std::string(prefix) + "optimizer/");
+    save_rng(writer, std::string(prefix) + "rng", rng_);
+  }
+  void load_state(const ArchiveReader& reader, std::string_view prefix) {
+    auto optimizer = optimizer_;
+    optimizer.load_state(reader, std::string(prefix) + "optimizer/");
+    const Rng rng = read_rng(reader, std::string(prefix) + "rng");
+    optimizer_ = std::move(optimizer);
+    rng_ = rng;
   }
 
 private:

@@ -12,6 +12,8 @@
 // evaluate() and save_policy() are those of every other learner; it never collects a rollout.
 #pragma once
 
+#include <string_view>
+#include <string>
 #include <chrono>
 #include <cstddef>
 #include <cstdint>
@@ -19,6 +21,8 @@
 #include <utility>
 #include <vector>
 
+#include "hoil/core/checkpoint.hpp"
+#include "hoil/core/archive.hpp"
 #include "hoil/core/environment.hpp"
 #include "hoil/core/single_view.hpp"
 #include "hoil/process/hoil_data.hpp"
@@ -72,6 +76,26 @@ public:
     return agent_.evaluate(View(std::move(environment)), episodes, seed);
   }
   void save_policy(const std::filesystem::path& path) const { agent_.save_policy(path); }
+
+  // For checkpoints, between epochs: pi_2, the cloning's optimizer and generator, the epochs.
+  void save_state(ArchiveWriter& writer, std::string_view prefix) const {
+    const std::string p(prefix);
+    agent_.save_state(writer, p + "pi2/");
+    cloning_.save_state(writer, p + "cloning/");
+    writer.add_scalar<std::uint64_t>(p + "epochs", epochs_);
+    writer.add_scalar<double>(p + "wall_seconds", wall_seconds_);
+  }
+  void load_state(const ArchiveReader& reader, std::string_view prefix) {
+    const std::string p(prefix);
+    auto cloning = cloning_;
+    cloning.load_state(reader, p + "cloning/");
+    const auto epochs = read_count(reader, p + "epochs", settings_.policy_pretraining.epochs);
+    const double wall_seconds = reader.finite_values<double>(p + "wall_seconds", 1).front();
+    agent_.load_state(reader, p + "pi2/");  // checks all its fields before changing any
+    cloning_ = std::move(cloning);
+    epochs_ = epochs;
+    wall_seconds_ = wall_seconds;
+  }
 
 private:
   LearnerSettings settings_;

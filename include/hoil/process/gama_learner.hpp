@@ -25,6 +25,8 @@
 // GAMA on Atari.
 #pragma once
 
+#include <string_view>
+#include <string>
 #include <algorithm>
 #include <cstddef>
 #include <cstdint>
@@ -34,6 +36,7 @@
 #include <utility>
 #include <vector>
 
+#include "hoil/core/checkpoint.hpp"
 #include "hoil/core/archive.hpp"
 #include "hoil/core/environment.hpp"
 #include "hoil/core/error.hpp"
@@ -129,6 +132,36 @@ public:
     ArchiveWriter writer;
     model_.save(writer, "gama/");
     writer.write(path);
+  }
+
+  // For checkpoints, between iterations: the rollout (copies, streams, counts, channel), psi and
+  // D, the generator and the pairs (the initial data's, then the answered queries').
+  void save_state(ArchiveWriter& writer, std::string_view prefix) const {
+    const std::string p(prefix);
+    rollout_.save_state(writer, p + "rollout/");
+    model_.save_state(writer, p + "model/");
+    save_rng(writer, p + "rng", rng_);
+    writer.add_scalar<std::uint64_t>(p + "pairs", std::uint64_t(paired_learner_.cols()));
+    writer.add<T>(p + "paired_learner", std::span<const T>(paired_learner_.data(), std::size_t(paired_learner_.size())));
+    writer.add<T>(p + "paired_expert", std::span<const T>(paired_expert_.data(), std::size_t(paired_expert_.size())));
+  }
+  void load_state(const ArchiveReader& reader, std::string_view prefix) {
+    const std::string p(prefix);
+    Model model = model_;
+    model.load_state(reader, p + "model/");
+    const Rng rng = read_rng(reader, p + "rng");
+    const auto pairs = read_count(reader, p + "pairs", std::uint64_t(1) << 40);
+    if (pairs < std::uint64_t(data_.initial_learner.cols())) {
+      reader.fail_field(p + "pairs", hoil::detail::concat("is ", pairs, "; the pairs start with the ",
+                                                          data_.initial_learner.cols(), " of the initial data"));
+    }
+    const auto learner = reader.finite_values<T>(p + "paired_learner", pairs * std::size_t(learner_rows));
+    const auto expert = reader.finite_values<T>(p + "paired_expert", pairs * std::size_t(expert_rows));
+    rollout_.load_state(reader, p + "rollout/");  // checks all its fields before changing any
+    model_ = std::move(model);
+    rng_ = rng;
+    paired_learner_ = Eigen::Map<const Matrix<T>>(learner.data(), learner_rows, Eigen::Index(pairs));
+    paired_expert_ = Eigen::Map<const Matrix<T>>(expert.data(), expert_rows, Eigen::Index(pairs));
   }
 
 private:

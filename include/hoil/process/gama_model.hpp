@@ -184,6 +184,21 @@ public:
     expert_normalizer_.save_state(writer, p + "expert_normalizer/");
   }
 
+  // For checkpoints: psi and D with their optimizers (the standardisations are fixed by the
+  // constructor's references).
+  void save_state(ArchiveWriter& writer, std::string_view prefix) const {
+    const std::string p(prefix);
+    nn::write_trained(writer, p + "map/", map_, map_optimizer_);
+    nn::write_trained(writer, p + "discriminator/", discriminator_, discriminator_optimizer_);
+  }
+  void load_state(const ArchiveReader& reader, std::string_view prefix) {
+    const std::string p(prefix);
+    auto map = nn::read_trained(reader, p + "map/", map_, map_optimizer_);
+    auto discriminator = nn::read_trained(reader, p + "discriminator/", discriminator_, discriminator_optimizer_);
+    map.commit(map_, map_optimizer_);
+    discriminator.commit(discriminator_, discriminator_optimizer_);
+  }
+
   [[nodiscard]] Map& map_network() noexcept { return map_; }
   [[nodiscard]] Discriminator& discriminator() noexcept { return discriminator_; }
 

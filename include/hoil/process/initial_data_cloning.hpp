@@ -4,9 +4,11 @@
 // the action's rows.
 #pragma once
 
+#include <string_view>
 #include <cstddef>
 #include <cstdint>
 
+#include "hoil/core/archive.hpp"
 #include "hoil/core/matrix.hpp"
 #include "hoil/core/random.hpp"
 #include "hoil/process/behaviour_cloning.hpp"
@@ -30,6 +32,10 @@ public:
 
   // `epochs` passes over the initial data; the last one's mean loss.
   double train(Agent& agent, std::size_t epochs) { return cloning_.train(agent, observations_, actions_, epochs); }
+
+  // For checkpoints: the cloning's optimizer and generator (the data are the constructor's).
+  void save_state(ArchiveWriter& writer, std::string_view prefix) const { cloning_.save_state(writer, prefix); }
+  void load_state(const ArchiveReader& reader, std::string_view prefix) { cloning_.load_state(reader, prefix); }
 
 private:
   Matrix<Input> observations_;

@@ -26,6 +26,8 @@
 // ppo.mean_reward the environment's mean reward over the rollout, which LBC does not train on.
 #pragma once
 
+#include <string_view>
+#include <string>
 #include <algorithm>
 #include <cmath>
 #include <cstddef>
@@ -38,6 +40,8 @@
 #include <utility>
 #include <vector>
 
+#include "hoil/core/checkpoint.hpp"
+#include "hoil/core/archive.hpp"
 #include "hoil/core/environment.hpp"
 #include "hoil/core/error.hpp"
 #include "hoil/core/matrix.hpp"
@@ -112,6 +116,40 @@ public:
     return agent_.evaluate(View(std::move(environment)), episodes, seed);
   }
   void save_policy(const std::filesystem::path& path) const { agent_.save_policy(path); }
+
+  // For checkpoints, between iterations: pi_2 (its networks and normaliser), the rollout
+  // (copies, streams, counts), the sampling generator, the teaching's optimizer and generator,
+  // and the buffer's filled samples (pi_1 is the data's).
+  void save_state(ArchiveWriter& writer, std::string_view prefix) const {
+    const std::string p(prefix);
+    agent_.save_state(writer, p + "pi2/");
+    rollout_.save_state(writer, p + "rollout/");
+    save_rng(writer, p + "rng", rng_);
+    teaching_.save_state(writer, p + "teaching/");
+    writer.add_scalar<std::uint64_t>(p + "buffer_filled", filled_);
+    writer.add<Input>(p + "buffer_observations",
+                      std::span<const Input>(buffer_observations_.data(), filled_ * std::size_t(buffer_observations_.rows())));
+    writer.add<T>(p + "buffer_actions", std::span<const T>(buffer_actions_.data(), filled_ * std::size_t(buffer_actions_.rows())));
+  }
+  void load_state(const ArchiveReader& reader, std::string_view prefix) {
+    const std::string p(prefix);
+    const Rng rng = read_rng(reader, p + "rng");
+    auto teaching = teaching_;
+    teaching.load_state(reader, p + "teaching/");
+    const auto filled = read_count(reader, p + "buffer_filled", settings_.query_buffer - 1);
+    const auto observations = reader.finite_values<Input>(p + "buffer_observations", filled * std::size_t(buffer_observations_.rows()));
+    const auto actions = reader.finite_values<T>(p + "buffer_actions", filled * std::size_t(buffer_actions_.rows()));
+    // Both check every field before changing any; a failure of the second leaves the first
+    // loaded, so the rollout's fields are checked on their own first.
+    rollout_.check_state(reader, p + "rollout/");
+    agent_.load_state(reader, p + "pi2/");
+    rollout_.load_state(reader, p + "rollout/");
+    rng_ = rng;
+    teaching_ = std::move(teaching);
+    filled_ = std::size_t(filled);
+    std::ranges::copy(observations, buffer_observations_.data());
+    std::ranges::copy(actions, buffer_actions_.data());
+  }
 
 private:
   static LearnerSettings checked(const LearnerSettings& s) {

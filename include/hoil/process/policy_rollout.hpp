@@ -8,6 +8,8 @@
 // same for any number of threads.
 #pragma once
 
+#include <string_view>
+#include <string>
 #include <algorithm>
 #include <chrono>
 #include <cstddef>
@@ -17,6 +19,8 @@
 #include <utility>
 #include <vector>
 
+#include "hoil/core/checkpoint.hpp"
+#include "hoil/core/archive.hpp"
 #include "hoil/core/environment.hpp"
 #include "hoil/core/error.hpp"
 #include "hoil/core/matrix.hpp"
@@ -99,6 +103,48 @@ public:
   [[nodiscard]] std::uint64_t env_steps() const noexcept { return env_steps_; }
   // Iterations finished so far.
   [[nodiscard]] std::uint64_t iterations() const noexcept { return iterations_; }
+
+  // For checkpoints, between iterations: each copy's environment, episode stream and return so
+  // far, the counters and the channel's counts.
+  void save_state(ArchiveWriter& writer, std::string_view prefix) const {
+    const std::string p(prefix);
+    for (std::size_t n = 0; n < views_.size(); ++n) views_[n].save_state(writer, p + "env/" + std::to_string(n) + "/");
+    save_rngs(writer, p + "copy_rng/", copy_rngs_);
+    writer.add<double>(p + "episode_returns", episode_returns_);
+    writer.add<std::uint64_t>(p + "counters", std::vector<std::uint64_t>{env_steps_, iterations_});
+    writer.add_scalar<double>(p + "wall_seconds", wall_seconds_);
+    rollouts_.channel().save_state(writer, p + "channel/");
+  }
+  // Checks every field load_state reads, changing nothing (for a learner that loads more parts).
+  void check_state(const ArchiveReader& reader, std::string_view prefix) const {
+    const std::string p(prefix);
+    for (std::size_t n = 0; n < views_.size(); ++n) {
+      View staged = views_[n];  // a copy records onto no tape: load_state loads the copies in place
+      staged.load_state(reader, p + "env/" + std::to_string(n) + "/");
+    }
+    (void)read_rngs(reader, p + "copy_rng/", views_.size());
+    (void)reader.finite_values<double>(p + "episode_returns", views_.size());
+    (void)reader.values<std::uint64_t>(p + "counters", 2);
+    (void)reader.finite_values<double>(p + "wall_seconds", 1);
+    CoexistenceChannel<typename Env::expert_space> channel(rollouts_.channel().budget());
+    channel.load_state(reader, p + "channel/");
+  }
+  void load_state(const ArchiveReader& reader, std::string_view prefix) {
+    check_state(reader, prefix);
+    const std::string p(prefix);
+    const std::size_t copies = views_.size();
+    auto copy_rngs = read_rngs(reader, p + "copy_rng/", copies);
+    auto episode_returns = reader.finite_values<double>(p + "episode_returns", copies);
+    const auto counters = reader.values<std::uint64_t>(p + "counters", 2);
+    const double wall_seconds = reader.finite_values<double>(p + "wall_seconds", 1).front();
+    for (std::size_t n = 0; n < copies; ++n) views_[n].load_state(reader, p + "env/" + std::to_string(n) + "/");
+    copy_rngs_ = std::move(copy_rngs);
+    episode_returns_ = std::move(episode_returns);
+    env_steps_ = counters[0];
+    iterations_ = counters[1];
+    wall_seconds_ = wall_seconds;
+    rollouts_.channel().load_state(reader, p + "channel/");
+  }
 
 private:
   template <typename Policy>

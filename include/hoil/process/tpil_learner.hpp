@@ -30,6 +30,8 @@
 // The reports' regions stay empty: TPIL has no D1 or g1 to label regions with.
 #pragma once
 
+#include <string_view>
+#include <string>
 #include <algorithm>
 #include <cstddef>
 #include <cstdint>
@@ -39,6 +41,8 @@
 #include <utility>
 #include <vector>
 
+#include "hoil/core/checkpoint.hpp"
+#include "hoil/core/archive.hpp"
 #include "hoil/core/environment.hpp"
 #include "hoil/core/error.hpp"
 #include "hoil/core/matrix.hpp"
@@ -112,6 +116,44 @@ public:
     return agent_.evaluate(View(std::move(environment)), episodes, seed);
   }
   void save_policy(const std::filesystem::path& path) const { agent_.save_policy(path); }
+
+  // For checkpoints, between iterations: pi_2, the encoder and its heads, the generator, the
+  // reward bounds, the query buffer's filled pairs and the channel's counts.
+  void save_state(ArchiveWriter& writer, std::string_view prefix) const {
+    const std::string p(prefix);
+    agent_.save_state(writer, p + "pi2/");
+    model_.save_state(writer, p + "model/");
+    save_rng(writer, p + "rng", rng_);
+    writer.add_scalar<std::uint64_t>(p + "iterations", iterations_);
+    reward_normalizer_.save_state(writer, p + "reward_bounds");
+    writer.add_scalar<std::uint64_t>(p + "buffer_filled", filled_);
+    writer.add<T>(p + "buffer_learner", std::span<const T>(buffer_learner_.data(), filled_ * std::size_t(buffer_learner_.rows())));
+    writer.add<T>(p + "buffer_expert", std::span<const T>(buffer_expert_.data(), filled_ * std::size_t(buffer_expert_.rows())));
+    rollouts_.channel().save_state(writer, p + "channel/");
+  }
+  void load_state(const ArchiveReader& reader, std::string_view prefix) {
+    const std::string p(prefix);
+    Model model = model_;
+    model.load_state(reader, p + "model/");
+    const Rng rng = read_rng(reader, p + "rng");
+    const auto iterations = reader.scalar<std::uint64_t>(p + "iterations");
+    RewardNormalizer reward_normalizer;
+    reward_normalizer.load_state(reader, p + "reward_bounds");
+    const auto filled = read_count(reader, p + "buffer_filled", settings_.query_buffer - 1);
+    const auto learner = reader.finite_values<T>(p + "buffer_learner", filled * std::size_t(buffer_learner_.rows()));
+    const auto expert = reader.finite_values<T>(p + "buffer_expert", filled * std::size_t(buffer_expert_.rows()));
+    CoexistenceChannel<typename Env::expert_space> channel(rollouts_.channel().budget());
+    channel.load_state(reader, p + "channel/");
+    agent_.load_state(reader, p + "pi2/");  // checks all its fields before changing any
+    model_ = std::move(model);
+    rng_ = rng;
+    iterations_ = iterations;
+    reward_normalizer_ = reward_normalizer;
+    filled_ = std::size_t(filled);
+    std::ranges::copy(learner, buffer_learner_.data());
+    std::ranges::copy(expert, buffer_expert_.data());
+    rollouts_.channel().load_state(reader, p + "channel/");
+  }
 
 private:
   static LearnerSettings checked(const LearnerSettings& settings) {

@@ -29,9 +29,12 @@
 #include <cstddef>
 #include <cstdint>
 #include <span>
+#include <string>
+#include <string_view>
 #include <type_traits>
 #include <vector>
 
+#include "hoil/core/archive.hpp"
 #include "hoil/core/error.hpp"
 #include "hoil/core/matrix.hpp"
 #include "hoil/core/network.hpp"
@@ -39,6 +42,7 @@
 #include "hoil/loss/objectives.hpp"
 #include "hoil/nn/adam.hpp"
 #include "hoil/nn/gradient_reversal.hpp"
+#include "hoil/nn/serialize.hpp"
 #include "hoil/nn/sequential.hpp"
 #include "hoil/process/probabilities.hpp"
 #include "hoil/rl/running_normalizer.hpp"
@@ -189,6 +193,30 @@ public:
   [[nodiscard]] Trunk& trunk() noexcept { return trunk_; }
   [[nodiscard]] ClassHead& class_head() noexcept { return class_head_; }
   [[nodiscard]] DomainHead& domain_head() noexcept { return domain_head_; }
+
+  // For checkpoints: the five networks with their optimizers (the standardisations are fixed by
+  // the constructor's references).
+  void save_state(ArchiveWriter& writer, std::string_view prefix) const {
+    const std::string p(prefix);
+    nn::write_trained(writer, p + "expert_input/", expert_input_, expert_input_optimizer_);
+    nn::write_trained(writer, p + "learner_input/", learner_input_, learner_input_optimizer_);
+    nn::write_trained(writer, p + "trunk/", trunk_, trunk_optimizer_);
+    nn::write_trained(writer, p + "class_head/", class_head_, class_head_optimizer_);
+    nn::write_trained(writer, p + "domain_head/", domain_head_, domain_head_optimizer_);
+  }
+  void load_state(const ArchiveReader& reader, std::string_view prefix) {
+    const std::string p(prefix);
+    auto expert_input = nn::read_trained(reader, p + "expert_input/", expert_input_, expert_input_optimizer_);
+    auto learner_input = nn::read_trained(reader, p + "learner_input/", learner_input_, learner_input_optimizer_);
+    auto trunk = nn::read_trained(reader, p + "trunk/", trunk_, trunk_optimizer_);
+    auto class_head = nn::read_trained(reader, p + "class_head/", class_head_, class_head_optimizer_);
+    auto domain_head = nn::read_trained(reader, p + "domain_head/", domain_head_, domain_head_optimizer_);
+    expert_input.commit(expert_input_, expert_input_optimizer_);
+    learner_input.commit(learner_input_, learner_input_optimizer_);
+    trunk.commit(trunk_, trunk_optimizer_);
+    class_head.commit(class_head_, class_head_optimizer_);
+    domain_head.commit(domain_head_, domain_head_optimizer_);
+  }
 
 private:
   // Features of O_E and O_L instances, in that column order, in one trunk pass.
