@@ -35,11 +35,7 @@ inline void resolve_output_folder(std::filesystem::path& out, const std::filesys
     checkpoint.resume = true;
   }
   if (out.empty()) throw invalid_argument("--out DIR is required (or --resume DIR)");
-  if (!checkpoint.resume && std::filesystem::exists(out / "checkpoint")) {
-    throw invalid_argument("'" + (out / "checkpoint").string() +
-                           "' holds the checkpoint of an unfinished run: continue it with --resume, or remove it to "
-                           "start again");
-  }
+  if (!checkpoint.resume) refuse_unfinished_run(out / "checkpoint");  // before the run's expensive setup
 }
 
 }  // namespace hoil::examples

@@ -105,6 +105,15 @@ Checkpoints part_checkpoints(Part& part, std::string prefix, double& column_valu
               }};
 }
 
+// A fresh run would overwrite the unfinished run whose checkpoint `file` is: refused.
+inline void refuse_unfinished_run(const std::filesystem::path& file) {
+  if (std::filesystem::exists(file)) {
+    throw invalid_argument("'" + file.string() +
+                           "' holds the checkpoint of an unfinished run: continue it with --resume, or remove it to "
+                           "start again");
+  }
+}
+
 // What a command line says about checkpoints.
 struct CheckpointOptions {
   std::uint64_t every = 100'000;  // environment steps; 0: only when a signal asks
@@ -147,11 +156,7 @@ struct TrainingLoop {
     State state;
     state.result.best.mean = -std::numeric_limits<double>::infinity();
     std::ofstream csv;
-    if (!checkpoints.resume && !checkpoints.file.empty() && std::filesystem::exists(checkpoints.file)) {
-      throw invalid_argument("'" + checkpoints.file.string() +
-                             "' holds the checkpoint of an unfinished run: continue it with --resume, or remove it to "
-                             "start again");
-    }
+    if (!checkpoints.resume && !checkpoints.file.empty()) refuse_unfinished_run(checkpoints.file);
     if (checkpoints.resume) {
       resume(state, metrics);
       csv.open(metrics, std::ios::app);
