@@ -28,6 +28,22 @@ target_include_directories(hoil INTERFACE
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(hoil INTERFACE Eigen3::Eigen mujoco::mujoco Threads::Threads PkgConfig::hoil_HDF5)
 
+# Optional MPI transport for data-parallel training (hoil/parallel/mpi.hpp): hoil::mpi is hoil::hoil
+# plus MPI's C API, defined where find_package(MPI) finds MPI (Debian: libopenmpi-dev). The C++
+# component is asked for only because the project compiles C++; MPI's C++ bindings are not used.
+set(MPI_CXX_SKIP_MPICXX ON)
+find_package(MPI COMPONENTS CXX QUIET)
+set(HOIL_WITH_MPI ${MPI_CXX_FOUND})
+if(HOIL_WITH_MPI)
+  add_library(hoil_mpi INTERFACE)
+  add_library(hoil::mpi ALIAS hoil_mpi)
+  set_target_properties(hoil_mpi PROPERTIES EXPORT_NAME mpi)
+  target_link_libraries(hoil_mpi INTERFACE hoil MPI::MPI_CXX)
+  target_compile_definitions(hoil_mpi INTERFACE HOIL_WITH_MPI=1)
+  install(TARGETS hoil_mpi EXPORT hoilMpiTargets)
+  install(EXPORT hoilMpiTargets NAMESPACE hoil:: DESTINATION ${CMAKE_INSTALL_DATADIR}/hoil/cmake)
+endif()
+
 # ---- install and package config: find_package(hoil CONFIG) gives hoil::hoil ----
 install(TARGETS hoil EXPORT hoilTargets)
 install(DIRECTORY include/hoil DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})

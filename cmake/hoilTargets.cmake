@@ -15,3 +15,17 @@ function(hoil_executable name)
   target_compile_options(${name} PRIVATE ${HOIL_WARNINGS} ${HOIL_SANITIZER_FLAGS})
   target_link_options(${name} PRIVATE ${HOIL_SANITIZER_FLAGS})
 endfunction()
+
+# mpiexec for the MPI tests (tests/parallel, examples): HOIL_MPIEXEC, empty where none is found,
+# with HOIL_MPIEXEC_OPTIONS, which for Open MPI are --allow-run-as-root (CI runs as root) and
+# --oversubscribe (two ranks where fewer slots are free).
+find_program(HOIL_MPIEXEC NAMES mpiexec mpirun DOC "mpiexec for the MPI tests")
+set(HOIL_MPIEXEC_OPTIONS)
+set(HOIL_MPIEXEC_IS_OPEN_MPI OFF)
+if(HOIL_MPIEXEC)
+  execute_process(COMMAND ${HOIL_MPIEXEC} --version OUTPUT_VARIABLE mpiexec_version ERROR_QUIET)
+  if(mpiexec_version MATCHES "Open MPI|OpenRTE")
+    set(HOIL_MPIEXEC_IS_OPEN_MPI ON)
+    set(HOIL_MPIEXEC_OPTIONS --allow-run-as-root --oversubscribe)
+  endif()
+endif()

@@ -9,8 +9,16 @@ function(hoil_example name source)
 endfunction()
 
 hoil_example(hoil-density-ratio-demo density_ratio_demo.cpp)
+
+# Data-parallel training under an MPI launcher where MPI was found (examples/process_group.hpp).
+function(hoil_example_with_mpi name)
+  if(TARGET hoil::mpi)
+    target_link_libraries(${name} PRIVATE hoil::mpi)
+  endif()
+endfunction()
 hoil_example(hoil-expert expert.cpp)
 target_link_libraries(hoil-expert PRIVATE nlohmann_json::nlohmann_json)
+hoil_example_with_mpi(hoil-expert)
 hoil_example(hoil-collect collect.cpp)
 hoil_example(hoil-gail gail.cpp)
 target_link_libraries(hoil-gail PRIVATE nlohmann_json::nlohmann_json)
@@ -55,6 +63,7 @@ endif()
 # hoil-atari: the pixel -> RAM setting on the built-in arcade games.
 hoil_example(hoil-atari atari/main.cpp)
 target_link_libraries(hoil-atari PRIVATE nlohmann_json::nlohmann_json)
+hoil_example_with_mpi(hoil-atari)
 if(HOIL_BUILD_TESTS)
   set(atari_dir ${CMAKE_CURRENT_BINARY_DIR}/example_atari)
   add_test(NAME example_atari_list_games COMMAND hoil-atari --list-games)
@@ -90,6 +99,7 @@ endif()
 hoil_executable(hoil-mujoco mujoco/main.cpp mujoco/task_hopper.cpp mujoco/task_walker2d.cpp mujoco/task_swimmer.cpp
                 mujoco/task_reacher.cpp mujoco/task_humanoid.cpp)
 target_link_libraries(hoil-mujoco PRIVATE CLI11::CLI11 nlohmann_json::nlohmann_json)
+hoil_example_with_mpi(hoil-mujoco)
 hoil_example(hoil-compare compare.cpp)
 target_link_libraries(hoil-compare PRIVATE nlohmann_json::nlohmann_json)
 
@@ -121,6 +131,32 @@ if(HOIL_BUILD_TESTS)
                      --algo ${algo} --steps 16384 --budget 0.5 --eval-every 8192 --checkpoint-every 2048)
     set_tests_properties(example_mujoco_${algo}_resume PROPERTIES FIXTURES_REQUIRED mujoco_reacher)
   endforeach()
+  # Data-parallel over two MPI ranks (examples/process_group.hpp): IWRE trains, rank 0's summary
+  # counts both ranks' steps, rank 1 writes into rank-1/; an algorithm without it is refused; a
+  # 2-rank expert trains. Skipped where MPI or mpiexec is missing.
+  if(TARGET hoil::mpi AND HOIL_MPIEXEC AND NOT HOIL_SANITIZE)
+    set(mpi_run ${HOIL_MPIEXEC} -np 2 ${HOIL_MPIEXEC_OPTIONS})
+    set(mpi_dir ${CMAKE_CURRENT_BINARY_DIR}/example_mujoco_mpi)  # beside example_compare's folder, not in it
+    add_test(NAME example_mujoco_mpi_iwre
+             COMMAND ${mpi_run} $<TARGET_FILE:hoil-mujoco> ${mujoco_brief} --algo iwre --out ${mpi_dir}/iwre)
+    set_tests_properties(example_mujoco_mpi_iwre PROPERTIES FIXTURES_REQUIRED mujoco_reacher FIXTURES_SETUP mujoco_mpi
+                         PROCESSORS 2 PASS_REGULAR_EXPRESSION "done: iwre on Reacher, final eval return")
+    add_test(NAME example_mujoco_mpi_files
+             COMMAND ${HOIL_PYTHON} ${PROJECT_SOURCE_DIR}/tests/parallel/check_rank_summaries.py ${mpi_dir}/iwre 2)
+    set_tests_properties(example_mujoco_mpi_files PROPERTIES FIXTURES_REQUIRED mujoco_mpi)
+    add_test(NAME example_mujoco_mpi_tpil_refused
+             COMMAND ${mpi_run} $<TARGET_FILE:hoil-mujoco> ${mujoco_brief} --algo tpil --out ${mpi_dir}/tpil)
+    set_tests_properties(example_mujoco_mpi_tpil_refused PROPERTIES FIXTURES_REQUIRED mujoco_reacher PROCESSORS 2
+                         PASS_REGULAR_EXPRESSION "data-parallel training over 2 ranks is not supported for this algorithm")
+    add_test(NAME example_expert_mpi
+             COMMAND ${mpi_run} $<TARGET_FILE:hoil-expert> --task Reacher --steps 8192 --eval-every 8192 --eval-episodes 2
+                     --out ${CMAKE_CURRENT_BINARY_DIR}/example_expert_mpi)
+    set_tests_properties(example_expert_mpi PROPERTIES PROCESSORS 2 PASS_REGULAR_EXPRESSION "done: final eval return")
+  else()
+    add_test(NAME example_mujoco_mpi_skipped
+             COMMAND ${CMAKE_COMMAND} -E echo "MPI or mpiexec not found, or a sanitizer build; the examples' MPI tests are skipped")
+    set_tests_properties(example_mujoco_mpi_skipped PROPERTIES SKIP_REGULAR_EXPRESSION "MPI tests are skipped")
+  endif()
   add_test(NAME example_compare COMMAND hoil-compare ${mujoco_dir} --csv ${mujoco_dir}/table.csv --plot ${mujoco_dir}/curves.svg)
   set_tests_properties(example_compare PROPERTIES FIXTURES_REQUIRED mujoco_reacher_runs
                        PASS_REGULAR_EXPRESSION "Reacher +gail +1 .*\nReacher +iwre +1")
@@ -184,4 +220,48 @@ if(HOIL_BUILD_TESTS)
                     ${sweep_tiny} --eval-every 4096)
   set_tests_properties(example_sweep_other_settings example_sweep_other_settings_status PROPERTIES
                        FIXTURES_REQUIRED sweep_resumed)
+  # The job array: its script parses, a cell outside the grid is refused, and its cells, run one by
+  # one as its tasks would, then gathered, give the sequential sweep's results.
+  set(sweep_script ${HOIL_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/sweep/hoil_sweep.py --binary $<TARGET_FILE:hoil-mujoco>)
+  set(sweep_cells --tasks Reacher --algos iwre,gail --seeds 1 --steps 4096)
+  set(sweep_options -- --expert-steps 4096 --pi1-steps 2048 --episodes 3 --eval-every 2048 --eval-episodes 2)
+  set(sweep_same ${HOIL_PYTHON} ${PROJECT_SOURCE_DIR}/tests/sweep/same_results.py ${sweep_dir})
+  set(sweep_array_dir ${CMAKE_CURRENT_BINARY_DIR}/example_sweep_array)
+  set(sweep_grid ${sweep_script} --results ${sweep_array_dir} ${sweep_cells})
+  hoil_refusal_test(example_sweep_cell_out_of_range "--cell 2 is outside the grid's 2 cells \\(0 to 1\\)"
+                    ${sweep_grid} --cell 2 ${sweep_options})
+  add_test(NAME example_sweep_array_fresh COMMAND ${CMAKE_COMMAND} -E rm -rf ${sweep_array_dir})
+  set_tests_properties(example_sweep_array_fresh PROPERTIES FIXTURES_SETUP sweep_array_fresh)
+  add_test(NAME example_sweep_job_array
+           COMMAND ${sweep_grid} --emit-job-array ${sweep_array_dir}/array.sh ${sweep_options})
+  set_tests_properties(example_sweep_job_array PROPERTIES FIXTURES_REQUIRED sweep_array_fresh FIXTURES_SETUP sweep_array
+                       PASS_REGULAR_EXPRESSION "wrote .*array.sh: a Slurm job array of 2 cells \\(--array=0-1\\)")
+  add_test(NAME example_sweep_job_array_parses COMMAND bash -n ${sweep_array_dir}/array.sh)
+  set_tests_properties(example_sweep_job_array_parses PROPERTIES FIXTURES_REQUIRED sweep_array)
+  add_test(NAME example_sweep_cell_0 COMMAND ${sweep_grid} --cell 0 ${sweep_options})
+  add_test(NAME example_sweep_cell_1 COMMAND ${sweep_grid} --cell 1 ${sweep_options})
+  add_test(NAME example_sweep_gather COMMAND ${sweep_grid} --gather ${sweep_options})
+  add_test(NAME example_sweep_array_same COMMAND ${sweep_same} ${sweep_array_dir})
+  set_tests_properties(example_sweep_cell_0 PROPERTIES FIXTURES_REQUIRED sweep_array FIXTURES_SETUP sweep_cell_0)
+  set_tests_properties(example_sweep_cell_1 PROPERTIES FIXTURES_REQUIRED sweep_cell_0 FIXTURES_SETUP sweep_cell_1)
+  set_tests_properties(example_sweep_gather PROPERTIES FIXTURES_REQUIRED sweep_cell_1 FIXTURES_SETUP sweep_gathered
+                       PASS_REGULAR_EXPRESSION "2 of 2 cells finished; wrote .*results.csv")
+  set_tests_properties(example_sweep_array_same PROPERTIES FIXTURES_REQUIRED "sweep_done;sweep_gathered")
+  # The same grid over two MPI ranks gives the same results, where Open MPI's mpiexec is found
+  # (MPICH's gives the ranks no shared launch id: see hoil_sweep.py).
+  if(HOIL_MPIEXEC_IS_OPEN_MPI)
+    set(sweep_mpi_dir ${CMAKE_CURRENT_BINARY_DIR}/example_sweep_mpi)
+    add_test(NAME example_sweep_mpi_fresh COMMAND ${CMAKE_COMMAND} -E rm -rf ${sweep_mpi_dir})
+    set_tests_properties(example_sweep_mpi_fresh PROPERTIES FIXTURES_SETUP sweep_mpi_fresh)
+    add_test(NAME example_sweep_mpi
+             COMMAND ${HOIL_MPIEXEC} -np 2 ${HOIL_MPIEXEC_OPTIONS} ${sweep_script} --results ${sweep_mpi_dir} ${sweep_cells} --jobs 1 ${sweep_options})
+    set_tests_properties(example_sweep_mpi PROPERTIES FIXTURES_REQUIRED sweep_mpi_fresh FIXTURES_SETUP sweep_mpi_done
+                         PASS_REGULAR_EXPRESSION "2 of 2 cells finished; wrote .*results.csv")
+    add_test(NAME example_sweep_mpi_same COMMAND ${sweep_same} ${sweep_mpi_dir})
+    set_tests_properties(example_sweep_mpi_same PROPERTIES FIXTURES_REQUIRED "sweep_done;sweep_mpi_done")
+  else()
+    add_test(NAME example_sweep_mpi_skipped
+             COMMAND ${CMAKE_COMMAND} -E echo "example_sweep_mpi skipped: no Open MPI mpiexec (HOIL_MPIEXEC is '${HOIL_MPIEXEC}')")
+    set_tests_properties(example_sweep_mpi_skipped PROPERTIES SKIP_REGULAR_EXPRESSION "skipped: no Open MPI")
+  endif()
 endif()

@@ -9,7 +9,9 @@
 // both, and prints progress while it runs. Evaluation is deterministic (the Gaussian's mean)
 // over --eval-episodes episodes with fixed seeds. DIR/checkpoint is written every
 // --checkpoint-every steps and on SIGINT/SIGTERM; `--resume DIR` with the same options continues
-// the run bit for bit.
+// the run bit for bit. Under an MPI launcher (`mpirun -np N hoil-expert ...`) the N processes
+// train one expert on N times the samples per update (examples/process_group.hpp); --steps
+// counts all of them.
 #include <CLI/CLI.hpp>
 
 #include <cstdio>
@@ -20,8 +22,11 @@
 
 #include "checkpoint_cli.hpp"
 #include "expert_training.hpp"
+#include "process_group.hpp"
 
-int main(int argc, char** argv) {
+namespace {
+
+int run(int argc, char** argv, const hoil::examples::ProcessGroup& group) {
   hoil::examples::ExpertRun o;
   std::string task;
   CLI::App app{"Train an expert with PPO on a MuJoCo task's full observation."};
@@ -41,6 +46,8 @@ int main(int argc, char** argv) {
   CLI11_PARSE(app, argc, argv);
   try {
     hoil::examples::resolve_output_folder(o.out, resume, o.checkpoint);
+    o.out = group.own_folder(o.out);
+    o.communicator = group.communicator();
     hoil::mujoco::with_task(task, [&](auto t) { hoil::examples::train_expert<typename decltype(t)::type>(o); });
     return 0;
   } catch (const hoil::examples::Interrupted& e) {
@@ -51,3 +58,7 @@ int main(int argc, char** argv) {
     return 2;
   }
 }
+
+}  // namespace
+
+int main(int argc, char** argv) { return hoil::examples::run_in_process_group("hoil-expert", argc, argv, run); }

@@ -34,6 +34,7 @@ struct ExpertRun {
   std::optional<bool> normalize_rewards;  // the task's default (ppo_defaults) when empty
   CheckpointOptions checkpoint;
   std::filesystem::path out;
+  parallel::Communicator communicator{};  // the ranks training the expert together (default: alone)
 };
 
 template <typename Task>
@@ -44,6 +45,7 @@ TrainingResult train_expert(const ExpertRun& o) {
   rl::PpoSettings settings = ppo_defaults(Task::name);
   settings.threads = o.threads;
   if (o.normalize_rewards) settings.normalize_rewards = *o.normalize_rewards;
+  settings.communicator = o.communicator;
   Agent agent(std::vector<Env>(o.copies), settings, o.seed, o.steps);
 
   std::printf("expert: PPO on %s (full observation %zu, actions %zu), %llu steps, seed %llu, %zu copies\n",
@@ -59,6 +61,7 @@ TrainingResult train_expert(const ExpertRun& o) {
                                  {"eval_episodes", o.eval_episodes},
                                  {"ppo", ppo_settings_json(settings)}};
   run_settings["ppo"].erase("threads");
+  if (o.communicator.size() > 1) run_settings["ranks"] = o.communicator.size();  // absent: one process
   const TrainingResult r = train_ppo(
       agent, o.steps, evaluations, [&] { return agent.evaluate(Env{}, evaluations.episodes, evaluations.seed); }, o.out,
       o.checkpoint, run_settings);
@@ -68,6 +71,7 @@ TrainingResult train_expert(const ExpertRun& o) {
       {"seed", o.seed},
       {"copies", o.copies},
       {"threads", o.threads},
+      {"ranks", o.communicator.size()},
       {"ppo", ppo_settings_json(settings)}});
   std::ofstream(o.out / "summary.json") << summary.dump(2) << '\n';
   std::printf("done: final eval return %.1f +- %.1f, best %.1f +- %.1f at %llu steps, %.0f steps/s;\n"

@@ -97,7 +97,8 @@ TrainingResult train_ppo(Agent& agent, std::uint64_t steps, const Evaluations& e
                           .extra = [&] { return csv_number(train_return); },
                           .checkpoints = part_checkpoints(agent, "agent/", train_return, "train_return_mean",
                                                           out / "checkpoint", checkpoint.every, checkpoint.resume,
-                                                          settings)};
+                                                          settings),
+                          .ranks = agent.settings().communicator};
   const TrainingResult r =
       loop.run(steps, evaluations, out / "metrics.csv", "env_steps,wall_seconds,eval_return_mean,eval_return_std,train_return_mean\n");
   agent.save_policy(out / "policy_final");

@@ -22,6 +22,7 @@
 #include <functional>
 #include <limits>
 #include <numeric>
+#include <span>
 #include <stdexcept>
 #include <string>
 #include <string_view>
@@ -31,6 +32,7 @@
 #include <hoil/core/archive.hpp>
 #include <hoil/core/error.hpp>
 #include <hoil/core/stop_request.hpp>
+#include <hoil/parallel/communicator.hpp>
 
 namespace hoil::examples {
 
@@ -150,6 +152,9 @@ struct TrainingLoop {
   std::function<void()> save_best;
   std::function<std::string()> extra = [] { return std::string(); };
   Checkpoints checkpoints = {};
+  // The ranks of a data-parallel run stop together: a signal seen by any stops every one after
+  // the same iteration (each writes its checkpoint). Default: this process alone.
+  parallel::Communicator ranks = {};
 
   TrainingResult run(std::uint64_t steps, const Evaluations& evaluations, const std::filesystem::path& metrics,
                      std::string_view header, const std::function<bool()>& finished = {}) const {
@@ -198,7 +203,7 @@ struct TrainingLoop {
       }
       if (last) break;
       iterate();
-      const bool stop = checkpointing && StopRequest::requested();
+      const bool stop = checkpointing && any_rank_asked_to_stop();
       if (checkpointing && (stop || (every > 0 && env_steps() >= next_checkpoint))) {
         write_checkpoint(state, seconds(), std::filesystem::file_size(metrics));
         if (every > 0) next_checkpoint = (env_steps() / every + 1) * every;
@@ -214,6 +219,12 @@ struct TrainingLoop {
   }
 
 private:
+  [[nodiscard]] bool any_rank_asked_to_stop() const {
+    double asked = StopRequest::requested() ? 1 : 0;
+    ranks.max(std::span<double>(&asked, 1));
+    return asked != 0;
+  }
+
   struct State {
     TrainingResult result;
     std::uint64_t next_evaluation = 0;

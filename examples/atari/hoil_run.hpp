@@ -104,6 +104,7 @@ int run_hoil(const AtariOptions& o) {
   settings.ppo = atari_ppo_defaults();
   settings.ppo.normalize_rewards = false;  // the learners' rewards are normalised into [0, 1] (appendix)
   settings.ppo.threads = o.threads;
+  settings.ppo.communicator = o.group->communicator();
   settings.budget = process::QueryBudget::ratio(o.budget);
   settings.expert_pretraining.epochs = o.pretrain_epochs;
   // The H/O/N figures cost two CNN passes over a rollout's screens: every 50th iteration.
@@ -141,6 +142,8 @@ int run_hoil(const AtariOptions& o) {
                                    {"eval_episodes", o.eval_episodes},
                                    {"settings", learner_settings_json(settings)}};
     run_settings["settings"]["ppo"].erase("threads");  // results do not depend on it
+    const int ranks = settings.ppo.communicator.size();
+    if (ranks > 1) run_settings["ranks"] = ranks;  // absent: one process
     const TrainingLoop loop{.env_steps = [&] { return learner.env_steps(); },
                             .iterate =
                                 [&] {
@@ -150,7 +153,8 @@ int run_hoil(const AtariOptions& o) {
                             .evaluate = [&] { return learner.evaluate(whole_games<Game>(), evaluations.episodes, evaluations.seed); },
                             .save_best = [&] { learner.save_policy(o.out / "policy"); },
                             .extra = [&] { return learner_metrics_columns(learner.queries(), regions); },
-                            .checkpoints = learner_checkpoints(learner, regions, o.out, o.checkpoint, run_settings)};
+                            .checkpoints = learner_checkpoints(learner, regions, o.out, o.checkpoint, run_settings),
+                            .ranks = settings.ppo.communicator};
     const TrainingResult r = loop.run(o.steps, evaluations, o.out / "metrics.csv", learner_metrics_header, [&] { return learner.finished(); });
     learner.save_policy(o.out / "policy_final");
     const Statistics expert_score = statistics(play_expert<Game>(o.eval_episodes, evaluations.seed).scores);
@@ -174,6 +178,8 @@ int run_hoil(const AtariOptions& o) {
         {"demonstrations", {{"episodes", o.episodes}, {"steps", demo_returns.size()}, {"return_per_life", demo.mean}}},
         {"initial_data", {{"episodes", o.episodes}, {"return_per_life", initial.mean}}},
         {"copies", atari_copies},
+        {"ranks", ranks},
+        {"seconds_in_collectives", o.group->seconds_in_collectives()},
         {"settings", learner_settings_json(settings)},
         {"environment", environment_settings(arcade::AtariSettings{})},
         {"command_line", o.command_line}});

@@ -16,6 +16,9 @@
 // g1 on the screens (Nature CNN), pi_2 on the RAM; DIR/metrics.csv (env_steps, wall_seconds,
 // eval_return_mean, eval_return_std, queries), DIR/policy, DIR/policy_final, DIR/summary.json.
 // TPIL, GAMA and LBC are not offered on the arcade games (see hoil/process/atari_networks.hpp).
+// Under an MPI launcher (`mpirun -np N hoil-atari ...`, examples/process_group.hpp) PPO and the
+// adversarial algorithms train one model on N processes, --steps counting all of them; rank 0
+// writes the run's files, rank k its own into DIR/rank-k.
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
@@ -85,6 +88,7 @@ int run_ppo(const AtariOptions& o) {
   using View = LearnerView<ArcadeEnvironment<Game>>;
   rl::PpoSettings settings = atari_ppo_defaults();
   settings.threads = o.threads;
+  settings.communicator = o.group->communicator();
   Agent agent(std::vector<View>(atari_copies), settings, o.seed, o.steps);
   std::printf("ppo on %s's RAM (%zu bytes, %zu actions), %llu steps, seed %llu, %zu copies\n",
               std::string(Game::name).c_str(), arcade::ram_size, Game::action_count,
@@ -98,6 +102,7 @@ int run_ppo(const AtariOptions& o) {
                                  {"eval_episodes", o.eval_episodes},
                                  {"ppo", ppo_settings_json(settings)}};
   run_settings["ppo"].erase("threads");  // results do not depend on it
+  if (settings.communicator.size() > 1) run_settings["ranks"] = settings.communicator.size();  // absent: one process
   const TrainingResult r = train_ppo(
       agent, o.steps, evaluations,
       [&] { return agent.evaluate(View(whole_games<Game>()), evaluations.episodes, evaluations.seed); }, o.out,
@@ -113,6 +118,8 @@ int run_ppo(const AtariOptions& o) {
       {"score_ratio", r.last.mean / expert.mean},
       {"copies", atari_copies},
       {"threads", o.threads},
+      {"ranks", settings.communicator.size()},
+      {"seconds_in_collectives", o.group->seconds_in_collectives()},
       {"environment", environment_settings(arcade::AtariSettings{})},
       {"ppo", ppo_settings_json(settings)},
       {"command_line", o.command_line}});
@@ -125,10 +132,9 @@ int run_ppo(const AtariOptions& o) {
   return 0;
 }
 
-}  // namespace
-
-int main(int argc, char** argv) {
+int run(int argc, char** argv, const ProcessGroup& group) {
   AtariOptions o;
+  o.group = &group;
   bool list_games = false;
   CLI::App app{"The pixel -> RAM setting on hoil's built-in arcade games: scripted experts, PPO on RAM and the HOIL process."};
   app.add_flag("--list-games", list_games, "print the built-in games' names and exit");
@@ -158,6 +164,7 @@ int main(int argc, char** argv) {
     if (o.game.empty() || o.algo.empty()) throw invalid_argument("--game, --algo and --out are required (or --list-games)");
     resolve_output_folder(o.out, resume, o.checkpoint);
     if (o.checkpoint.resume && o.algo == "expert") throw invalid_argument("--resume: --algo expert trains nothing");
+    o.out = group.own_folder(o.out);
     (void)process::QueryBudget::ratio(o.budget);
     if (!(o.pi1_epsilon >= 0 && o.pi1_epsilon <= 1)) {
       throw invalid_argument(hoil::detail::concat("--pi1-epsilon ", o.pi1_epsilon, " is outside [0, 1]"));
@@ -181,3 +188,7 @@ int main(int argc, char** argv) {
     return 2;
   }
 }
+
+}  // namespace
+
+int main(int argc, char** argv) { return hoil::examples::run_in_process_group("hoil-atari", argc, argv, run); }

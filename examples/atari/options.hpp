@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <string>
 
+#include "../process_group.hpp"
 #include "../training_loop.hpp"
 
 namespace hoil::examples {
@@ -26,6 +27,7 @@ struct AtariOptions {
   CheckpointOptions checkpoint;
   std::filesystem::path out;
   std::string command_line;
+  const ProcessGroup* group = nullptr;  // the ranks training together (main's; one process without a launcher)
 };
 
 }  // namespace hoil::examples

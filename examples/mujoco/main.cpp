@@ -10,6 +10,12 @@
 // on SIGINT/SIGTERM, and `--resume DIR` with the same options continues pi_2's run bit for bit;
 // an interrupted expert or pi_1 training in the work folder continues from its own checkpoint
 // when the command is run again.
+//
+// Under an MPI launcher (`mpirun -np N hoil-mujoco ...`, examples/process_group.hpp) the N
+// processes train one pi_2 on N times the samples per update, --steps counting all of them:
+// rank 0 prepares the work folder while the others wait, then every rank trains; rank 0 writes
+// the run's files, rank k its own into DIR/rank-k. Only the adversarial family, PPO and their
+// checkpoints support it; the other algorithms refuse several ranks.
 #include <CLI/CLI.hpp>
 
 #include <algorithm>
@@ -31,9 +37,12 @@ int run_reacher(const MujocoOptions& o);
 int run_humanoid(const MujocoOptions& o);
 }  // namespace hoil::examples
 
-int main(int argc, char** argv) {
+namespace {
+
+int run(int argc, char** argv, const hoil::examples::ProcessGroup& group) {
   using namespace hoil::examples;
   MujocoOptions o;
+  o.group = &group;
   std::string algorithms;
   for (const auto name : hoil::algorithm_names) algorithms += (algorithms.empty() ? "" : ", ") + std::string(name);
   CLI::App app{"The HOIL process on a MuJoCo task: expert, demonstrations, pi_1, initial data, then pi_2 with one algorithm."};
@@ -60,6 +69,7 @@ int main(int argc, char** argv) {
   try {
     resolve_output_folder(o.out, resume, o.checkpoint);
     if (o.work.empty()) o.work = o.out;
+    o.out = group.own_folder(o.out);
     // Every name and range before any training.
     hoil::with_algorithm(o.algo, [](auto) {});
     (void)hoil::process::QueryBudget::ratio(o.budget);
@@ -79,3 +89,7 @@ int main(int argc, char** argv) {
     return 2;
   }
 }
+
+}  // namespace
+
+int main(int argc, char** argv) { return hoil::examples::run_in_process_group("hoil-mujoco", argc, argv, run); }

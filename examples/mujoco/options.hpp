@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <string>
 
+#include "../process_group.hpp"
 #include "../training_loop.hpp"
 
 namespace hoil::examples {
@@ -28,6 +29,7 @@ struct MujocoOptions {
   bool adopt_latent_demonstrations = false;  // IWRE: LearnerSettings::adopt_latent_demonstrations
   CheckpointOptions checkpoint;      // pi_2's run; the expert's and pi_1's training resume by themselves
   std::string command_line;
+  const ProcessGroup* group = nullptr;  // the ranks training pi_2 together (main's; one process without a launcher)
 };
 
 // Full-observation PPO steps for a task's expert: what reached each task's target in the PPO

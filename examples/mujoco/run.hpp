@@ -25,6 +25,7 @@ inline process::LearnerSettings learner_settings(const MujocoOptions& o) {
   process::LearnerSettings s;
   s.ppo = learner_ppo_defaults(o.task);
   s.ppo.threads = o.threads;
+  s.ppo.communicator = o.group->communicator();
   s.budget = process::QueryBudget::ratio(o.budget);
   s.adopt_latent_demonstrations = o.adopt_latent_demonstrations;
   return s;
@@ -35,10 +36,12 @@ template <typename Task, typename Algorithm>
 int run_learner(const MujocoOptions& o, const Prepared& prepared) {
   using Env = mujoco::Environment<Task>;
   const process::LearnerSettings settings = learner_settings(o);
-  std::printf("%s on %s: O_E %zu features, O_L %zu, %llu steps, seed %llu, budget %s\n",
+  const int ranks = settings.ppo.communicator.size();
+  std::printf("%s on %s: O_E %zu features, O_L %zu, %llu steps, seed %llu, budget %s%s\n",
               std::string(Algorithm::name).c_str(), std::string(Task::name).c_str(), Env::expert_space::flat_size(),
               Env::learner_space::flat_size(), static_cast<unsigned long long>(o.steps),
-              static_cast<unsigned long long>(o.seed), settings.budget.describe().c_str());
+              static_cast<unsigned long long>(o.seed), settings.budget.describe().c_str(),
+              ranks > 1 ? hoil::detail::concat(", rank ", settings.ppo.communicator.rank(), " of ", ranks).c_str() : "");
   Learner<Algorithm, Env> learner(std::vector<Env>(1), prepared.data, settings, o.seed, o.steps);
 
   std::filesystem::create_directories(o.out);
@@ -57,6 +60,7 @@ int run_learner(const MujocoOptions& o, const Prepared& prepared) {
                                  {"eval_episodes", o.eval_episodes},
                                  {"settings", learner_settings_json(settings)}};
   run_settings["settings"]["ppo"].erase("threads");  // results do not depend on it
+  if (ranks > 1) run_settings["ranks"] = ranks;     // absent: one process
   const TrainingLoop loop{
       .env_steps = [&] { return learner.env_steps(); },
       .iterate =
@@ -67,7 +71,8 @@ int run_learner(const MujocoOptions& o, const Prepared& prepared) {
       .evaluate = [&] { return learner.evaluate(Env{}, evaluations.episodes, evaluations.seed); },
       .save_best = {},
       .extra = [&] { return learner_metrics_columns(learner.queries(), regions); },
-      .checkpoints = learner_checkpoints(learner, regions, o.out, o.checkpoint, run_settings)};
+      .checkpoints = learner_checkpoints(learner, regions, o.out, o.checkpoint, run_settings),
+      .ranks = settings.ppo.communicator};
   const TrainingResult r = loop.run(o.steps, evaluations, o.out / "metrics.csv", learner_metrics_header, [&] { return learner.finished(); });
   learner.save_policy(o.out / "policy");
 
@@ -79,6 +84,8 @@ int run_learner(const MujocoOptions& o, const Prepared& prepared) {
                                   {"env_steps", learner.env_steps()},
                                   {"wall_seconds", r.wall_seconds},
                                   {"env_steps_per_second", steps / r.wall_seconds},
+                                  {"ranks", ranks},
+                                  {"seconds_in_collectives", o.group->seconds_in_collectives()},
                                   {"expert_return_mean", prepared.expert_return},
                                   {"pi1_return_mean", prepared.pi1_return},
                                   {"final_return_mean", r.last.mean},
@@ -101,8 +108,12 @@ int run_learner(const MujocoOptions& o, const Prepared& prepared) {
 // hoil-mujoco for one task: preparation, then the chosen algorithm.
 template <typename Task>
 int run_task(const MujocoOptions& o) {
-  const Prepared prepared = prepare<Task>(o);
-  return with_algorithm(o.algo, [&](auto algorithm) { return run_learner<Task, typename decltype(algorithm)::type>(o, prepared); });
+  // Rank 0 prepares (or checks) the work folder; the other ranks then read what it holds.
+  std::optional<Prepared> prepared;
+  if (o.group->leader()) prepared = prepare<Task>(o);
+  o.group->communicator().barrier();
+  if (!prepared) prepared = prepare<Task>(o);
+  return with_algorithm(o.algo, [&](auto algorithm) { return run_learner<Task, typename decltype(algorithm)::type>(o, *prepared); });
 }
 
 }  // namespace hoil::examples

@@ -30,6 +30,7 @@
 #include "hoil/nn/serialize.hpp"
 #include "hoil/process/minibatches.hpp"
 #include "hoil/process/learner_settings.hpp"
+#include "hoil/process/learner_settings_check.hpp"
 #include "hoil/process/reward_normalizer.hpp"
 #include "hoil/process/rollout_instances.hpp"
 #include "hoil/rl/ppo.hpp"
@@ -56,7 +57,7 @@ public:
   // call expert-like.
   AdversarialImitation(std::vector<Env> environments, Matrix<T> positives, rl::PpoSettings ppo,
                        DiscriminatorSettings settings, std::uint64_t seed, std::uint64_t total_env_steps)
-      : agent_(std::move(environments), ppo, seed, total_env_steps),
+      : agent_(std::move(environments), (require_single_process(ppo, "AdversarialImitation"), ppo), seed, total_env_steps),
         settings_(checked(settings, positives)),
         positives_(std::move(positives)),
         discriminator_(Rng::derive(seed, 10).next()),

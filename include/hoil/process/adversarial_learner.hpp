@@ -14,6 +14,12 @@
 // iterations D2 (and g2) make one pass over the rollout against the positives: the initial data,
 // weighted or not, plus the queried samples GAIL-Rand/IW-Rand adopt and the latent
 // demonstrations IWRE adopts (LearnerSettings::adopt_latent_demonstrations).
+//
+// Data-parallel (settings.ppo.communicator of several ranks): pi_2 as rl::Ppo trains it; D2 and
+// g2 average their gradients over the ranks' rollouts; the reward bounds and the query budget
+// are global; IWRE's query buffer is full when the ranks' buffers together hold query_buffer
+// samples, and D2 and g2 then learn from their union, the same on every rank. D1, g1 and pi_2's
+// pretraining see the same data on every rank and need no exchange.
 #pragma once
 
 #include <algorithm>
@@ -59,6 +65,7 @@ class AdversarialLearner {
   static_assert(check_heterogeneous_environment<Env>());
   using View = CoexistingView<Env>;
   using ExpertSpace = typename Env::expert_space;
+  using LearnerClassifier = Classifier<typename Networks::learner_discriminator>;
 
 public:
   using Agent = PpoAgent<View, Networks>;
@@ -91,9 +98,13 @@ public:
         g1_(Rng::derive(seed, 21).next(), settings_.discriminator.learning_rate, expert_reference(data_)),
         d2_(Rng::derive(seed, 22).next(), settings_.discriminator.learning_rate, data_.initial_learner),
         g2_(Rng::derive(seed, 23).next(), settings_.discriminator.learning_rate, data_.initial_learner),
-        rng_(Rng::derive(seed, 24)),
+        rng_(Rng::derive(seed, 24 + 1000 * std::uint64_t(settings_.ppo.communicator.rank()))),
+        seed_(seed),
         total_env_steps_(total_env_steps),
         positives_(data_.initial_learner) {
+    d2_.share_updates(settings_.ppo.communicator);
+    g2_.share_updates(settings_.ppo.communicator);
+    rollouts_.channel().share_budget(settings_.ppo.communicator);
     pretrain_expert_side(Rng::derive(seed, 25));
     const Matrix<T>& z1 = d1_.logits(data_.initial_expert);
     positive_d1_logits_.assign(z1.data(), z1.data() + z1.size());
@@ -252,7 +263,7 @@ private:
   template <typename Rollout>
   void reward(Rollout& rollout) {
     rollout_instances(rollout, executed_action_clip<typename Networks::head>(agent_.settings()), instances_);
-    softplus_rewards(d2_.forward(instances_), rollout.rewards, reward_normalizer_);
+    softplus_rewards(d2_.forward(instances_), rollout.rewards, reward_normalizer_, settings_.ppo.communicator);
   }
 
   void query_and_label() {
@@ -261,11 +272,14 @@ private:
                              .coverage = rejecting ? std::span<const float>(g2_probability_) : std::span<const float>()};
     auto& channel = rollouts_.channel();
     query_.select(scores, std::size_t(std::min<std::uint64_t>(channel.remaining(), instances_.cols())), rng_, chosen_);
-    if (chosen_.empty()) return;
-    const std::size_t answered = query_instances(rollouts_, std::span<const std::size_t>(chosen_),
-                                                 MatrixRef<T>(instances_.bottomRows(Eigen::Index(action_rows))), queried_);
-    if constexpr (std::is_same_v<Labels, ExpertLikePositives>) adopt_expert_like(answered);
-    else label_regions(answered);
+    chosen_.resize(channel.grant(chosen_.size()));
+    if (!chosen_.empty()) {
+      const std::size_t answered = query_instances(rollouts_, std::span<const std::size_t>(chosen_),
+                                                   MatrixRef<T>(instances_.bottomRows(Eigen::Index(action_rows))), queried_);
+      if constexpr (std::is_same_v<Labels, ExpertLikePositives>) adopt_expert_like(answered);
+      else label_regions(answered);
+    }
+    if constexpr (!std::is_same_v<Labels, ExpertLikePositives>) learn_when_buffer_full();
   }
 
   // GAIL-Rand, IW-Rand (appendix, query efficiency): D1 > 0.5 on the O_E view makes the sample a
@@ -309,37 +323,74 @@ private:
       if (label == Region::latent && settings_.adopt_latent_demonstrations) adopted_.push_back(k);
     }
     adopt(z1);
-    if (buffer_labels_.size() >= settings_.query_buffer) {
-      learn_from_labels();
-      buffer_.resize(instances_.rows(), 0);
-      buffer_labels_.clear();
+  }
+
+  // A full query buffer (of all ranks together) trains D2 and g2, then empties.
+  void learn_when_buffer_full() {
+    const parallel::Communicator& group = settings_.ppo.communicator;
+    if (group.alone()) {
+      if (buffer_labels_.size() < settings_.query_buffer) return;
+      learn_from_labels(buffer_, buffer_labels_, rng_, LearnerClassifier::Batch::own);
+    } else {
+      const std::uint64_t held = buffer_labels_.size();
+      const std::vector<std::uint64_t> all_held = group.gather(std::span<const std::uint64_t>(&held, 1));
+      if (std::accumulate(all_held.begin(), all_held.end(), std::uint64_t(0)) < settings_.query_buffer) return;
+      Matrix<T> buffer;
+      std::vector<Region> labels;
+      gather_buffers(all_held, buffer, labels);
+      // The same stream on every rank, so that every rank takes the same steps.
+      Rng shared = Rng::derive(seed_, 5000 + iterations_);
+      learn_from_labels(buffer, labels, shared, LearnerClassifier::Batch::same_on_every_rank);
+    }
+    buffer_.resize(instances_.rows(), 0);
+    buffer_labels_.clear();
+  }
+
+  // The ranks' query buffers end to end, in rank order (each sent padded to the largest).
+  void gather_buffers(const std::vector<std::uint64_t>& held, Matrix<T>& buffer, std::vector<Region>& labels) const {
+    const parallel::Communicator& group = settings_.ppo.communicator;
+    const std::size_t rows = std::size_t(instances_.rows()), widest = std::size_t(*std::ranges::max_element(held));
+    std::vector<T> mine(widest * (rows + 1), T(0));
+    std::copy(buffer_.data(), buffer_.data() + buffer_.size(), mine.begin());
+    for (std::size_t k = 0; k < buffer_labels_.size(); ++k) mine[widest * rows + k] = T(int(buffer_labels_[k]));
+    const std::vector<T> all = group.gather(std::span<const T>(mine));
+    buffer.resize(Eigen::Index(rows), Eigen::Index(std::accumulate(held.begin(), held.end(), std::uint64_t(0))));
+    labels.clear();
+    Eigen::Index column = 0;
+    for (std::size_t r = 0; r < held.size(); ++r) {
+      const T* part = all.data() + r * mine.size();
+      for (std::size_t k = 0; k < held[r]; ++k, ++column) {
+        buffer.col(column) = Eigen::Map<const Eigen::Matrix<T, Eigen::Dynamic, 1>>(part + k * rows, Eigen::Index(rows));
+        labels.push_back(Region(int(part[widest * rows + k])));
+      }
     }
   }
 
   // D2 and g2 towards the buffer's labels (DESIGN.md): H, expert and covered; N, non-expert and
   // covered; O, not covered. H and N samples enter eq. 17 with per-sample targets (1 for H, 0
   // for N) and g2 as their rejection model; O samples teach g2 to abstain (target 0), not D2.
-  void learn_from_labels() {
+  void learn_from_labels(const Matrix<T>& buffer, const std::vector<Region>& buffer_labels, Rng& rng,
+                         typename LearnerClassifier::Batch batch_kind) {
     namespace hl = hoil::loss;
-    const std::size_t n = buffer_labels_.size();
+    const std::size_t n = buffer_labels.size();
     const std::size_t m = std::min(settings_.discriminator.minibatch_size, n);
     std::vector<std::size_t> order(n);
     std::iota(order.begin(), order.end(), std::size_t(0));
-    Matrix<T> batch(buffer_.rows(), Eigen::Index(m));
+    Matrix<T> batch(buffer.rows(), Eigen::Index(m));
     std::vector<T> targets, d_gradient(m), g_gradient(m);
     for (std::size_t epoch = 0; epoch < settings_.query_epochs; ++epoch) {
-      shuffle(order, rng_);
+      shuffle(order, rng);
       for (std::size_t start = 0; start + m <= n; start += m) {
         // Covered samples (H, N) first, then the observed ones (O).
         std::size_t covered = 0;
         targets.clear();
         for (std::size_t k = 0; k < m; ++k) {
-          if (buffer_labels_[order[start + k]] == Region::observed) continue;
-          batch.col(Eigen::Index(covered++)) = buffer_.col(Eigen::Index(order[start + k]));
-          targets.push_back(buffer_labels_[order[start + k]] == Region::latent ? T(1) : T(0));
+          if (buffer_labels[order[start + k]] == Region::observed) continue;
+          batch.col(Eigen::Index(covered++)) = buffer.col(Eigen::Index(order[start + k]));
+          targets.push_back(buffer_labels[order[start + k]] == Region::latent ? T(1) : T(0));
         }
         for (std::size_t k = 0, o = covered; k < m; ++k) {
-          if (buffer_labels_[order[start + k]] == Region::observed) batch.col(Eigen::Index(o++)) = buffer_.col(Eigen::Index(order[start + k]));
+          if (buffer_labels[order[start + k]] == Region::observed) batch.col(Eigen::Index(o++)) = buffer.col(Eigen::Index(order[start + k]));
         }
         const Matrix<T>& z2 = d2_.forward(batch);
         const Matrix<T>& s2 = g2_.forward(batch);
@@ -363,8 +414,8 @@ private:
         } else {
           hl::mean(hl::bce(hl::logits<0>(s, ds, "g2 on labelled O"), hl::class_label::negative)).evaluate();
         }
-        d2_.learn(d_gradient);
-        g2_.learn(g_gradient);
+        d2_.learn(d_gradient, batch_kind);
+        g2_.learn(g_gradient, batch_kind);
       }
     }
   }
@@ -436,8 +487,9 @@ private:
   Agent agent_;
   Query query_;
   Classifier<typename Networks::expert_discriminator> d1_, g1_;
-  Classifier<typename Networks::learner_discriminator> d2_, g2_;
-  Rng rng_;
+  LearnerClassifier d2_, g2_;
+  Rng rng_;                  // this rank's: query selection, D2's minibatches
+  std::uint64_t seed_;       // the run's, the same on every rank
   std::uint64_t total_env_steps_;
   std::uint64_t iterations_ = 0;
   RewardNormalizer reward_normalizer_;

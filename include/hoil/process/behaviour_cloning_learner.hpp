@@ -28,6 +28,7 @@
 #include "hoil/process/hoil_data.hpp"
 #include "hoil/process/initial_data_cloning.hpp"
 #include "hoil/process/learner_settings.hpp"
+#include "hoil/process/learner_settings_check.hpp"
 #include "hoil/process/ppo_agent.hpp"
 
 namespace hoil::process {
@@ -46,7 +47,7 @@ public:
   // `environments` only give the agent its (never stepped) copies; `total_env_steps` is unused.
   BehaviourCloningLearner(std::vector<Env> environments, HoilData data, const LearnerSettings& settings,
                           std::uint64_t seed, std::uint64_t total_env_steps)
-      : settings_(settings),
+      : settings_((require_single_process(settings.ppo, "BC learner"), settings)),
         agent_(learner_views(std::move(environments)), settings_.ppo, seed, total_env_steps),
         cloning_(agent_, validated(std::move(data), expert_size, learner_size, action_rows).initial_learner,
                  settings_.policy_pretraining, cloning_seed(seed)) {}

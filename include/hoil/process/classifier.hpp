@@ -7,6 +7,9 @@
 // w.r.t. those logits; learn(gradient) backpropagates it and takes one Adam step. logits(batch)
 // and probabilities(batch) only infer, in chunks, so that a batch of any size fits in memory
 // (a convolutional network's workspace grows with its batch: hundreds of bytes per pixel).
+//
+// Under data-parallel training (share_updates), learn() averages the gradient over the ranks
+// before the step, so a classifier that starts the same on every rank stays the same.
 #pragma once
 
 #include <algorithm>
@@ -22,6 +25,7 @@
 #include "hoil/core/network.hpp"
 #include "hoil/nn/adam.hpp"
 #include "hoil/nn/serialize.hpp"
+#include "hoil/parallel/communicator.hpp"
 #include "hoil/process/probabilities.hpp"
 #include "hoil/rl/running_normalizer.hpp"
 
@@ -54,10 +58,20 @@ public:
     return net_.forward(normalized_);
   }
 
+  // Every rank of `communicator` learns with this classifier from its own batches; learn()
+  // steps on their mean gradient.
+  void share_updates(const parallel::Communicator& communicator) noexcept { communicator_ = communicator; }
+
+  // What a learn() call's batch is: this rank's own (the gradient is averaged over the ranks),
+  // or the same on every rank (no averaging needed).
+  enum class Batch { own, same_on_every_rank };
+
   // Backpropagates dLoss/dlogit of the last forward's batch and takes one optimiser step.
-  void learn(std::span<const T> gradient) {
+  // Collective under share_updates for Batch::own.
+  void learn(std::span<const T> gradient, Batch batch = Batch::own) {
     net_.zero_gradients();
     net_.backward(Eigen::Map<const Matrix<T>>(gradient.data(), 1, Eigen::Index(gradient.size())));
+    if (batch == Batch::own) communicator_.average(net_.gradients());
     optimizer_.step(net_.parameters(), net_.gradients());
   }
 
@@ -103,6 +117,7 @@ public:
 private:
   Net net_;
   nn::Adam<T> optimizer_;
+  parallel::Communicator communicator_;
   rl::RunningNormalizer<T> normalizer_;
   Matrix<T> normalized_;
   Matrix<T> logits_;

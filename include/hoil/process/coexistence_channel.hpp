@@ -7,8 +7,12 @@
 // be read only with an ExpertViewKey, and CoexistenceAccess — defined here, its key() private to
 // this channel and to the evaluation-only diagnostics — is the one maker of keys, so a type on
 // pi_2's side that includes no process header cannot name a way to O_E (tests/compile_fail).
+//
+// Under data-parallel training (share_budget), the budget is global: the counts are of every
+// rank's samples and queries, and grant() shares what is left among the ranks asking at once.
 #pragma once
 
+#include <algorithm>
 #include <cstddef>
 #include <cstdint>
 #include <span>
@@ -20,6 +24,7 @@
 #include "hoil/core/error.hpp"
 #include "hoil/core/expert_view_store.hpp"
 #include "hoil/core/observation_space.hpp"
+#include "hoil/parallel/communicator.hpp"
 #include "hoil/process/query_budget.hpp"
 
 namespace hoil {
@@ -59,10 +64,45 @@ public:
   [[nodiscard]] ExpertViewStore<ExpertSpace>& store() noexcept { return store_; }
   [[nodiscard]] const ExpertViewStore<ExpertSpace>& store() const noexcept { return store_; }
 
-  // pi_2 collected `count` more samples (a ratio budget grows with them).
-  void add_learner_samples(std::uint64_t count) noexcept { learner_samples_ += count; }
+  // The budget counts the samples and queries of every rank of `communicator`.
+  void share_budget(const parallel::Communicator& communicator) noexcept { communicator_ = communicator; }
 
+  // pi_2 collected `count` more samples on each rank (a ratio budget grows with them).
+  void add_learner_samples(std::uint64_t count) noexcept {
+    learner_samples_ += count * std::uint64_t(communicator_.size());
+  }
+
+  // How many of `wanted` queries this rank may make now. Alone: as many as remain. Shared: every
+  // rank asks at once (collective) and what remains is shared out evenly among the ranks still
+  // asking (so that labelling the answers costs each rank alike), the rest in rank order; the
+  // other ranks' grants are counted at once, as they will query exactly those.
+  [[nodiscard]] std::size_t grant(std::size_t wanted) {
+    std::uint64_t left = remaining();
+    if (communicator_.alone()) return std::size_t(std::min<std::uint64_t>(wanted, left));
+    const std::uint64_t mine = wanted;
+    const std::vector<std::uint64_t> asked = communicator_.gather(std::span<const std::uint64_t>(&mine, 1));
+    std::vector<std::uint64_t> granted(asked.size(), 0);
+    for (auto asking = std::size_t(std::ranges::count_if(asked, [](std::uint64_t a) { return a > 0; }));
+         left > 0 && asking > 0;) {
+      const std::uint64_t share = std::max<std::uint64_t>(1, left / asking);
+      asking = 0;
+      for (std::size_t r = 0; r < asked.size() && left > 0; ++r) {
+        const std::uint64_t more = std::min({share, asked[r] - granted[r], left});
+        granted[r] += more;
+        left -= more;
+        if (granted[r] < asked[r]) ++asking;
+      }
+    }
+    const auto own = std::size_t(communicator_.rank());
+    for (std::size_t r = 0; r < granted.size(); ++r) {
+      if (r != own) queries_ += granted[r];
+    }
+    return std::size_t(granted[own]);
+  }
+
+  // Of every rank; queries_made_here() of this process alone (not in checkpoints).
   [[nodiscard]] std::uint64_t queries() const noexcept { return queries_; }
+  [[nodiscard]] std::uint64_t queries_made_here() const noexcept { return queries_made_here_; }
   [[nodiscard]] std::uint64_t learner_samples() const noexcept { return learner_samples_; }
   [[nodiscard]] std::uint64_t remaining() const noexcept {
     const std::uint64_t allowed = budget_.allowed(learner_samples_);
@@ -79,6 +119,7 @@ public:
     }
     const value_type view = store_.get(handle, CoexistenceAccess::key());
     ++queries_;
+    ++queries_made_here_;
     return view;
   }
 
@@ -118,6 +159,8 @@ private:
   ExpertViewStore<ExpertSpace> store_;
   std::uint64_t queries_ = 0;
   std::uint64_t learner_samples_ = 0;
+  std::uint64_t queries_made_here_ = 0;
+  parallel::Communicator communicator_;
 };
 
 // Reads stored O_E views without counting them, for the H/O/N diagnostics only: what it returns

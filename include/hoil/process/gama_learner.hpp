@@ -173,6 +173,7 @@ private:
     if (settings.policy_pretraining.minibatch_size == 0) {
       throw invalid_argument("GAMA learner: policy_pretraining.minibatch_size must be positive (psi's pretraining)");
     }
+    require_single_process(settings.ppo, "GAMA learner");
     return checked_learner_settings(settings);
   }
 

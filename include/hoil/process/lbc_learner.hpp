@@ -51,6 +51,7 @@
 #include "hoil/process/hoil_data.hpp"
 #include "hoil/process/initial_data_cloning.hpp"
 #include "hoil/process/learner_settings.hpp"
+#include "hoil/process/learner_settings_check.hpp"
 #include "hoil/process/policy_rollout.hpp"
 #include "hoil/process/ppo_agent.hpp"
 #include "hoil/process/query_budget.hpp"
@@ -156,6 +157,7 @@ private:
     if (s.query_buffer == 0 || s.lbc.epochs == 0) {
       throw invalid_argument("LBC learner: query_buffer and lbc.epochs must be positive (else pi_2 never learns from pi_1)");
     }
+    require_single_process(s.ppo, "LBC learner");
     return s;
   }
 

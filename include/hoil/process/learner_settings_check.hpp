@@ -21,4 +21,16 @@ namespace hoil::process {
   return s;
 }
 
+// The learners whose own models (TPIL's encoder, GAMA's psi, LBC's and BC's supervised steps,
+// GAIL's D on the full observation) do not yet exchange anything across ranks refuse a group of
+// several: each rank would train a different model. Run them one process per cell.
+inline void require_single_process(const rl::PpoSettings& ppo, const char* learner) {
+  if (!ppo.communicator.alone()) {
+    throw invalid_argument(hoil::detail::concat(
+        learner, ": data-parallel training over ", ppo.communicator.size(),
+        " ranks is not supported for this algorithm (only PPO, PPO_TrueReward and the adversarial family: IWRE, GAIL, "
+        "IW, GAIL-Rand, IW-Rand); run it in one process"));
+  }
+}
+
 }  // namespace hoil::process

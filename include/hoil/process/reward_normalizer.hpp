@@ -14,21 +14,29 @@
 
 #include "hoil/core/archive.hpp"
 #include "hoil/core/error.hpp"
+#include "hoil/parallel/communicator.hpp"
 
 namespace hoil::process {
 
 class RewardNormalizer {
 public:
-  // Widens the bounds with `rewards`, then rewrites them normalised. Throws numeric_error on a
-  // non-finite reward.
+  // Widens the bounds with `rewards` (with every rank's, under data-parallel training: the bounds
+  // then stay the same on every rank; collective), then rewrites them normalised. Throws
+  // numeric_error on a non-finite reward.
   template <typename T>
-  void normalize(std::span<T> rewards) {
+  void normalize(std::span<T> rewards, const parallel::Communicator& communicator = {}) {
     for (const T r : rewards) {
       if (!std::isfinite(static_cast<double>(r))) {
         throw numeric_error(hoil::detail::concat("RewardNormalizer: a reward (from the discriminator's logit) is not finite: ", r));
       }
       low_ = std::min(low_, static_cast<double>(r));
       high_ = std::max(high_, static_cast<double>(r));
+    }
+    if (!communicator.alone()) {
+      double bounds[2] = {-low_, high_};
+      communicator.max(std::span<double>(bounds));
+      low_ = -bounds[0];
+      high_ = bounds[1];
     }
     const double range = high_ - low_;
     for (T& r : rewards) r = static_cast<T>(range > 0 ? (static_cast<double>(r) - low_) / range : 0.5);

@@ -40,13 +40,14 @@ void rollout_instances(const Rollout& rollout, double action_clip, Matrix<T>& in
 // r = softplus(z) = -log(1 - sigmoid(z)) of a discriminator's logits (1 x B; DESIGN.md), then
 // normalised into [0, 1] by `normalizer` (appendix).
 template <typename T>
-void softplus_rewards(const Matrix<T>& logits, std::span<T> rewards, RewardNormalizer& normalizer) {
+void softplus_rewards(const Matrix<T>& logits, std::span<T> rewards, RewardNormalizer& normalizer,
+                      const parallel::Communicator& communicator = {}) {
   require_size("HOIL learner: rewards for the discriminator's logits", rewards.size(), std::size_t(logits.cols()));
   for (Eigen::Index i = 0; i < logits.cols(); ++i) {
     const T zi = logits(0, i);  // softplus(z), stably
     rewards[std::size_t(i)] = zi > 0 ? zi + std::log1p(std::exp(-zi)) : std::log1p(std::exp(zi));
   }
-  normalizer.normalize(rewards);
+  normalizer.normalize(rewards, communicator);
 }
 
 // Queries the O_E views of the samples `chosen` (indices into the rollout last handed over) in

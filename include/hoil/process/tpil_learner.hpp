@@ -160,6 +160,7 @@ private:
     if (settings.expert_pretraining.minibatch_size == 0) {
       throw invalid_argument("TPIL learner: expert_pretraining.minibatch_size must be positive (the encoder's pretraining)");
     }
+    require_single_process(settings.ppo, "TPIL learner");
     return checked_learner_settings(settings);
   }
 

@@ -11,6 +11,13 @@
 // they are (ByteInput scales them), or, to networks of real-valued input, as floating point,
 // standardised like the others (a console's RAM: its bytes are positions and counters, whose
 // useful differences are a few units out of 255).
+//
+// Data-parallel training (PpoSettings::communicator, a group of N processes): each rank steps
+// its own copies with its own random streams (the networks start from the same seed on every
+// rank); after each rollout the observation and return statistics are merged over the ranks;
+// each minibatch's gradient is averaged over the ranks before clipping and Adam's step. So N
+// ranks train one model on N times the samples per update, and keep it bitwise the same on every
+// rank. env_steps count all ranks' steps. Alone (the default), none of this runs.
 #pragma once
 
 #include <algorithm>
@@ -39,6 +46,7 @@
 #include "hoil/nn/adam.hpp"
 #include "hoil/nn/learning_rate.hpp"
 #include "hoil/nn/serialize.hpp"
+#include "hoil/parallel/communicator.hpp"
 #include "hoil/rl/evaluate.hpp"
 #include "hoil/rl/gae.hpp"
 #include "hoil/rl/gradient_clipping.hpp"
@@ -67,16 +75,19 @@ struct PpoSettings {
   double action_clip = 1.0;            // Gaussian actions are clipped to [-clip, clip] when stepping
   double initial_log_std = 0.0;
   std::size_t threads = 1;  // environment copies are stepped in parallel; results do not depend on it
+  // The processes that train this model together (hoil/parallel/mpi.hpp); every rank must use
+  // the same settings and seed. Default: this process alone.
+  parallel::Communicator communicator{};
 };
 
 // What one iteration did, for progress output and metrics files.
 struct PpoIteration {
   std::uint64_t iteration = 0;
-  std::uint64_t env_steps = 0;
+  std::uint64_t env_steps = 0;  // of every rank
   double wall_seconds = 0;
-  std::size_t episodes_finished = 0;  // in this iteration
+  std::size_t episodes_finished = 0;  // in this iteration, on every rank
   double episode_return_mean = std::nan("");  // environment reward, over the episodes finished
-  double mean_reward = 0;  // of the rewards PPO trained on (after any reward model)
+  double mean_reward = 0;  // of the rewards PPO trained on (after any reward model), this rank's
   double policy_loss = 0;  // the whole PPO loss, averaged over minibatches
   double gradient_norm = 0;  // before clipping, averaged
   double learning_rate = 0;
@@ -125,8 +136,8 @@ public:
   static constexpr bool normalizable = std::is_floating_point_v<Input>;
   static constexpr std::size_t features = Space::flat_size();
 
-  // `total_env_steps` sizes the learning-rate schedule. Every copy of `environments` is reset
-  // with a seed derived from (seed, copy).
+  // `total_env_steps` (of all ranks) sizes the learning-rate schedule. Every copy of
+  // `environments` is reset with a seed derived from (seed, rank, copy).
   Ppo(std::vector<Env> environments, PpoSettings settings, std::uint64_t seed, std::uint64_t total_env_steps)
       : settings_(validated(settings, environments.size())),
         environments_(std::move(environments)),
@@ -134,7 +145,7 @@ public:
         value_(Rng::derive(seed, 2).next()),
         head_(make_head(settings_)),
         normalizer_(features),
-        rng_(Rng::derive(seed, 3)),
+        rng_(Rng::derive(rank_seed(seed, settings_.communicator), 3)),
         policy_optimizer_(PolicyNet::parameter_count, {.learning_rate = settings_.learning_rate}, schedule(total_env_steps)),
         head_optimizer_(std::max<std::size_t>(1, head_.parameters().size()), {.learning_rate = settings_.learning_rate},
                         schedule(total_env_steps)),
@@ -142,8 +153,10 @@ public:
         pool_(std::make_unique<ThreadPool>(settings_.threads)),
         episode_returns_(environments_.size(), 0.0),
         discounted_returns_(environments_.size(), 0.0) {
+    settings_.communicator.require_same(seed, "the seed");
+    settings_.communicator.require_same(environments_.size() * settings_.rollout_steps, "the rollout size");
     for (std::size_t n = 0; n < environments_.size(); ++n) {
-      copy_rngs_.push_back(Rng::derive(seed, 100 + n));
+      copy_rngs_.push_back(Rng::derive(rank_seed(seed, settings_.communicator), 100 + n));
       environments_[n].reset(copy_rngs_[n].next());
     }
     step_results_.resize(environments_.size());
@@ -177,9 +190,9 @@ public:
     advantages_and_returns();
     update(report);
     env_steps_ += rewards_.size();
+    report.env_steps = env_steps();
     wall_seconds_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     report.iteration = ++iterations_;
-    report.env_steps = env_steps_;
     report.wall_seconds = wall_seconds_;
     report.learning_rate = policy_optimizer_.current_learning_rate();
     return report;
@@ -321,7 +334,8 @@ public:
   [[nodiscard]] ValueNet& value() noexcept { return value_; }
   [[nodiscard]] Head& head() noexcept { return head_; }
   [[nodiscard]] const RunningNormalizer<T>& normalizer() const noexcept { return normalizer_; }
-  [[nodiscard]] std::uint64_t env_steps() const noexcept { return env_steps_; }
+  // Of every rank (each takes as many as the others).
+  [[nodiscard]] std::uint64_t env_steps() const noexcept { return env_steps_ * std::uint64_t(settings_.communicator.size()); }
   [[nodiscard]] const PpoSettings& settings() const noexcept { return settings_; }
 
 private:
@@ -342,8 +356,13 @@ private:
     return s;
   }
 
+  // Rank 0 keeps the seed's own streams; the others derive theirs from it.
+  static std::uint64_t rank_seed(std::uint64_t seed, const parallel::Communicator& communicator) noexcept {
+    return communicator.rank() == 0 ? seed : Rng::derive(seed, 1'000'000 + std::uint64_t(communicator.rank())).next();
+  }
+
   Schedule schedule(std::uint64_t total_env_steps) const {
-    const std::uint64_t rollout = settings_.rollout_steps * environments_.size();
+    const std::uint64_t rollout = settings_.rollout_steps * environments_.size() * std::uint64_t(settings_.communicator.size());
     const std::uint64_t iterations = std::max<std::uint64_t>(1, (total_env_steps + rollout - 1) / rollout);
     const std::uint64_t minibatches = std::max<std::uint64_t>(1, rollout / settings_.minibatch_size);
     return {.total_steps = iterations * settings_.epochs * minibatches,
@@ -387,10 +406,18 @@ private:
     Matrix<Input> step_observations(static_cast<Eigen::Index>(features), static_cast<Eigen::Index>(copies));
     Matrix<T> step_actions, logp;
     double finished_return_sum = 0;
+    const parallel::Communicator& group = settings_.communicator;
+    // Under data-parallel training, the statistics as every rank holds them before this rollout,
+    // and this rank's rollout alone, merged over the ranks when the rollout ends.
+    std::optional<RunningNormalizer<T>> shared_statistics, rollout_statistics;
+    if (normalizing() && !group.alone()) shared_statistics.emplace(normalizer_), rollout_statistics.emplace(features);
     for (std::size_t t = 0; t < settings_.rollout_steps; ++t) {
       for (std::size_t n = 0; n < copies; ++n) write_observation(environments_[n], step_observations, Eigen::Index(n));
       if constexpr (normalizable) {
-        if (settings_.normalize_observations) normalizer_.update(step_observations);
+        if (normalizing()) {
+          normalizer_.update(step_observations);
+          if (rollout_statistics) rollout_statistics->update(step_observations);
+        }
       }
       const Matrix<Input>& input = network_input(step_observations);
       const Matrix<T>& out = policy_.forward(input);
@@ -443,7 +470,19 @@ private:
     for (std::size_t n = 0; n < copies; ++n) write_observation(environments_[n], step_observations, Eigen::Index(n));
     const Matrix<T>& last = value_.forward(network_input(step_observations));
     last_values_.assign(last.data(), last.data() + last.size());
-    if (report.episodes_finished > 0) report.episode_return_mean = finished_return_sum / double(report.episodes_finished);
+    if (shared_statistics) {
+      shared_statistics->merge_from_ranks(group, *rollout_statistics);
+      normalizer_ = std::move(*shared_statistics);
+    }
+    double episodes[2] = {double(report.episodes_finished), finished_return_sum};
+    group.sum(std::span<double>(episodes));
+    report.episodes_finished = std::size_t(episodes[0]);
+    if (episodes[0] > 0) report.episode_return_mean = episodes[1] / episodes[0];
+  }
+
+  [[nodiscard]] bool normalizing() const noexcept {
+    if constexpr (normalizable) return settings_.normalize_observations;
+    else return false;
   }
 
   // A network that outputs NaN or infinity (a weight gone non-finite) stops the run here, where
@@ -472,7 +511,13 @@ private:
       returns(0, Eigen::Index(i)) = T(R);
       if (terminated_[i] || truncated_[i]) R = 0;
     }
-    return_statistics_.update(returns);
+    if (settings_.communicator.alone()) {
+      return_statistics_.update(returns);
+    } else {
+      RunningNormalizer<T> local(1);
+      local.update(returns);
+      return_statistics_.merge_from_ranks(settings_.communicator, local);
+    }
     const double scale = 1.0 / std::sqrt(return_statistics_.variance(0) + 1e-8);
     constexpr double clip = 10.0;
     for (T& r : rewards_) r = T(std::clamp(double(r) * scale, -clip, clip));
@@ -537,6 +582,7 @@ private:
           throw numeric_error(hoil::detail::concat("hoil::rl::Ppo: the PPO loss is ", loss, " in epoch ", epoch,
                                                    " of the update after ", env_steps_ + total, " env steps"));
         }
+        average_gradients_over_ranks();
         const double norm = clip_gradient_norm<T>({policy_.gradients(), head_.gradients(), value_.gradients()},
                                                   settings_.max_gradient_norm);
         if (!std::isfinite(norm)) [[unlikely]] {
@@ -554,6 +600,22 @@ private:
     }
     report.policy_loss = loss_sum / double(minibatches);
     report.gradient_norm = norm_sum / double(minibatches);
+  }
+
+  // Each rank's minibatch is its own; the mean of their gradients is the gradient of the mean
+  // loss over their union (equal sizes). One gather for the three networks.
+  void average_gradients_over_ranks() {
+    const parallel::Communicator& group = settings_.communicator;
+    if (group.alone()) return;
+    const std::span<T> parts[] = {policy_.gradients(), head_.gradients(), value_.gradients()};
+    gradient_buffer_.clear();
+    for (const std::span<T> part : parts) gradient_buffer_.insert(gradient_buffer_.end(), part.begin(), part.end());
+    group.average(std::span<T>(gradient_buffer_));
+    auto from = gradient_buffer_.begin();
+    for (const std::span<T> part : parts) {
+      std::copy(from, from + std::ptrdiff_t(part.size()), part.begin());
+      from += std::ptrdiff_t(part.size());
+    }
   }
 
   static void standardize(std::vector<T>& x) {
@@ -588,7 +650,8 @@ private:
   Matrix<T> actions_;
   std::vector<T> rewards_, values_, log_probs_, truncation_values_, advantages_, returns_, last_values_;
   std::vector<std::uint8_t> terminated_, truncated_;
-  std::uint64_t env_steps_ = 0;
+  std::vector<T> gradient_buffer_;  // the networks' gradients end to end, for averaging over ranks
+  std::uint64_t env_steps_ = 0;  // this rank's
   std::uint64_t iterations_ = 0;
   double wall_seconds_ = 0;
 };
