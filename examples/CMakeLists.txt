@@ -22,6 +22,7 @@ hoil_example_with_mpi(hoil-expert)
 hoil_example(hoil-collect collect.cpp)
 hoil_example(hoil-gail gail.cpp)
 target_link_libraries(hoil-gail PRIVATE nlohmann_json::nlohmann_json)
+hoil_example_with_mpi(hoil-gail)
 
 if(HOIL_BUILD_TESTS)
   # The demo passes only if the trained discriminator comes within 2 points of the Bayes accuracy.
@@ -152,6 +153,11 @@ if(HOIL_BUILD_TESTS)
              COMMAND ${mpi_run} $<TARGET_FILE:hoil-expert> --task Reacher --steps 8192 --eval-every 8192 --eval-episodes 2
                      --out ${CMAKE_CURRENT_BINARY_DIR}/example_expert_mpi)
     set_tests_properties(example_expert_mpi PROPERTIES PROCESSORS 2 PASS_REGULAR_EXPRESSION "done: final eval return")
+    add_test(NAME example_gail_mpi
+             COMMAND ${mpi_run} $<TARGET_FILE:hoil-gail> --task Reacher --demos ${expert_dir}/demos.h5 --episodes 3 --view expert
+                     --steps 8192 --eval-every 8192 --eval-episodes 2 --out ${mpi_dir}/gail)
+    set_tests_properties(example_gail_mpi PROPERTIES FIXTURES_REQUIRED reacher_demos PROCESSORS 2
+                         PASS_REGULAR_EXPRESSION "done: final eval return")
   else()
     add_test(NAME example_mujoco_mpi_skipped
              COMMAND ${CMAKE_COMMAND} -E echo "MPI or mpiexec not found, or a sanitizer build; the examples' MPI tests are skipped")

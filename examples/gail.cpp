@@ -8,7 +8,9 @@
 // sees the environment's reward; the evaluation reports it. Writes DIR/policy (the best evaluated
 // policy), DIR/metrics.csv (env_steps, wall_seconds, eval_return_mean, eval_return_std,
 // mean_reward) and DIR/summary.json; DIR/checkpoint every --checkpoint-every steps and on
-// SIGINT/SIGTERM, from which `--resume DIR` (with the same options) continues bit for bit.
+// SIGINT/SIGTERM, from which `--resume DIR` (with the same options) continues bit for bit. Under
+// an MPI launcher (`mpirun -np N hoil-gail ...`) the N processes train one policy and one D on N
+// times the samples per update (examples/process_group.hpp); --steps counts all of them.
 #include <CLI/CLI.hpp>
 
 #include <cstdio>
@@ -21,6 +23,7 @@
 
 #include "checkpoint_cli.hpp"
 #include "gail_training.hpp"
+#include "process_group.hpp"
 
 namespace {
 
@@ -44,9 +47,7 @@ int run(const Options& o, hoil::data::View view) {
   return 0;
 }
 
-}  // namespace
-
-int main(int argc, char** argv) {
+int run_gail(int argc, char** argv, const hoil::examples::ProcessGroup& group) {
   Options o;
   CLI::App app{"GAIL on one view of a MuJoCo task, from a demonstration file."};
   app.add_option("--task", o.task, "Hopper, Walker2d, Swimmer, Reacher or Humanoid")->required();
@@ -65,6 +66,8 @@ int main(int argc, char** argv) {
   using View = hoil::data::View;
   try {
     hoil::examples::resolve_output_folder(o.run.out, resume, o.run.checkpoint);
+    o.run.out = group.own_folder(o.run.out);
+    o.run.communicator = group.communicator();
     return hoil::mujoco::with_task(o.task, [&](auto task) {
       using Task = typename decltype(task)::type;
       if (o.run.view == "expert") return run<Task, hoil::ExpertSide>(o, View::expert);
@@ -79,3 +82,7 @@ int main(int argc, char** argv) {
     return 2;
   }
 }
+
+}  // namespace
+
+int main(int argc, char** argv) { return hoil::examples::run_in_process_group("hoil-gail", argc, argv, run_gail); }

@@ -32,6 +32,7 @@ struct GailRun {
   bool keep_best = true;  // DIR/policy: the best evaluated policy (true) or the final one
   CheckpointOptions checkpoint;
   std::filesystem::path out;
+  parallel::Communicator communicator{};  // the ranks training together (default: alone)
 };
 
 template <typename Task, typename Side>
@@ -42,7 +43,9 @@ TrainingResult train_gail(const GailRun& o, const Matrix<float>& positives) {
               std::string(Task::name).c_str(), o.view.c_str(), Env::observation_space::flat_size(),
               static_cast<long long>(positives.cols()), static_cast<unsigned long long>(o.steps),
               static_cast<unsigned long long>(o.seed));
-  Learner learner(std::vector<Env>(1), positives, learner_ppo_defaults(Task::name), {}, o.seed, o.steps);
+  rl::PpoSettings ppo = learner_ppo_defaults(Task::name);
+  ppo.communicator = o.communicator;
+  Learner learner(std::vector<Env>(1), positives, ppo, {}, o.seed, o.steps);
   auto& agent = learner.agent();
   std::filesystem::create_directories(o.out);
   double mean_reward = std::nan("");
@@ -57,6 +60,7 @@ TrainingResult train_gail(const GailRun& o, const Matrix<float>& positives) {
                                  {"keep_best", o.keep_best},
                                  {"ppo", ppo_settings_json(agent.settings())}};
   run_settings["ppo"].erase("threads");
+  if (o.communicator.size() > 1) run_settings["ranks"] = o.communicator.size();  // absent: one process
   const TrainingLoop loop{.env_steps = [&] { return agent.env_steps(); },
                           .iterate = [&] { mean_reward = learner.iterate().mean_reward; },
                           .evaluate = [&] { return agent.evaluate(Env{}, evaluations.episodes, evaluations.seed); },
@@ -64,7 +68,8 @@ TrainingResult train_gail(const GailRun& o, const Matrix<float>& positives) {
                           .extra = [&] { return csv_number(mean_reward); },
                           .checkpoints = part_checkpoints(learner, "gail/", mean_reward, "mean_reward",
                                                           o.out / "checkpoint", o.checkpoint.every,
-                                                          o.checkpoint.resume, run_settings)};
+                                                          o.checkpoint.resume, run_settings),
+                          .ranks = o.communicator};
   const TrainingResult r = loop.run(o.steps, evaluations, o.out / "metrics.csv", "env_steps,wall_seconds,eval_return_mean,eval_return_std,mean_reward\n");
   if (!o.keep_best) agent.save_policy(o.out / "policy");
   const nlohmann::json summary = {{"task", Task::name},
@@ -75,6 +80,7 @@ TrainingResult train_gail(const GailRun& o, const Matrix<float>& positives) {
                                   {"env_steps", agent.env_steps()},
                                   {"wall_seconds", r.wall_seconds},
                                   {"env_steps_per_second", double(agent.env_steps()) / r.wall_seconds},
+                                  {"ranks", o.communicator.size()},
                                   {"final_return_mean", r.last.mean},
                                   {"final_return_std", r.last.std},
                                   {"best_eval_return_mean", r.best.mean},

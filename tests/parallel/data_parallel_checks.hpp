@@ -18,6 +18,7 @@
 #include "hoil/algo/tpil.hpp"
 #include "hoil/nn/mlp.hpp"
 #include "hoil/parallel/communicator.hpp"
+#include "hoil/process/adversarial_imitation.hpp"
 #include "hoil/process/classifier.hpp"
 #include "hoil/process/coexistence_channel.hpp"
 #include "hoil/rl/ppo.hpp"
@@ -183,6 +184,41 @@ inline void check_fair_grants(const parallel::Communicator& group) {
   HOIL_CHECK_MSG(channel.queries() + own == total, on_rank(group, "the channel does not count the other ranks' grants"));
 }
 
+// GAIL on one view (the trainer of pi_1, and hoil-gail) over several ranks: from a walking-to-goal
+// expert's instances, D and the policy stay the same on every rank, and the policy learns.
+using ReachGail = process::AdversarialImitation<ReachGoal, nn::Mlp<float, nn::Tanh, 2, 32, 32, 1>,
+                                                nn::Mlp<float, nn::Tanh, 2, 32, 32, 1>, rl::GaussianHead<float, 1>,
+                                                nn::Mlp<float, nn::Tanh, 3, 32, 32, 1>>;
+
+inline void check_gail(const parallel::Communicator& group) {
+  std::vector<float> columns;
+  ReachGoal env;
+  Rng rng(1);
+  for (int e = 0; e < 20; ++e) {
+    env.reset(rng.next());
+    for (;;) {
+      const auto o = env.observation();
+      const float a = std::clamp((o[1] - o[0]) / 0.2f, -1.0f, 1.0f);
+      columns.insert(columns.end(), {o[0], o[1], a});
+      if (env.step({a}).truncated) break;
+    }
+  }
+  const Matrix<float> positives = Eigen::Map<Matrix<float>>(columns.data(), 3, Eigen::Index(columns.size() / 3));
+  rl::PpoSettings ppo = reach_settings(group);
+  ppo.normalize_rewards = false;
+  constexpr int iterations = 60;  // as tests/process/gail_test.cpp, on each rank
+  ReachGail gail(std::vector<ReachGoal>(4), positives, ppo, {.learning_rate = 3e-3, .minibatch_size = 32, .discriminator_every = 1},
+                 3, iterations * 512 * std::uint64_t(group.size()));
+  for (int i = 0; i < iterations; ++i) gail.iterate();
+  const bool same_d = same_on_every_rank(group, std::span<const float>(gail.discriminator().parameters()));
+  const bool same_policy = same_on_every_rank(group, std::span<const float>(gail.agent().policy().parameters()));
+  HOIL_CHECK_MSG(same_d && same_policy, on_rank(group, "GAIL's discriminator or policy differs across ranks"));
+  const double trained = mean(gail.agent().evaluate(ReachGoal{}, 20, 7));
+  if (group.rank() == 0) std::printf("GAIL on %d rank(s): ReachGoal return %.2f\n", group.size(), trained);
+  HOIL_CHECK_MSG(trained > -23.0 / 3, on_rank(group, "data-parallel GAIL reached only " + std::to_string(trained) +
+                                                         " on ReachGoal (random: about -23)"));
+}
+
 // IWRE's queries over several ranks stay within one global budget; pi_2 and D2 stay the same on
 // every rank (D2 through averaged gradients and through the union of the query buffers).
 inline void check_global_budget(const parallel::Communicator& group) {
@@ -238,6 +274,7 @@ inline void run_data_parallel_checks(const parallel::Communicator& group) {
   check_gradient_average(group);
   check_fair_grants(group);
   check_ppo(group);
+  check_gail(group);
   check_global_budget(group);
 }
 

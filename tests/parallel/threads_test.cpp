@@ -13,6 +13,7 @@ int main() {
       hoil::test::ThreadGroup(ranks).run(hoil::test::check_fair_grants);
     }
     hoil::test::ThreadGroup(2).run(hoil::test::check_ppo);
+    hoil::test::ThreadGroup(2).run(hoil::test::check_gail);
     hoil::test::ThreadGroup(2).run(hoil::test::check_global_budget);
   });
 }

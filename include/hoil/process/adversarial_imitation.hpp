@@ -9,6 +9,10 @@
 // `discriminator_every` iterations (the appendix's learner:discriminator ratio 3:1) D makes one
 // pass over the rollout in minibatches, each against as many positives drawn at random, on the
 // GAIL objective. D's inputs are standardised with the positives' statistics (fixed at the start).
+//
+// Data-parallel (ppo.communicator of several ranks, every rank with the same positives): PPO as
+// rl::Ppo trains it, D averages its gradients over the ranks' rollouts, the reward bounds are
+// global.
 #pragma once
 
 #include <cstddef>
@@ -28,9 +32,9 @@
 #include "hoil/loss/objectives.hpp"
 #include "hoil/nn/adam.hpp"
 #include "hoil/nn/serialize.hpp"
+#include "hoil/parallel/communicator.hpp"
 #include "hoil/process/minibatches.hpp"
 #include "hoil/process/learner_settings.hpp"
-#include "hoil/process/learner_settings_check.hpp"
 #include "hoil/process/reward_normalizer.hpp"
 #include "hoil/process/rollout_instances.hpp"
 #include "hoil/rl/ppo.hpp"
@@ -57,13 +61,13 @@ public:
   // call expert-like.
   AdversarialImitation(std::vector<Env> environments, Matrix<T> positives, rl::PpoSettings ppo,
                        DiscriminatorSettings settings, std::uint64_t seed, std::uint64_t total_env_steps)
-      : agent_(std::move(environments), (require_single_process(ppo, "AdversarialImitation"), ppo), seed, total_env_steps),
+      : agent_(std::move(environments), ppo, seed, total_env_steps),
         settings_(checked(settings, positives)),
         positives_(std::move(positives)),
         discriminator_(Rng::derive(seed, 10).next()),
         optimizer_(Discriminator::parameter_count, {.learning_rate = settings_.learning_rate}),
         input_normalizer_(observation_size + action_rows),
-        rng_(Rng::derive(seed, 11)) {
+        rng_(Rng::derive(seed, 11 + 1000 * std::uint64_t(ppo.communicator.rank()))) {
     input_normalizer_.update(positives_);
   }
 
@@ -140,7 +144,7 @@ private:
       const T zi = z(0, i);  // softplus(z), stably
       rollout.rewards[std::size_t(i)] = zi > 0 ? zi + std::log1p(std::exp(-zi)) : std::log1p(std::exp(zi));
     }
-    reward_normalizer_.normalize(rollout.rewards);
+    reward_normalizer_.normalize(rollout.rewards, agent_.settings().communicator);
   }
 
   // One pass over the last rollout's instances (still in instances_).
@@ -167,6 +171,7 @@ private:
                                        hl::logits<1>(z_negative, g_negative, "D on the policy's samples"))
           .evaluate();
       discriminator_.backward(Eigen::Map<const Matrix<T>>(gradient.data(), 1, Eigen::Index(2 * m)));
+      agent_.settings().communicator.average(discriminator_.gradients());
       optimizer_.step(discriminator_.parameters(), discriminator_.gradients());
     }
   }

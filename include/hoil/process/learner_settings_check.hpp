@@ -21,9 +21,9 @@ namespace hoil::process {
   return s;
 }
 
-// The learners whose own models (TPIL's encoder, GAMA's psi, LBC's and BC's supervised steps,
-// GAIL's D on the full observation) do not yet exchange anything across ranks refuse a group of
-// several: each rank would train a different model. Run them one process per cell.
+// The learners whose own models (TPIL's encoder, GAMA's psi, LBC's and BC's supervised steps) do
+// not yet exchange anything across ranks refuse a group of several: each rank would train a
+// different model. Run them one process per cell.
 inline void require_single_process(const rl::PpoSettings& ppo, const char* learner) {
   if (!ppo.communicator.alone()) {
     throw invalid_argument(hoil::detail::concat(
