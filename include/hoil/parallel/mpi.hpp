@@ -16,7 +16,6 @@
 #include <chrono>
 #include <climits>
 #include <cstddef>
-#include <cstdint>
 #include <cstdlib>
 #include <memory>
 #include <string>
@@ -36,11 +35,10 @@ inline void check_mpi(int status, const char* call) {
   throw error(hoil::detail::concat("hoil::parallel: ", call, " failed: ", std::string(text, std::size_t(length))));
 }
 
-// A communicator of the session and what its collectives took.
+// A communicator of the session and the wall time its collectives took.
 struct MpiGroup {
   MPI_Comm comm = MPI_COMM_NULL;
   double seconds = 0;
-  std::uint64_t calls = 0;
 };
 
 inline void mpi_all_gather(void* handle, const void* mine, void* all, std::size_t bytes) {
@@ -51,7 +49,6 @@ inline void mpi_all_gather(void* handle, const void* mine, void* all, std::size_
   const auto start = std::chrono::steady_clock::now();
   check_mpi(MPI_Allgather(mine, int(bytes), MPI_BYTE, all, int(bytes), MPI_BYTE, group.comm), "MPI_Allgather");
   group.seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  ++group.calls;
 }
 }  // namespace detail
 
@@ -91,9 +88,8 @@ public:
     std::abort();  // MPI_Abort does not return
   }
 
-  // Wall time in world()'s collectives so far, and how many there were.
+  // Wall time in world()'s collectives so far.
   [[nodiscard]] double seconds_in_collectives() const noexcept { return world_->seconds; }
-  [[nodiscard]] std::uint64_t collectives() const noexcept { return world_->calls; }
 
 private:
   bool owns_mpi_ = false;

@@ -49,30 +49,21 @@ public:
     count_ += n;
   }
 
-  // Adds the statistics of other samples (another normaliser over the same features).
-  void merge(const RunningNormalizer& other) {
-    require_size("RunningNormalizer::merge feature count", other.features(), features());
-    if (other.count_ == 0) return;
-    for (std::size_t i = 0; i < features(); ++i) merge(i, other.count_, other.mean_[i], other.m2_[i]);
-    count_ += other.count_;
-  }
-
   // Adds every rank's `local` statistics, rank after rank, so that each rank ends with the same
   // statistics of all ranks' samples. Collective.
   void merge_from_ranks(const parallel::Communicator& communicator, const RunningNormalizer& local) {
+    require_size("RunningNormalizer::merge_from_ranks feature count", local.features(), features());
     const std::size_t n = features(), stride = 1 + 2 * n;
     std::vector<double> mine(stride);
     mine[0] = local.count_;
     std::ranges::copy(local.mean_, mine.begin() + 1);
     std::ranges::copy(local.m2_, mine.begin() + 1 + std::ptrdiff_t(n));
     const std::vector<double> all = communicator.gather(std::span<const double>(mine));
-    RunningNormalizer rank_statistics(n, settings_);
     for (std::size_t r = 0; r < std::size_t(communicator.size()); ++r) {
-      const double* at = all.data() + r * stride;
-      rank_statistics.count_ = at[0];
-      std::copy(at + 1, at + 1 + n, rank_statistics.mean_.begin());
-      std::copy(at + 1 + n, at + stride, rank_statistics.m2_.begin());
-      merge(rank_statistics);
+      const double* at = all.data() + r * stride;  // count, means, sums of squared deviations
+      if (at[0] == 0) continue;
+      for (std::size_t i = 0; i < n; ++i) merge(i, at[0], at[1 + i], at[1 + n + i]);
+      count_ += at[0];
     }
   }
 
