@@ -199,10 +199,12 @@ if(HOIL_BUILD_TESTS)
   set_tests_properties(example_sweep_resumes PROPERTIES FIXTURES_REQUIRED sweep_done FIXTURES_SETUP sweep_resumed
                        PASS_REGULAR_EXPRESSION "2 finished already \\(skipped\\), 0 to run"
                        FAIL_REGULAR_EXPRESSION "\\[1/")
-  add_test(NAME example_plot COMMAND ${HOIL_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/sweep/hoil_plot.py --results ${sweep_dir})
+  add_test(NAME example_plot COMMAND ${HOIL_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/sweep/hoil_plot.py --results ${sweep_dir}
+                                     --tsne-points 40)
   set_tests_properties(example_plot PROPERTIES FIXTURES_REQUIRED sweep_resumed FIXTURES_SETUP sweep_plotted
-                       PASS_REGULAR_EXPRESSION "\\| Reacher \\| gail \\| 0.1 \\| 1 \\|.*wrote .*table.md and 3 PNG files: curves-Reacher-budget-0.1.png, hon-Reacher-gail-budget-0.1.png, hon-Reacher-iwre-budget-0.1.png")
-  add_test(NAME example_plot_png COMMAND ${CMAKE_COMMAND} -E md5sum ${sweep_dir}/plots/curves-Reacher-budget-0.1.png)
+                       PASS_REGULAR_EXPRESSION "\\| Reacher \\| gail \\| 0.1 \\| 1 \\|.*wrote .*table.md and 4 PNG files: curves-Reacher-budget-0.1.png, hon-Reacher-gail-budget-0.1.png, hon-Reacher-iwre-budget-0.1.png, tsne-Reacher.png")
+  add_test(NAME example_plot_png COMMAND ${CMAKE_COMMAND} -E md5sum ${sweep_dir}/plots/curves-Reacher-budget-0.1.png
+                                                                    ${sweep_dir}/plots/tsne-Reacher.png ${sweep_dir}/plots/tsne-Reacher.csv)
   set_tests_properties(example_plot_png PROPERTIES FIXTURES_REQUIRED sweep_plotted)
   # A refusal: the message (PASS_REGULAR_EXPRESSION ignores the exit status) and, as NAME_status,
   # a non-zero exit status.
@@ -219,6 +221,18 @@ if(HOIL_BUILD_TESTS)
                     ${plot} --results ${PROJECT_SOURCE_DIR}/tests/sweep/malformed)
   hoil_refusal_test(example_plot_bad_curves "curves.csv: line 1: missing column\\(s\\) eval_return_mean"
                     ${plot} --results ${PROJECT_SOURCE_DIR}/tests/sweep/bad_curves)
+  # The t-SNE refuses a missing file, a file that is not HDF5 and a malformed --policy.
+  set(tsne ${HOIL_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/sweep/hoil_tsne.py --out ${CMAKE_CURRENT_BINARY_DIR}/refused_plots/tsne.png
+           --demos ${sweep_dir}/Reacher/work/demos.h5)
+  hoil_refusal_test(example_tsne_missing_file "hoil-tsne: .*no_such/initial.h5: no such file"
+                    ${tsne} --initial ${CMAKE_CURRENT_BINARY_DIR}/no_such/initial.h5)
+  hoil_refusal_test(example_tsne_foreign_file "hoil-tsne: .*malformed/results.csv: not an HDF5 file"
+                    ${tsne} --initial ${PROJECT_SOURCE_DIR}/tests/sweep/malformed/results.csv)
+  hoil_refusal_test(example_tsne_bad_policy "hoil-tsne: --policy 'iwre': expected NAME=FILE"
+                    ${tsne} --initial ${sweep_dir}/Reacher/work/initial.h5 --policy iwre)
+  set_tests_properties(example_tsne_missing_file example_tsne_missing_file_status example_tsne_foreign_file
+                       example_tsne_foreign_file_status example_tsne_bad_policy example_tsne_bad_policy_status
+                       PROPERTIES FIXTURES_REQUIRED sweep_done)
   hoil_refusal_test(example_sweep_bad_budget "--budgets: 2 is outside \\(0, 1\\]"
                     ${HOIL_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/sweep/hoil_sweep.py --binary $<TARGET_FILE:hoil-mujoco>
                     --results ${CMAKE_CURRENT_BINARY_DIR}/unused --tasks Reacher --algos iwre --budgets 0.1,2)

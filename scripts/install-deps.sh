@@ -14,6 +14,7 @@ packages=(
   libcli11-dev              # command lines of the examples
   nlohmann-json3-dev        # the examples' summary.json
   python3-matplotlib python3-numpy  # examples/sweep: the plots of a sweep (Debian's /usr/bin/python3)
+  python3-h5py                      # examples/sweep: the t-SNE reads the dataset files
   libopenmpi-dev openmpi-bin        # optional MPI transport (hoil::mpi) and its tests under mpiexec
 )
 

@@ -59,6 +59,8 @@ int run(int argc, char** argv, const hoil::examples::ProcessGroup& group) {
   app.add_option("--episodes", o.episodes, "demonstration and initial-data episodes")->check(CLI::PositiveNumber);
   app.add_option("--eval-every", o.eval_every, "environment steps between evaluations")->check(CLI::PositiveNumber);
   app.add_option("--eval-episodes", o.eval_episodes, "episodes per evaluation")->check(CLI::PositiveNumber);
+  app.add_option("--occupancy-episodes", o.occupancy_episodes,
+                 "episodes of the final pi_2 recorded with every view into DIR/occupancy.h5 (0: none)");
   app.add_option("--threads", o.threads, "threads stepping environment copies")->check(CLI::PositiveNumber);
   app.add_option("--adopt-latent", o.adopt_latent_demonstrations,
                  "IWRE: queried samples labelled H also join D2's positives (1) or teach D2 only through the query buffer (0, default)");

@@ -25,6 +25,7 @@ struct MujocoOptions {
   std::size_t episodes = 20;         // demonstrations and initial-data trajectories (paper: 20 each)
   std::uint64_t eval_every = 50'000;
   std::size_t eval_episodes = 10;
+  std::size_t occupancy_episodes = 20;  // of the final pi_2 into DIR/occupancy.h5 (0: none; paper: 20)
   std::size_t threads = 1;
   bool adopt_latent_demonstrations = false;  // IWRE: LearnerSettings::adopt_latent_demonstrations
   CheckpointOptions checkpoint;      // pi_2's run; the expert's and pi_1's training resume by themselves

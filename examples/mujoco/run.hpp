@@ -32,6 +32,22 @@ inline process::LearnerSettings learner_settings(const MujocoOptions& o) {
 }
 
 
+// DIR/occupancy.h5: episodes of the final pi_2 (deterministic, acting on O_L) with every view of
+// every step, like the demonstrations and the initial data, so that its O_E occupancy can be set
+// beside theirs (paper figures 5 and 6; examples/sweep/hoil_tsne.py). The O_E views come from the
+// environment, for evaluation only: pi_2 has finished learning and never reads them.
+template <typename Task, typename Algorithm, typename LearnerType>
+void record_occupancy(LearnerType& learner, const MujocoOptions& o) {
+  using Env = mujoco::Environment<Task>;
+  std::printf("occupancy: %zu episodes of the final pi_2 -> %s\n", o.occupancy_episodes, (o.out / "occupancy.h5").c_str());
+  std::vector<double> returns;
+  const data::Dataset occupancy = record_episodes<Task>(
+      [&](const Env& env) { return learner.act(env.learner_view(env.state())); }, o.occupancy_episodes,
+      Rng::derive(o.seed, 4).next(), hoil::detail::concat(Algorithm::name, ": pi_2 on O_L (deterministic, final)"),
+      o.command_line, returns);
+  data::write_dataset(o.out / "occupancy.h5", occupancy);
+}
+
 template <typename Task, typename Algorithm>
 int run_learner(const MujocoOptions& o, const Prepared& prepared) {
   using Env = mujoco::Environment<Task>;
@@ -75,6 +91,7 @@ int run_learner(const MujocoOptions& o, const Prepared& prepared) {
       .ranks = settings.ppo.communicator};
   const TrainingResult r = loop.run(o.steps, evaluations, o.out / "metrics.csv", learner_metrics_header, [&] { return learner.finished(); });
   learner.save_policy(o.out / "policy");
+  if (o.occupancy_episodes > 0 && o.group->leader()) record_occupancy<Task, Algorithm>(learner, o);
 
   const double steps = double(learner.env_steps());
   const nlohmann::json summary = {{"task", Task::name},

@@ -10,11 +10,16 @@ run), both written by hoil_sweep.py, and writes PNG files into --out:
   budget-TASK.png           final return against the query budget ratio per algorithm, when the
                             sweep has more than one budget (appendix, budget figure);
   hon-TASK-ALGO.png         Accuracy_H/O/N and Ratio_H/O/N against env steps, mean over seeds, for
-                            the algorithms that log them (appendix, H/O/N figure).
+                            the algorithms that log them (appendix, H/O/N figure);
+  tsne-TASK.png             a t-SNE of the O_E view of the demonstrations against pi_1's initial
+                            data and against each algorithm's final pi_2 (paper figures 5 and 6;
+                            hoil_tsne.py), from the task's work folder and each algorithm's first
+                            finished cell (lowest budget, lowest seed) that wrote occupancy.h5;
+                            --tsne-points 0 leaves it out.
 It prints the results as a Markdown table (final return mean +- std over seeds, share of the
 expert's return, query ratio, wall time) and writes it to OUT/table.md. A missing or malformed
 CSV file stops it with a message naming the file, the line and the column (exit status 2).
-Needs Debian's python3-matplotlib and python3-numpy (/usr/bin/python3).
+Needs Debian's python3-matplotlib and python3-numpy (/usr/bin/python3), and python3-h5py for the t-SNE.
 """
 import argparse
 import csv
@@ -22,6 +27,8 @@ import math
 import sys
 from collections import defaultdict
 from pathlib import Path
+
+import hoil_tsne
 
 RESULT_COLUMNS = ["task", "algo", "budget", "seed", "final_return_mean", "final_return_std", "expert_return_mean",
                   "pi1_return_mean", "query_ratio", "wall_seconds"]
@@ -181,10 +188,35 @@ def plot_hon(plt, np, curves, out):
     return written
 
 
+def plot_tsne(root, results, out, points):
+    """tsne-TASK.png for each task whose work folder holds both datasets and whose cells wrote
+    occupancy.h5: one panel per algorithm, its first cell by (budget, seed)."""
+    written = []
+    for task in sorted({r["task"] for r in results}):
+        work = root / task / "work"
+        if not ((work / "demos.h5").is_file() and (work / "initial.h5").is_file()):
+            continue
+        policies = {}
+        for r in sorted((r for r in results if r["task"] == task), key=lambda r: (r["budget"], int(r["seed"]))):
+            occupancy = root / task / r["algo"] / f"budget-{r['budget']:g}" / f"seed-{r['seed']}" / "occupancy.h5"
+            if r["algo"] not in policies and occupancy.is_file():
+                policies[r["algo"]] = occupancy
+        if not policies:
+            continue
+        path = out / f"tsne-{task}.png"
+        print(f"hoil-plot: t-SNE of {task}")
+        hoil_tsne.embed_and_plot([("demonstrations", work / "demos.h5"), ("pi_1", work / "initial.h5")] +
+                                 [(f"pi_2 {algo}", file) for algo, file in policies.items()],
+                                 "expert", points, 30.0, 1000, 1, path)
+        written.append(path)
+    return written
+
+
 def main():
     p = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     p.add_argument("--results", required=True, type=Path, help="the results tree of hoil_sweep.py")
     p.add_argument("--out", type=Path, help="where the PNG files go (default RESULTS/plots)")
+    p.add_argument("--tsne-points", type=int, default=300, help="observations per set in the t-SNE figure (0: none)")
     a = p.parse_args()
     out = a.out or a.results / "plots"
     try:
@@ -205,6 +237,12 @@ def main():
     (out / "table.md").write_text(text)
     print(text, end="")
     written = plot_curves(plt, np, results, curves, out) + plot_budgets(plt, results, out) + plot_hon(plt, np, curves, out)
+    if a.tsne_points > 0:
+        try:
+            written += plot_tsne(a.results, results, out, a.tsne_points)
+        except hoil_tsne.InputError as e:
+            print(f"hoil-plot: t-SNE: {e}", file=sys.stderr)
+            return 2
     print(f"hoil-plot: wrote {out / 'table.md'} and {len(written)} PNG files: " + ", ".join(p.name for p in written))
     return 0
 

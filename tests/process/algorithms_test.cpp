@@ -1,6 +1,6 @@
 // Every algorithm runs a few iterations on a MuJoCo task (HOIL_TASK, one test per task so that
 // each unit compiles in reasonable time) with the default networks, without a non-finite reward,
-// evaluation return or H/O/N figure, and within its query budget.
+// evaluation return or H/O/N figure, and within its query budget; act() on O_L plays as evaluate().
 #include <cmath>
 #include <cstdio>
 #include <string>
@@ -8,6 +8,7 @@
 #include "check.hpp"
 #include "hoil/algorithms.hpp"
 #include "hoil/env/mujoco.hpp"
+#include "hoil/rl/evaluate.hpp"
 #include "process/random_hoil_data.hpp"
 
 namespace {
@@ -43,6 +44,12 @@ void runs(const process::HoilData& data) {
   }
   const std::vector<double> returns = learner.evaluate(Env{}, 2, 5);
   for (const double r : returns) HOIL_CHECK_MSG(std::isfinite(r), what + ": non-finite evaluation return");
+  // act() on O_L is the policy evaluate() runs: the same episodes give the same returns.
+  Env env;
+  const std::vector<double> acted =
+      rl::episode_returns(env, 2, 5, [&](const Env& e) { return learner.act(e.learner_view(e.state())); });
+  HOIL_CHECK_MSG(acted == returns, what + ": act() on O_L returned " + std::to_string(acted.front()) +
+                                       " where evaluate() returned " + std::to_string(returns.front()));
   std::printf("  %-10s %zu queries, return %.1f\n", std::string(Algorithm::name).c_str(), std::size_t(learner.queries()),
               returns.front());
 }

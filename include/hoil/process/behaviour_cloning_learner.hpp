@@ -76,6 +76,11 @@ public:
   std::vector<double> evaluate(Env environment, std::size_t episodes, std::uint64_t seed) {
     return agent_.evaluate(View(std::move(environment)), episodes, seed);
   }
+  // pi_2's deterministic action on one O_L observation (for recording its occupancy).
+  auto act(const typename Env::learner_space::value_type& observation) {
+    Rng unused(0);
+    return agent_.act(observation, true, unused);
+  }
   void save_policy(const std::filesystem::path& path) const { agent_.save_policy(path); }
 
   // For checkpoints, between epochs: pi_2, the cloning's optimizer and generator, the epochs.

@@ -119,12 +119,13 @@ public:
   // pi_1(psi(o_L)) on `episodes` episodes of `environment` seeded from `seed`: each episode's return.
   std::vector<double> evaluate(Env environment, std::size_t episodes, std::uint64_t seed) {
     View view(std::move(environment));
-    Matrix<T> observation(learner_rows, 1), action;
-    return rl::episode_returns(view, episodes, seed, [&](const View& v) {
-      copy_observation(v.observation(), observation, 0);
-      act(observation, action);
-      return to_action(action, 0);
-    });
+    return rl::episode_returns(view, episodes, seed, [&](const View& v) { return act(v.observation()); });
+  }
+  // pi_1(psi(o_L)) for one O_L observation (for recording the occupancy).
+  Action act(const typename Env::learner_space::value_type& observation) {
+    copy_observation(observation, one_observation_, 0);
+    act(one_observation_, one_action_);
+    return to_action(one_action_, 0);
   }
 
   // psi and its standardisations (pi_1, a function given by the caller, is not saved).
@@ -269,6 +270,7 @@ private:
   Matrix<T> paired_learner_, paired_expert_;  // O_L and O_E observations of the pairs: initial data, then answers
   Matrix<T> actions_;                         // the last rollout's actions, column i = sample i
   Matrix<T> step_actions_, expert_views_, queried_;
+  Matrix<T> one_observation_ = Matrix<T>(learner_rows, 1), one_action_;  // act() on one observation
   std::vector<float> mapped_probability_;
   std::vector<std::size_t> chosen_;
 };

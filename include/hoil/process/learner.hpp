@@ -3,7 +3,8 @@
 //   Learner<A, Env> learner(std::vector<Env> copies, process::HoilData data,
 //                           process::LearnerSettings settings, seed, total_env_steps);
 // and offers iterate() -> process::LearnerIteration, finished(), env_steps(), queries(),
-// evaluate(Env, episodes, seed) -> returns on O_L, save_policy(path).
+// evaluate(Env, episodes, seed) -> returns on O_L, act(O_L observation) -> the deterministic
+// action, save_policy(path).
 #pragma once
 
 #include "hoil/process/networks.hpp"
