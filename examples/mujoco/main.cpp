@@ -64,6 +64,12 @@ int run(int argc, char** argv, const hoil::examples::ProcessGroup& group) {
   app.add_option("--threads", o.threads, "threads stepping environment copies")->check(CLI::PositiveNumber);
   app.add_option("--adopt-latent", o.adopt_latent_demonstrations,
                  "IWRE: queried samples labelled H also join D2's positives (1) or teach D2 only through the query buffer (0, default)");
+  app.add_option("--weight-bound", o.weight_bound,
+                 "IW, IWRE, IW-Rand: clip bound of the importance weights alpha = exp(z1) (default 20)")
+      ->check(CLI::PositiveNumber);
+  app.add_option("--expert-pretraining-epochs", o.expert_pretraining_epochs,
+                 "passes of D1 and g1 over the demonstrations and the initial data (default 20)")
+      ->check(CLI::PositiveNumber);
   std::filesystem::path resume;
   add_checkpoint_options(app, o.checkpoint, resume);
   CLI11_PARSE(app, argc, argv);

@@ -28,6 +28,8 @@ inline process::LearnerSettings learner_settings(const MujocoOptions& o) {
   s.ppo.communicator = o.group->communicator();
   s.budget = process::QueryBudget::ratio(o.budget);
   s.adopt_latent_demonstrations = o.adopt_latent_demonstrations;
+  if (o.weight_bound != 0) s.weight_bound = o.weight_bound;
+  if (o.expert_pretraining_epochs != 0) s.expert_pretraining.epochs = o.expert_pretraining_epochs;
   return s;
 }
 

@@ -80,6 +80,10 @@ void refuses_bad_data() {
   HOIL_CHECK_THROWS(invalid_argument,
                     (ToyLearner<algo::GAIL>(std::vector<Env>(1), misaligned, toy_settings(), 1, 1000)),
                     "not the same samples");
+  process::LearnerSettings unbounded = toy_settings();
+  unbounded.weight_bound = 0;
+  HOIL_CHECK_THROWS(invalid_argument, (ToyLearner<algo::IWRE>(std::vector<Env>(1), toy.data, unbounded, 1, 1000)),
+                    "weight_bound 0 must be positive and finite");
 }
 
 }  // namespace

@@ -2,6 +2,8 @@
 // trains (IWRE and its contenders, TPIL, GAMA): a bad value is refused with its name.
 #pragma once
 
+#include <cmath>
+
 #include "hoil/core/error.hpp"
 #include "hoil/process/learner_settings.hpp"
 
@@ -17,6 +19,9 @@ namespace hoil::process {
   }
   if (!(s.query_threshold > 0 && s.query_threshold < 1)) {
     throw invalid_argument(hoil::detail::concat("HOIL learner: query_threshold ", s.query_threshold, " is outside (0, 1)"));
+  }
+  if (!(s.weight_bound > 0) || !std::isfinite(s.weight_bound)) {
+    throw invalid_argument(hoil::detail::concat("HOIL learner: weight_bound ", s.weight_bound, " must be positive and finite"));
   }
   return s;
 }
