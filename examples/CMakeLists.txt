@@ -181,6 +181,8 @@ if(HOIL_BUILD_TESTS)
   set_tests_properties(example_mujoco_unknown_algo PROPERTIES PASS_REGULAR_EXPRESSION "unknown algorithm 'dagger'; the algorithms are iwre, gail")
   add_test(NAME example_mujoco_bad_budget COMMAND hoil-mujoco --task Hopper --algo iwre --budget 1.5 --out ${CMAKE_CURRENT_BINARY_DIR}/unused)
   set_tests_properties(example_mujoco_bad_budget PROPERTIES PASS_REGULAR_EXPRESSION "query budget ratio 1.5 is outside \\(0, 1\\]")
+  add_test(NAME example_mujoco_bad_weight_bound COMMAND hoil-mujoco --task Hopper --algo iw --weight-bound nan --out ${CMAKE_CURRENT_BINARY_DIR}/unused)
+  set_tests_properties(example_mujoco_bad_weight_bound PROPERTIES PASS_REGULAR_EXPRESSION "weight_bound nan must be positive and finite")
 endif()
 if(HOIL_BUILD_TESTS)
   # The reproduction runner and its plots (examples/sweep; Debian's Python with python3-matplotlib):

@@ -24,6 +24,7 @@
 
 #include <hoil/algorithms.hpp>
 #include <hoil/env/mujoco/tasks.hpp>
+#include <hoil/process/learner_settings_check.hpp>
 #include <hoil/process/query_budget.hpp>
 
 #include "../checkpoint_cli.hpp"
@@ -60,7 +61,8 @@ int run(int argc, char** argv, const hoil::examples::ProcessGroup& group) {
   app.add_option("--eval-every", o.eval_every, "environment steps between evaluations")->check(CLI::PositiveNumber);
   app.add_option("--eval-episodes", o.eval_episodes, "episodes per evaluation")->check(CLI::PositiveNumber);
   app.add_option("--occupancy-episodes", o.occupancy_episodes,
-                 "episodes of the final pi_2 recorded with every view into DIR/occupancy.h5 (0: none)");
+                 "episodes of the final pi_2 recorded with every view into DIR/occupancy.h5 (0: none)")
+      ->check(CLI::NonNegativeNumber);
   app.add_option("--threads", o.threads, "threads stepping environment copies")->check(CLI::PositiveNumber);
   app.add_option("--adopt-latent", o.adopt_latent_demonstrations,
                  "IWRE: queried samples labelled H also join D2's positives (1) or teach D2 only through the query buffer (0, default)");
@@ -68,7 +70,7 @@ int run(int argc, char** argv, const hoil::examples::ProcessGroup& group) {
                  "IW, IWRE, IW-Rand: clip bound of the importance weights alpha = exp(z1) (default 20)")
       ->check(CLI::PositiveNumber);
   app.add_option("--expert-pretraining-epochs", o.expert_pretraining_epochs,
-                 "passes of D1 and g1 over the demonstrations and the initial data (default 20)")
+                 "passes of D1 and g1 (TPIL: of its encoder) over the demonstrations and the initial data (default 20)")
       ->check(CLI::PositiveNumber);
   std::filesystem::path resume;
   add_checkpoint_options(app, o.checkpoint, resume);
@@ -81,6 +83,11 @@ int run(int argc, char** argv, const hoil::examples::ProcessGroup& group) {
     // Every name and range before any training.
     hoil::with_algorithm(o.algo, [](auto) {});
     (void)hoil::process::QueryBudget::ratio(o.budget);
+    if (o.weight_bound != 0) {
+      hoil::process::LearnerSettings bounded;
+      bounded.weight_bound = o.weight_bound;
+      (void)hoil::process::checked_learner_settings(bounded);
+    }
     return hoil::mujoco::with_task(o.task, [&](auto task) {
       using Task = typename decltype(task)::type;
       if constexpr (std::is_same_v<Task, hoil::mujoco::HopperTask>) return run_hopper(o);

@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <numeric>
 #include <optional>
 #include <string>
 #include <vector>
@@ -38,8 +39,9 @@ inline process::LearnerSettings learner_settings(const MujocoOptions& o) {
 // every step, like the demonstrations and the initial data, so that its O_E occupancy can be set
 // beside theirs (paper figures 5 and 6; examples/sweep/hoil_tsne.py). The O_E views come from the
 // environment, for evaluation only: pi_2 has finished learning and never reads them.
+// Returns the episodes' mean return.
 template <typename Task, typename Algorithm, typename LearnerType>
-void record_occupancy(LearnerType& learner, const MujocoOptions& o) {
+double record_occupancy(LearnerType& learner, const MujocoOptions& o) {
   using Env = mujoco::Environment<Task>;
   std::printf("occupancy: %zu episodes of the final pi_2 -> %s\n", o.occupancy_episodes, (o.out / "occupancy.h5").c_str());
   std::vector<double> returns;
@@ -48,6 +50,7 @@ void record_occupancy(LearnerType& learner, const MujocoOptions& o) {
       Rng::derive(o.seed, 4).next(), hoil::detail::concat(Algorithm::name, ": pi_2 on O_L (deterministic, final)"),
       o.command_line, returns);
   data::write_dataset(o.out / "occupancy.h5", occupancy);
+  return std::accumulate(returns.begin(), returns.end(), 0.0) / double(returns.size());
 }
 
 template <typename Task, typename Algorithm>
@@ -93,10 +96,11 @@ int run_learner(const MujocoOptions& o, const Prepared& prepared) {
       .ranks = settings.ppo.communicator};
   const TrainingResult r = loop.run(o.steps, evaluations, o.out / "metrics.csv", learner_metrics_header, [&] { return learner.finished(); });
   learner.save_policy(o.out / "policy");
-  if (o.occupancy_episodes > 0 && o.group->leader()) record_occupancy<Task, Algorithm>(learner, o);
+  std::optional<double> occupancy_return;
+  if (o.occupancy_episodes > 0 && o.group->leader()) occupancy_return = record_occupancy<Task, Algorithm>(learner, o);
 
   const double steps = double(learner.env_steps());
-  const nlohmann::json summary = {{"task", Task::name},
+  nlohmann::json summary = {{"task", Task::name},
                                   {"algo", Algorithm::name},
                                   {"seed", o.seed},
                                   {"data_seed", o.data_seed},
@@ -115,6 +119,8 @@ int run_learner(const MujocoOptions& o, const Prepared& prepared) {
                                   {"query_ratio", steps > 0 ? double(learner.queries()) / steps : 0.0},
                                   {"settings", learner_settings_json(settings)},
                                   {"command_line", o.command_line}};
+  summary["occupancy_episodes"] = occupancy_return ? o.occupancy_episodes : 0;
+  if (occupancy_return) summary["occupancy_return_mean"] = *occupancy_return;
   std::ofstream(o.out / "summary.json") << summary.dump(2) << '\n';
   std::filesystem::remove(o.out / "checkpoint");  // the run is complete: nothing left to resume
   std::printf("done: %s on %s, final eval return %.1f +- %.1f (expert %.1f, pi_1 %.1f), %llu queries, %.0f s; wrote %s\n",

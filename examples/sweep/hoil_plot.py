@@ -28,7 +28,8 @@ import sys
 from collections import defaultdict
 from pathlib import Path
 
-import hoil_tsne
+sys.dont_write_bytecode = True  # no __pycache__ in the source tree
+import hoil_tsne  # noqa: E402 (after the line above)
 
 RESULT_COLUMNS = ["task", "algo", "budget", "seed", "final_return_mean", "final_return_std", "expert_return_mean",
                   "pi1_return_mean", "query_ratio", "wall_seconds"]

@@ -17,6 +17,7 @@ A missing or foreign file, or a file without the view, stops it with a message n
 and the group (exit status 2). Needs Debian's python3-h5py, python3-numpy and python3-matplotlib.
 """
 import argparse
+import re
 import sys
 from pathlib import Path
 
@@ -29,8 +30,12 @@ class InputError(Exception):
 
 def read_view(path, view):
     """(observations, episode and step indices) of every step of every episode of a dataset file,
-    in the Minari layout hoil writes: /episode_<i>/observations/<view>."""
-    import h5py
+    in the Minari layout hoil writes: /episode_<i>/observations/<view>. Each episode holds its
+    steps' observations and the one after its last action, in every set alike."""
+    try:
+        import h5py
+    except ImportError:
+        raise InputError("python3-h5py is not installed (scripts/install-deps.sh installs it)") from None
     import numpy as np
     path = Path(path)
     if not path.is_file():
@@ -40,16 +45,19 @@ def read_view(path, view):
     except OSError as e:
         raise InputError(f"{path}: not an HDF5 file ({e})") from None
     with f:
-        episodes = sorted((k for k in f.keys() if k.startswith("episode_")), key=lambda k: int(k.split("_")[1]))
-        if not episodes:
+        numbered = [(int(m.group(1)), k) for k in f.keys() if (m := re.fullmatch(r"episode_(\d+)", k))]
+        if not numbered:
             raise InputError(f"{path}: no episode_<i> groups (not a hoil or Minari dataset)")
         parts, where = [], []
         width = None
-        for name in episodes:
+        for index, name in sorted(numbered):
             group = f"{name}/observations/{view}"
             if group not in f:
                 raise InputError(f"{path}: missing dataset '{group}' (the file holds no '{view}' view)")
-            values = np.asarray(f[group], dtype=np.float64)
+            try:
+                values = np.asarray(f[group], dtype=np.float64)
+            except (TypeError, ValueError) as e:
+                raise InputError(f"{path}: '{group}' does not hold numbers ({e})") from None
             if values.ndim != 2 or values.shape[0] == 0:
                 raise InputError(f"{path}: '{group}' has shape {values.shape}, expected (steps, features)")
             if width is not None and values.shape[1] != width:
@@ -58,7 +66,6 @@ def read_view(path, view):
                 raise InputError(f"{path}: '{group}' holds a NaN or an infinity")
             width = values.shape[1]
             parts.append(values)
-            index = int(name.split("_")[1])
             where.extend((index, t) for t in range(values.shape[0]))
     return np.concatenate(parts), where
 
@@ -68,7 +75,7 @@ def affinities(x, perplexity):
     bisection so that its entropy is log(perplexity), then P = (P_cond + P_cond^T) / 2n."""
     import numpy as np
     n = x.shape[0]
-    squared = np.maximum(((x[:, None, :] - x[None, :, :]) ** 2).sum(-1), 0.0)
+    squared = squared_distances(x)
     target = np.log(perplexity)
     conditional = np.zeros((n, n))
     for i in range(n):
@@ -91,10 +98,18 @@ def affinities(x, perplexity):
     return np.maximum(p, 1e-12)
 
 
+def squared_distances(x):
+    """|x_i - x_j|^2 for every pair of rows, from the Gram matrix (n x n memory, not n x n x d)."""
+    import numpy as np
+    norms = (x * x).sum(1)
+    return np.maximum(norms[:, None] + norms[None, :] - 2.0 * (x @ x.T), 0.0)
+
+
 def tsne(x, perplexity=30.0, iterations=1000, seed=1, progress=None):
     """An exact t-SNE of the rows of x into 2-D: gradient descent with momentum (0.5, then 0.8)
     and per-coordinate gains, early exaggeration 12 over the first 250 iterations, learning rate
-    max(n / 12, 50); the KL divergence is reported every 100 iterations through `progress`."""
+    max(n / 48, 50) (n / exaggeration / 4, for a gradient that keeps its factor 4); the KL
+    divergence is reported every 100 iterations through `progress`."""
     import numpy as np
     n = x.shape[0]
     if n < 4:
@@ -105,14 +120,15 @@ def tsne(x, perplexity=30.0, iterations=1000, seed=1, progress=None):
     y = rng.normal(scale=1e-4, size=(n, 2))
     velocity = np.zeros_like(y)
     gains = np.ones_like(y)
-    rate = max(n / 12.0, 50.0)
+    rate = max(n / 48.0, 50.0)
     for it in range(iterations):
         exaggeration = 12.0 if it < 250 else 1.0
-        difference = y[:, None, :] - y[None, :, :]
-        kernel = 1.0 / (1.0 + (difference ** 2).sum(-1))
+        kernel = 1.0 / (1.0 + squared_distances(y))
         np.fill_diagonal(kernel, 0.0)
         q = np.maximum(kernel / kernel.sum(), 1e-12)
-        gradient = 4.0 * (((exaggeration * p - q) * kernel)[:, :, None] * difference).sum(1)
+        # dKL/dy_i = 4 sum_j (p_ij - q_ij) k_ij (y_i - y_j) = 4 (diag(W 1) - W) y, W = (P - Q) o K
+        w = (exaggeration * p - q) * kernel
+        gradient = 4.0 * (w.sum(1)[:, None] * y - w @ y)
         same_sign = np.sign(gradient) == np.sign(velocity)
         gains = np.clip(np.where(same_sign, gains * 0.8, gains + 0.2), 0.01, None)
         velocity = (0.5 if it < 250 else 0.8) * velocity - rate * gains * gradient
@@ -143,10 +159,16 @@ def main():
             if not sep or not name or not file:
                 raise InputError(f"--policy '{spec}': expected NAME=FILE")
             policies.append((name, Path(file)))
+        names = [name for name, _ in policies]
+        for name in names:
+            if name in ("demonstrations", "pi_1") or names.count(name) > 1:
+                raise InputError(f"--policy '{name}': the name is taken; each panel needs its own")
         if a.points < 2:
             raise InputError(f"--points {a.points}: need at least 2")
         if not a.perplexity > 0:
             raise InputError(f"--perplexity {a.perplexity}: must be positive")
+        if a.iterations < 1:
+            raise InputError(f"--iterations {a.iterations}: need at least 1")
         sets = [("demonstrations", a.demos), ("pi_1", a.initial)] + policies
         written = embed_and_plot(sets, a.view, a.points, a.perplexity, a.iterations, a.seed, a.out)
     except InputError as e:
@@ -180,13 +202,16 @@ def embed_and_plot(sets, view, points, perplexity, iterations, seed, out):
     y = tsne(x, perplexity, iterations, seed,
              lambda it, kl: print(f"  iteration {it:5d}  KL divergence {kl:.4f}", flush=True))
     out = Path(out)
-    out.parent.mkdir(parents=True, exist_ok=True)
     table = out.with_suffix(".csv")
-    with open(table, "w") as f:
-        f.write("set,episode,step,x,y\n")
-        for label, (episode, step), (px, py) in zip(labels, where, y):
-            f.write(f"{label},{episode},{step},{px:.6g},{py:.6g}\n")
-    plot(y, np.array(labels), [n for n, _ in sets], view, out)
+    try:
+        out.parent.mkdir(parents=True, exist_ok=True)
+        with open(table, "w") as f:
+            f.write("set,episode,step,x,y\n")
+            for label, (episode, step), (px, py) in zip(labels, where, y):
+                f.write(f"{label},{episode},{step},{px:.6g},{py:.6g}\n")
+        plot(y, np.array(labels), [n for n, _ in sets], view, out)
+    except OSError as e:
+        raise InputError(f"{out}: cannot be written ({e})") from None
     return out, table
 
 

@@ -117,10 +117,7 @@ public:
     return agent_.evaluate(View(std::move(environment)), episodes, seed);
   }
   // pi_2's deterministic action on one O_L observation (for recording its occupancy).
-  auto act(const typename Env::learner_space::value_type& observation) {
-    Rng unused(0);
-    return agent_.act(observation, true, unused);
-  }
+  auto act(const typename Env::learner_space::value_type& observation) { return deterministic_action(agent_, observation); }
   void save_policy(const std::filesystem::path& path) const { agent_.save_policy(path); }
 
   // For checkpoints, between iterations: pi_2 (its networks and normaliser), the rollout

@@ -10,6 +10,7 @@
 #include <utility>
 #include <vector>
 
+#include "hoil/core/random.hpp"
 #include "hoil/core/single_view.hpp"
 #include "hoil/process/coexisting_rollouts.hpp"
 #include "hoil/process/learner_settings.hpp"
@@ -25,6 +26,13 @@ template <typename Env>
 [[nodiscard]] std::vector<LearnerView<Env>> learner_views(std::vector<Env> environments) {
   return std::vector<LearnerView<Env>>(std::make_move_iterator(environments.begin()),
                                        std::make_move_iterator(environments.end()));
+}
+
+// pi_2's deterministic action for one O_L observation: the learners' act().
+template <typename Agent, typename Observation>
+auto deterministic_action(Agent& agent, const Observation& observation) {
+  Rng unused(0);  // the deterministic policy draws nothing
+  return agent.act(observation, true, unused);
 }
 
 // One iteration of pi_2 on the copies attached to `rollouts`: PPO collects a rollout and updates
