@@ -67,11 +67,13 @@ int run(int argc, char** argv, const hoil::examples::ProcessGroup& group) {
   app.add_option("--adopt-latent", o.adopt_latent_demonstrations,
                  "IWRE: queried samples labelled H also join D2's positives (1) or teach D2 only through the query buffer (0, default)");
   app.add_option("--weight-bound", o.weight_bound,
-                 "IW, IWRE, IW-Rand: clip bound of the importance weights alpha = exp(z1) (default 20)")
-      ->check(CLI::PositiveNumber);
+                 "IW, IWRE, IW-Rand: clip bound of the importance weights alpha = exp(z1)")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
   app.add_option("--expert-pretraining-epochs", o.expert_pretraining_epochs,
-                 "passes of D1 and g1 (TPIL: of its encoder) over the demonstrations and the initial data (default 20)")
-      ->check(CLI::PositiveNumber);
+                 "passes of D1 and g1 (TPIL: of its encoder) over the demonstrations and the initial data")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
   std::filesystem::path resume;
   add_checkpoint_options(app, o.checkpoint, resume);
   CLI11_PARSE(app, argc, argv);
@@ -83,11 +85,9 @@ int run(int argc, char** argv, const hoil::examples::ProcessGroup& group) {
     // Every name and range before any training.
     hoil::with_algorithm(o.algo, [](auto) {});
     (void)hoil::process::QueryBudget::ratio(o.budget);
-    if (o.weight_bound != 0) {
-      hoil::process::LearnerSettings bounded;
-      bounded.weight_bound = o.weight_bound;
-      (void)hoil::process::checked_learner_settings(bounded);
-    }
+    hoil::process::LearnerSettings bounded;  // the learners' own check of the bound (PositiveNumber lets NaN through)
+    bounded.weight_bound = o.weight_bound;
+    (void)hoil::process::checked_learner_settings(bounded);
     return hoil::mujoco::with_task(o.task, [&](auto task) {
       using Task = typename decltype(task)::type;
       if constexpr (std::is_same_v<Task, hoil::mujoco::HopperTask>) return run_hopper(o);

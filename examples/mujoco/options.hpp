@@ -6,6 +6,8 @@
 #include <filesystem>
 #include <string>
 
+#include <hoil/process/learner_settings.hpp>
+
 #include "../process_group.hpp"
 #include "../training_loop.hpp"
 
@@ -28,8 +30,8 @@ struct MujocoOptions {
   std::size_t occupancy_episodes = 20;  // of the final pi_2 into DIR/occupancy.h5 (0: none; paper: 20)
   std::size_t threads = 1;
   bool adopt_latent_demonstrations = false;  // IWRE: LearnerSettings::adopt_latent_demonstrations
-  double weight_bound = 0;                   // 0: LearnerSettings' default clip bound of alpha = exp(z1)
-  std::size_t expert_pretraining_epochs = 0; // 0: LearnerSettings' default passes of D1 and g1
+  double weight_bound = process::LearnerSettings{}.weight_bound;  // clip bound of alpha = exp(z1)
+  std::size_t expert_pretraining_epochs = process::LearnerSettings{}.expert_pretraining.epochs;  // D1 and g1's passes
   CheckpointOptions checkpoint;      // pi_2's run; the expert's and pi_1's training resume by themselves
   std::string command_line;
   const ProcessGroup* group = nullptr;  // the ranks training pi_2 together (main's; one process without a launcher)
