@@ -23,6 +23,15 @@
 
 namespace hoil::examples {
 
+// D's settings for GAIL on one view (hoil-gail, and pi_1 in hoil-mujoco's preparation): a pass
+// every 3 iterations at a constant rate, the recipe with which GAIL on Hopper's full view reaches
+// the expert (3767 at 2M steps, seed 1). The HOIL learners' defaults (DiscriminatorSettings)
+// pass less often with a decaying rate, which pi_2 on O_L needs; with those, pi_1 on Hopper's
+// O_E ended at 288 after 500k steps where this recipe gives 1359 (data seed 1).
+inline process::DiscriminatorSettings single_view_gail_discriminator() {
+  return {.discriminator_every = 3, .decay_learning_rate = false};
+}
+
 struct GailRun {
   std::string view = "expert";  // for the summary: expert, learner or full
   std::uint64_t steps = 1'000'000;
@@ -30,6 +39,7 @@ struct GailRun {
   std::uint64_t eval_every = 50'000;
   std::size_t eval_episodes = 10;
   bool keep_best = true;  // DIR/policy: the best evaluated policy (true) or the final one
+  process::DiscriminatorSettings discriminator = single_view_gail_discriminator();
   CheckpointOptions checkpoint;
   std::filesystem::path out;
   parallel::Communicator communicator{};  // the ranks training together (default: alone)
@@ -45,7 +55,7 @@ TrainingResult train_gail(const GailRun& o, const Matrix<float>& positives) {
               static_cast<unsigned long long>(o.seed));
   rl::PpoSettings ppo = learner_ppo_defaults(Task::name);
   ppo.communicator = o.communicator;
-  Learner learner(std::vector<Env>(1), positives, ppo, {}, o.seed, o.steps);
+  Learner learner(std::vector<Env>(1), positives, ppo, o.discriminator, o.seed, o.steps);
   auto& agent = learner.agent();
   std::filesystem::create_directories(o.out);
   double mean_reward = std::nan("");
@@ -58,7 +68,8 @@ TrainingResult train_gail(const GailRun& o, const Matrix<float>& positives) {
                                  {"eval_every", o.eval_every},
                                  {"eval_episodes", o.eval_episodes},
                                  {"keep_best", o.keep_best},
-                                 {"ppo", ppo_settings_json(agent.settings())}};
+                                 {"ppo", ppo_settings_json(agent.settings())},
+                                 {"discriminator", discriminator_settings_json(o.discriminator)}};
   run_settings["ppo"].erase("threads");
   if (o.communicator.size() > 1) run_settings["ranks"] = o.communicator.size();  // absent: one process
   const TrainingLoop loop{.env_steps = [&] { return agent.env_steps(); },

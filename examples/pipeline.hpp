@@ -182,11 +182,16 @@ inline nlohmann::json ppo_settings_json(const rl::PpoSettings& s) {
           {"threads", s.threads}};
 }
 
+inline nlohmann::json discriminator_settings_json(const process::DiscriminatorSettings& s) {
+  return {{"learning_rate", s.learning_rate},
+          {"minibatch_size", s.minibatch_size},
+          {"discriminator_every", s.discriminator_every},
+          {"decay_learning_rate", s.decay_learning_rate}};
+}
+
 inline nlohmann::json learner_settings_json(const process::LearnerSettings& s) {
   return {{"ppo", ppo_settings_json(s.ppo)},
-          {"discriminator",
-           {{"learning_rate", s.discriminator.learning_rate}, {"minibatch_size", s.discriminator.minibatch_size},
-            {"discriminator_every", s.discriminator.discriminator_every}}},
+          {"discriminator", discriminator_settings_json(s.discriminator)},
           {"budget", s.budget.describe()},
           {"weight_bound", s.weight_bound},
           {"coverage_target", s.rejection.coverage},

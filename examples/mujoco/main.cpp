@@ -70,6 +70,13 @@ int run(int argc, char** argv, const hoil::examples::ProcessGroup& group) {
                  "IW, IWRE, IW-Rand: clip bound of the importance weights alpha = exp(z1)")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
+  app.add_option("--discriminator-every", o.discriminator_every,
+                 "PPO iterations per pass of D2 and g2 (TPIL, GAMA: of their models) over the rollout; pi_1 is trained with the default")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  app.add_option("--discriminator-decay", o.discriminator_decay,
+                 "D2 and g2 (adversarial family) learn at a rate decayed linearly to zero over pi_2's steps (1) or at a constant one (0); pi_1 is trained with the default")
+      ->capture_default_str();
   app.add_option("--expert-pretraining-epochs", o.expert_pretraining_epochs,
                  "passes of D1 and g1 (TPIL: of its encoder) over the demonstrations and the initial data")
       ->check(CLI::PositiveNumber)

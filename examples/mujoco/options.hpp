@@ -31,6 +31,8 @@ struct MujocoOptions {
   std::size_t threads = 1;
   bool adopt_latent_demonstrations = false;  // IWRE: LearnerSettings::adopt_latent_demonstrations
   double weight_bound = process::LearnerSettings{}.weight_bound;  // clip bound of alpha = exp(z1)
+  std::size_t discriminator_every = process::DiscriminatorSettings{}.discriminator_every;  // PPO iterations per D2 (g2) pass
+  bool discriminator_decay = process::DiscriminatorSettings{}.decay_learning_rate;  // D2 and g2's rate decays with pi_2's steps
   std::size_t expert_pretraining_epochs = process::LearnerSettings{}.expert_pretraining.epochs;  // D1 and g1's passes
   CheckpointOptions checkpoint;      // pi_2's run; the expert's and pi_1's training resume by themselves
   std::string command_line;

@@ -31,6 +31,8 @@ inline process::LearnerSettings learner_settings(const MujocoOptions& o) {
   s.adopt_latent_demonstrations = o.adopt_latent_demonstrations;
   s.weight_bound = o.weight_bound;
   s.expert_pretraining.epochs = o.expert_pretraining_epochs;
+  s.discriminator.decay_learning_rate = o.discriminator_decay;
+  s.discriminator.discriminator_every = o.discriminator_every;
   return s;
 }
 

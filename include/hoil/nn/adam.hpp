@@ -65,6 +65,8 @@ public:
     return schedule_.rate(settings_.learning_rate, steps_);
   }
   [[nodiscard]] const AdamSettings& settings() const noexcept { return settings_; }
+  // The schedule, for one whose state its owner sets (ProgressDecay).
+  [[nodiscard]] Schedule& schedule() noexcept { return schedule_; }
 
   void save_state(ArchiveWriter& writer, std::string_view prefix) const {
     const std::string p(prefix);

@@ -26,6 +26,15 @@ struct LinearDecay {
   }
 };
 
+// base * fraction, with the fraction set by the optimiser's owner (Adam::schedule()) from
+// progress the optimiser cannot count: the HOIL discriminators decay with pi_2's environment
+// steps, not with their own update count, which the queries make unpredictable.
+struct ProgressDecay {
+  static constexpr const char* name = "progress";
+  double fraction = 1.0;
+  [[nodiscard]] double rate(double base, std::uint64_t) const noexcept { return base * fraction; }
+};
+
 // base * gamma^step.
 struct ExponentialDecay {
   static constexpr const char* name = "exponential";

@@ -6,9 +6,10 @@
 //
 // Per iteration: PPO collects a rollout; its rewards become r = -log(1 - D) = softplus(z)
 // (DESIGN.md), normalised into [0, 1] by running bounds; PPO updates; every
-// `discriminator_every` iterations (the appendix's learner:discriminator ratio 3:1) D makes one
-// pass over the rollout in minibatches, each against as many positives drawn at random, on the
-// GAIL objective. D's inputs are standardised with the positives' statistics (fixed at the start).
+// `discriminator_every` iterations D makes one pass over the rollout in minibatches, each against
+// as many positives drawn at random, on the GAIL objective, at a learning rate that decays with
+// the run's progress when `decay_learning_rate` (DiscriminatorSettings). D's inputs are
+// standardised with the positives' statistics (fixed at the start).
 //
 // Data-parallel (ppo.communicator of several ranks, every rank with the same positives): PPO as
 // rl::Ppo trains it, D averages its gradients over the ranks' rollouts, the reward bounds are
@@ -67,13 +68,17 @@ public:
         discriminator_(Rng::derive(seed, 10).next()),
         optimizer_(Discriminator::parameter_count, {.learning_rate = settings_.learning_rate}),
         input_normalizer_(observation_size + action_rows),
-        rng_(Rng::derive(seed, 11 + 1000 * std::uint64_t(ppo.communicator.rank()))) {
+        rng_(Rng::derive(seed, 11 + 1000 * std::uint64_t(ppo.communicator.rank()))),
+        total_env_steps_(total_env_steps) {
     input_normalizer_.update(positives_);
   }
 
   rl::PpoIteration iterate() {
     const rl::PpoIteration report = agent_.iterate([this](auto& rollout) { reward(rollout); });
-    if (++iterations_ % settings_.discriminator_every == 0) update_discriminator();
+    if (++iterations_ % settings_.discriminator_every == 0) {
+      if (settings_.decay_learning_rate) optimizer_.schedule().fraction = remaining_fraction(agent_.env_steps(), total_env_steps_);
+      update_discriminator();
+    }
     return report;
   }
 
@@ -180,11 +185,12 @@ private:
   DiscriminatorSettings settings_;
   Matrix<T> positives_;
   Discriminator discriminator_;
-  nn::Adam<T> optimizer_;
+  nn::Adam<T, nn::ProgressDecay> optimizer_;
   rl::RunningNormalizer<T> input_normalizer_;
   RewardNormalizer reward_normalizer_;
   Rng rng_;
   Matrix<T> instances_, normalized_;
+  std::uint64_t total_env_steps_;
   std::uint64_t iterations_ = 0;
 };
 

@@ -11,7 +11,8 @@
 // r = softplus(z2) = -log(1 - D2), normalised into [0, 1]; the query strategy picks samples from
 // D2's and g2's scores, the channel answers within the budget, and D1/g1 label the answers (see
 // algorithm_policies.hpp for what each algorithm does with them); every `discriminator_every`
-// iterations D2 (and g2) make one pass over the rollout against the positives: the initial data,
+// iterations D2 (and g2) make one pass over the rollout, at a learning rate that decays with
+// pi_2's progress (DiscriminatorSettings::decay_learning_rate), against the positives: the initial data,
 // weighted or not, plus the queried samples GAIL-Rand/IW-Rand adopt and the latent
 // demonstrations IWRE adopts (LearnerSettings::adopt_latent_demonstrations).
 //
@@ -113,6 +114,7 @@ public:
 
   LearnerIteration iterate() {
     const auto learn = [this](LearnerIteration& report) {
+      decay_learner_side();
       if constexpr (querying) query_and_label();
       if (settings_.diagnostics_every != 0 && (iterations_ % settings_.diagnostics_every) == 0) {
         report.regions = diagnose();
@@ -232,6 +234,14 @@ private:
     } else {
       return Query{};
     }
+  }
+
+  // D2's and g2's learning rate for this iteration's updates (DiscriminatorSettings::decay_learning_rate).
+  void decay_learner_side() {
+    if (!settings_.discriminator.decay_learning_rate) return;
+    const double fraction = remaining_fraction(agent_.env_steps(), total_env_steps_);
+    d2_.set_learning_rate_fraction(fraction);
+    g2_.set_learning_rate_fraction(fraction);
   }
 
   // Algorithm 1: D1 by eq. 5 and g1 by eq. 17, demonstrations (positives) against initial data.

@@ -21,6 +21,7 @@
 #include <vector>
 
 #include "hoil/core/archive.hpp"
+#include "hoil/core/error.hpp"
 #include "hoil/core/matrix.hpp"
 #include "hoil/core/network.hpp"
 #include "hoil/nn/adam.hpp"
@@ -93,6 +94,17 @@ public:
     sigmoid_probabilities(logits(instances), out);
   }
 
+  // The next learn() steps at this fraction of the base learning rate (1 until set); the HOIL
+  // learners lower it with training progress (DiscriminatorSettings::decay_learning_rate).
+  void set_learning_rate_fraction(double fraction) {
+    if (!(fraction >= 0 && fraction <= 1)) {
+      throw invalid_argument(hoil::detail::concat("hoil::process::Classifier: learning-rate fraction ", fraction,
+                                                  " is outside [0, 1]"));
+    }
+    optimizer_.schedule().fraction = fraction;
+  }
+  [[nodiscard]] double learning_rate() const noexcept { return optimizer_.current_learning_rate(); }
+
   [[nodiscard]] Net& network() noexcept { return net_; }
 
   // For checkpoints: the network, its optimiser and the input statistics.
@@ -116,7 +128,7 @@ public:
 
 private:
   Net net_;
-  nn::Adam<T> optimizer_;
+  nn::Adam<T, nn::ProgressDecay> optimizer_;
   parallel::Communicator communicator_;
   rl::RunningNormalizer<T> normalizer_;
   Matrix<T> normalized_;

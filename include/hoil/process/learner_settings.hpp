@@ -2,6 +2,7 @@
 // the paper's appendix where it gives a value; the others say why they are what they are.
 #pragma once
 
+#include <algorithm>
 #include <cstddef>
 #include <cstdint>
 #include <optional>
@@ -18,8 +19,25 @@ namespace hoil::process {
 struct DiscriminatorSettings {
   double learning_rate = 3e-4;           // appendix: Adam 3e-4
   std::size_t minibatch_size = 256;      // appendix: batch 256
-  std::size_t discriminator_every = 3;   // appendix: learner:discriminator update ratio 3:1
+  // PPO iterations per pass of D over the last rollout. The appendix gives a learner:discriminator
+  // update ratio of 3:1 without saying what one update is. Measured on Hopper's O_L (2M steps,
+  // seeds 1-3, pi_1 at 1359, with the decay below; mean final return): with a pass every 3
+  // iterations every learner reached ~1000 and then fell to ~250 by the end (IWRE 253, GAIL 257);
+  // every 9: IWRE 829, GAIL 425, IW 236; every 27: IWRE 1001, GAIL 275.
+  std::size_t discriminator_every = 9;
+  // Appendix: "the rejection model and discriminator were updated using Adam with a decayed
+  // learning rate of 3e-4". On: D (D2 and g2 in the adversarial family, AdversarialImitation's D)
+  // steps at learning_rate x remaining_fraction(env steps, the run's), to zero at the end as the
+  // policy's PPO does; off: constant. TPIL's and GAMA's models keep a constant rate. Measured on
+  // Hopper with a pass every 3 iterations: IWRE 178 -> 253, GAIL 200 -> 257 (mean final return,
+  // seeds 1-3).
+  bool decay_learning_rate = true;
 };
+
+// 1 - done / total, in [0, 1]: the share of a run still ahead.
+[[nodiscard]] inline double remaining_fraction(std::uint64_t done, std::uint64_t total) noexcept {
+  return 1.0 - std::min(1.0, double(done) / double(std::max<std::uint64_t>(1, total)));
+}
 
 struct LearnerSettings {
   rl::PpoSettings ppo{};
