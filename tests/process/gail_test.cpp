@@ -1,6 +1,7 @@
 // GAIL on a small task: from 20 demonstrations of a scripted expert, and never seeing the
 // environment's reward, the policy clearly beats a random one within seconds; same seed, same
-// result; positives of the wrong size are refused.
+// result; positives of the wrong size are refused; D's decayed learning rate reaches zero at the
+// end of the run.
 #include <algorithm>
 #include <cstdio>
 #include <numeric>
@@ -84,11 +85,32 @@ void deterministic_and_checked() {
   HOIL_CHECK_THROWS(invalid_argument, Gail(std::vector<Env>(1), bad, ppo, disc, 1, 100), "not finite");
 }
 
+// With decay_learning_rate, D's pass after a run's last iteration steps at rate 0 and leaves D
+// as it was; without it, the same pass moves D; halfway through, it moves D too.
+void decayed_rate_reaches_zero() {
+  double unused = 0;
+  const Matrix<float> positives = demonstrations(2, unused);
+  const std::uint64_t one_iteration = 2 * ppo.rollout_steps;
+  const auto d_moves = [&](bool decay, std::uint64_t total_env_steps) {
+    process::DiscriminatorSettings s = disc;
+    s.decay_learning_rate = decay;
+    Gail gail(std::vector<Env>(2), positives, ppo, s, 4, total_env_steps);
+    const auto before = gail.discriminator().parameters();
+    const std::vector<float> start(before.begin(), before.end());
+    gail.iterate();
+    return !std::ranges::equal(start, gail.discriminator().parameters());
+  };
+  HOIL_CHECK_MSG(!d_moves(true, one_iteration), "D learned at the end of a run with a decayed rate");
+  HOIL_CHECK_MSG(d_moves(false, one_iteration), "D did not learn at a constant rate");
+  HOIL_CHECK_MSG(d_moves(true, 2 * one_iteration), "D did not learn halfway through a run with a decayed rate");
+}
+
 }  // namespace
 
 int main() {
   return hoil::test::run("gail_test", [] {
     learns_from_demonstrations();
     deterministic_and_checked();
+    decayed_rate_reaches_zero();
   });
 }

@@ -63,6 +63,21 @@ void same_seed_same_result() {
   HOIL_CHECK_MSG(a == b, "two IWRE runs with one seed differ");
 }
 
+// D2's decayed rate (DiscriminatorSettings::decay_learning_rate) reaches the learner: the same
+// seed with the decay on and off gives different policies once D2's updates feed the rewards.
+void decay_changes_d2() {
+  const auto toy = test::two_view_reach_data(6);
+  const auto policy_after = [&](bool decay) {
+    process::LearnerSettings s = toy_settings();
+    s.discriminator.decay_learning_rate = decay;
+    ToyLearner<algo::IWRE> learner(std::vector<Env>(copies), toy.data, s, 4, 3 * test::toy_iteration_steps);
+    for (int i = 0; i < 3; ++i) learner.iterate();
+    const auto p = learner.agent().policy().parameters();
+    return std::vector<float>(p.begin(), p.end());
+  };
+  HOIL_CHECK_MSG(policy_after(true) != policy_after(false), "IWRE's policy does not depend on D2's learning-rate decay");
+}
+
 void refuses_bad_data() {
   auto toy = test::two_view_reach_data(7, 2);
   process::HoilData wrong = toy.data;
@@ -92,6 +107,7 @@ int main() {
   return test::run("process_learner", [] {
     refuses_bad_data();
     same_seed_same_result();
+    decay_changes_d2();
     iwre_beats_gail();
   });
 }
