@@ -3,6 +3,9 @@
 //   IwreLoss: the D2/g2 objective, eqs. 9 + 17 (weighted BCE on the initial data, BCE on pi_2's
 //             samples, rejection loss over both with the coverage of eq. 18).
 //   GailLoss: GAIL's discriminator, eq. 1 (unweighted BCE, positives vs negatives).
+//   *_ExprOverFused: the two timed alternately in short runs within each iteration, so that a
+//             neighbour's load on this shared machine slows both alike; its counter `ratio` is
+//             Expr's time over Fused's, the figure the 1.05 target is about.
 // n is the batch size, half positives, half negatives. Bytes count each input read once and each
 // gradient written once: IWRE 20 B per positive (z1, z2, s in; dz2, ds out) and 16 B per
 // negative; GAIL 8 B per sample.
@@ -10,6 +13,7 @@
 
 #include <Eigen/Core>
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
@@ -62,12 +66,16 @@ std::size_t iwre_bytes(const Batch& b) { return 20 * b.np + 16 * b.nn; }
 
 // ---- IWRE D2/g2 ----
 
+float iwre_expr(Batch& b) {
+  return hl::iwre_d2_g2_objective(hl::logits<0>(b.zp, b.dzp), hl::logits<1>(b.zn, b.dzn), hl::logits<2>(b.sp, b.dsp),
+                                  hl::logits<3>(b.sn, b.dsn), b.z1)
+      .evaluate();
+}
+
 void BM_IwreLoss_Expr(benchmark::State& state) {
   Batch b(static_cast<std::size_t>(state.range(0)));
   for (auto _ : state) {
-    const auto loss = hl::iwre_d2_g2_objective(hl::logits<0>(b.zp, b.dzp), hl::logits<1>(b.zn, b.dzn),
-                                               hl::logits<2>(b.sp, b.dsp), hl::logits<3>(b.sn, b.dsn), b.z1);
-    float value = loss.evaluate();
+    float value = iwre_expr(b);
     benchmark::DoNotOptimize(value);
     clobber(b);
   }
@@ -205,11 +213,14 @@ void BM_IwreLoss_Naive(benchmark::State& state) {
 
 std::size_t gail_bytes(const Batch& b) { return 8 * (b.np + b.nn); }
 
+float gail_expr(Batch& b) {
+  return hl::gail_discriminator_objective(hl::logits<0>(b.zp, b.dzp), hl::logits<1>(b.zn, b.dzn)).evaluate();
+}
+
 void BM_GailLoss_Expr(benchmark::State& state) {
   Batch b(static_cast<std::size_t>(state.range(0)));
   for (auto _ : state) {
-    const auto loss = hl::gail_discriminator_objective(hl::logits<0>(b.zp, b.dzp), hl::logits<1>(b.zn, b.dzn));
-    float value = loss.evaluate();
+    float value = gail_expr(b);
     benchmark::DoNotOptimize(value);
     clobber(b);
   }
@@ -266,6 +277,54 @@ void BM_GailLoss_Naive(benchmark::State& state) {
   report(state, gail_bytes(b));
 }
 
+// ---- Expr against Fused, paired ----
+
+// Evaluations per timed run: about 4096 samples' worth, so a run lasts a few microseconds and
+// the clock's overhead stays below 1% of it.
+std::size_t evaluations_per_run(std::size_t n) { return std::max<std::size_t>(1, 4096 / n); }
+
+// Times `expr` and `fused` in alternating runs (the order flips each iteration) and reports the
+// ratio of their total times.
+template <typename Expr, typename Fused>
+void paired(benchmark::State& state, Batch& b, Expr expr, Fused fused) {
+  using clock = std::chrono::steady_clock;
+  const std::size_t runs = evaluations_per_run(b.np + b.nn);
+  const auto timed = [&](auto& f) {
+    const auto start = clock::now();
+    for (std::size_t r = 0; r < runs; ++r) {
+      float value = f(b);
+      benchmark::DoNotOptimize(value);
+      clobber(b);
+    }
+    return std::chrono::duration<double>(clock::now() - start).count();
+  };
+  double expr_seconds = 0, fused_seconds = 0;
+  bool expr_first = true;
+  for (auto _ : state) {
+    if (expr_first) {
+      expr_seconds += timed(expr);
+      fused_seconds += timed(fused);
+    } else {
+      fused_seconds += timed(fused);
+      expr_seconds += timed(expr);
+    }
+    expr_first = !expr_first;
+  }
+  state.counters["ratio"] = expr_seconds / fused_seconds;
+  state.counters["expr_ns"] = 1e9 * expr_seconds / static_cast<double>(state.iterations() * runs);
+  state.counters["fused_ns"] = 1e9 * fused_seconds / static_cast<double>(state.iterations() * runs);
+}
+
+void BM_IwreLoss_ExprOverFused(benchmark::State& state) {
+  Batch b(static_cast<std::size_t>(state.range(0)));
+  paired(state, b, iwre_expr, iwre_fused);
+}
+
+void BM_GailLoss_ExprOverFused(benchmark::State& state) {
+  Batch b(static_cast<std::size_t>(state.range(0)));
+  paired(state, b, gail_expr, gail_fused);
+}
+
 }  // namespace
 
 BENCHMARK(BM_IwreLoss_Expr)->Arg(256)->Arg(4096)->Arg(1 << 20);
@@ -274,3 +333,5 @@ BENCHMARK(BM_IwreLoss_Naive)->Arg(256)->Arg(4096)->Arg(1 << 20);
 BENCHMARK(BM_GailLoss_Expr)->Arg(256)->Arg(4096)->Arg(1 << 20);
 BENCHMARK(BM_GailLoss_Fused)->Arg(256)->Arg(4096)->Arg(1 << 20);
 BENCHMARK(BM_GailLoss_Naive)->Arg(256)->Arg(4096)->Arg(1 << 20);
+BENCHMARK(BM_IwreLoss_ExprOverFused)->Arg(256)->Arg(4096)->Arg(1 << 20);
+BENCHMARK(BM_GailLoss_ExprOverFused)->Arg(256)->Arg(4096)->Arg(1 << 20);

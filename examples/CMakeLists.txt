@@ -109,8 +109,12 @@ if(HOIL_BUILD_TESTS)
   set(mujoco_dir ${CMAKE_CURRENT_BINARY_DIR}/example_mujoco_reacher)
   set(mujoco_brief --task Reacher --steps 4096 --expert-steps 4096 --pi1-steps 2048 --episodes 3 --eval-every 4096
                    --eval-episodes 2 --work ${mujoco_dir})
+  # A work folder left by an earlier build with other settings would be refused, so start empty.
+  add_test(NAME example_mujoco_fresh
+           COMMAND ${CMAKE_COMMAND} -E rm -rf ${mujoco_dir} ${CMAKE_CURRENT_BINARY_DIR}/example_mujoco_swimmer)
+  set_tests_properties(example_mujoco_fresh PROPERTIES FIXTURES_SETUP mujoco_fresh)
   add_test(NAME example_mujoco_reacher_iwre COMMAND hoil-mujoco ${mujoco_brief} --algo iwre --out ${mujoco_dir}/iwre-1)
-  set_tests_properties(example_mujoco_reacher_iwre PROPERTIES FIXTURES_SETUP mujoco_reacher
+  set_tests_properties(example_mujoco_reacher_iwre PROPERTIES FIXTURES_REQUIRED mujoco_fresh FIXTURES_SETUP mujoco_reacher
                        PASS_REGULAR_EXPRESSION "done: iwre on Reacher, final eval return")
   add_test(NAME example_mujoco_reacher_gail_reuses COMMAND hoil-mujoco ${mujoco_brief} --algo gail --out ${mujoco_dir}/gail-1)
   set_tests_properties(example_mujoco_reacher_gail_reuses PROPERTIES FIXTURES_REQUIRED mujoco_reacher
@@ -208,6 +212,11 @@ if(HOIL_BUILD_TESTS)
   add_test(NAME example_plot_png COMMAND ${CMAKE_COMMAND} -E md5sum ${sweep_dir}/plots/curves-Reacher-budget-0.1.png
                                                                     ${sweep_dir}/plots/tsne-Reacher.png ${sweep_dir}/plots/tsne-Reacher.csv)
   set_tests_properties(example_plot_png PROPERTIES FIXTURES_REQUIRED sweep_plotted)
+  # Over seeds, the table gives the sample standard deviation: 10 and 30 are 20 ± 14.1, not ± 10.
+  add_test(NAME example_plot_sample_std
+           COMMAND ${HOIL_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/sweep/hoil_plot.py --results ${PROJECT_SOURCE_DIR}/tests/sweep/two_seeds
+                   --out ${CMAKE_CURRENT_BINARY_DIR}/two_seeds_plots --tsne-points 0)
+  set_tests_properties(example_plot_sample_std PROPERTIES PASS_REGULAR_EXPRESSION "\\| Swimmer \\| iwre \\| 0.1 \\| 2 \\| 20.0 ± 14.1 \\|")
   # A refusal: the message (PASS_REGULAR_EXPRESSION ignores the exit status) and, as NAME_status,
   # a non-zero exit status.
   function(hoil_refusal_test name message)

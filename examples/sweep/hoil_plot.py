@@ -5,7 +5,7 @@
 
 reads RESULTS/results.csv (one row per run) and RESULTS/curves.csv (every evaluation of every
 run), both written by hoil_sweep.py, and writes PNG files into --out:
-  curves-TASK-budget-B.png  eval return against env steps, mean +- std over seeds per algorithm
+  curves-TASK-budget-B.png  eval return against env steps, mean +- sample std over seeds per algorithm
                             (paper figure 4), with the expert's and pi_1's returns as lines;
   budget-TASK.png           final return against the query budget ratio per algorithm, when the
                             sweep has more than one budget (appendix, budget figure);
@@ -16,7 +16,7 @@ run), both written by hoil_sweep.py, and writes PNG files into --out:
                             hoil_tsne.py), from the task's work folder and each algorithm's first
                             finished cell (lowest budget, lowest seed) that wrote occupancy.h5;
                             --tsne-points 0 leaves it out.
-It prints the results as a Markdown table (final return mean +- std over seeds, share of the
+It prints the results as a Markdown table (final return mean +- sample std over seeds, share of the
 expert's return, query ratio, wall time) and writes it to OUT/table.md. A missing or malformed
 CSV file stops it with a message naming the file, the line and the column (exit status 2).
 Needs Debian's python3-matplotlib and python3-numpy (/usr/bin/python3), and python3-h5py for the t-SNE.
@@ -76,27 +76,36 @@ def read_table(path, required, numeric, present):
 
 
 def mean_std(values):
+    """Mean and sample standard deviation (n - 1) of the non-NaN values; the std of one value is NaN."""
     values = [v for v in values if not math.isnan(v)]
     if not values:
         return math.nan, math.nan
     m = sum(values) / len(values)
-    return m, math.sqrt(sum((v - m) ** 2 for v in values) / len(values))
+    if len(values) == 1:
+        return m, math.nan
+    return m, math.sqrt(sum((v - m) ** 2 for v in values) / (len(values) - 1))
+
+
+def mean_pm_std(values):
+    m, s = mean_std(values)
+    return f"{m:.1f}" if math.isnan(s) else f"{m:.1f} ± {s:.1f}"
 
 
 def table(results):
     groups = defaultdict(list)
     for r in results:
         groups[(r["task"], r["algo"], r["budget"])].append(r)
-    lines = ["| task | algo | budget | seeds | final return (mean ± std) | % expert | query ratio | wall s |",
+    lines = ["| task | algo | budget | seeds | final return (mean ± sample std) | % expert | query ratio | wall s |",
              "|---|---|---|---|---|---|---|---|"]
     for (task, algo, budget), rows in sorted(groups.items()):
-        final, spread = mean_std([r["final_return_mean"] for r in rows])
+        finals = [r["final_return_mean"] for r in rows]
+        final, _ = mean_std(finals)
         expert, _ = mean_std([r["expert_return_mean"] for r in rows])
         # A share of the expert's return means something only where returns are positive (not Reacher).
         share = f"{100 * final / expert:.1f}" if expert > 0 and final >= 0 else "n/a"
         ratio, _ = mean_std([r["query_ratio"] for r in rows])
         wall, _ = mean_std([r["wall_seconds"] for r in rows])
-        lines.append(f"| {task} | {algo} | {budget:g} | {len(rows)} | {final:.1f} ± {spread:.1f} | {share} | "
+        lines.append(f"| {task} | {algo} | {budget:g} | {len(rows)} | {mean_pm_std(finals)} | {share} | "
                      f"{ratio:.3f} | {wall:.0f} |")
     return "\n".join(lines) + "\n"
 
@@ -116,7 +125,8 @@ def band(np, per_seed):
     end = min(max(steps) for steps, _ in per_seed.values())
     grid = np.array(sorted({x for steps, _ in per_seed.values() for x in steps if start <= x <= end}))
     stacked = np.array([np.interp(grid, steps, values) for steps, values in per_seed.values()])
-    return grid, stacked.mean(axis=0), stacked.std(axis=0)
+    spread = stacked.std(axis=0, ddof=1) if len(per_seed) > 1 else np.zeros(len(grid))
+    return grid, stacked.mean(axis=0), spread
 
 
 def save(plt, fig, path, written):
@@ -160,7 +170,7 @@ def plot_budgets(plt, results, out):
             points = []
             for budget in sorted({r["budget"] for r in rows if r["algo"] == algo}, key=float):
                 m, s = mean_std([r["final_return_mean"] for r in rows if r["algo"] == algo and r["budget"] == budget])
-                points.append((float(budget), m, s))
+                points.append((float(budget), m, 0.0 if math.isnan(s) else s))  # no bar for one seed
             xs, ms, ss = zip(*points)
             ax.errorbar(xs, ms, yerr=ss, marker="o", capsize=3, label=algo)
         ax.set(title=f"{task}: final return against query budget", xlabel="query budget (ratio of π2's samples)",

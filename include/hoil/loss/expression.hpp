@@ -246,25 +246,33 @@ public:
 private:
   using evaluators = detail::evaluator_pack<typename Terms::evaluator...>;
 
+  using gradient_buffers = std::array<scalar*, detail::layout<Terms...>::slot_count>;
+
   template <std::size_t C>
-  static void run_component(evaluators& work,
-                            const std::array<scalar*, detail::layout<Terms...>::slot_count>& gradients) {
+  static void run_component(evaluators& work, const gradient_buffers& gradients) {
     using L = detail::layout<Terms...>;
     if constexpr (L::component[C] == C) {
       const std::size_t n = work.template get<L::term_of[C]>().template segment_size<L::segment_of[C]>();
-      detail::for_each_block(n, [&](const block_range& r) {
-        detail::gradient_sink<scalar, L::slot_count> sink{gradients, r};
-        [&]<std::size_t... G>(std::index_sequence<G...>) {
-          (
-              [&] {
-                if constexpr (L::component[G] == C) {
-                  work.template get<L::term_of[G]>().template step<L::segment_of[G]>(r, sink);
-                }
-              }(),
-              ...);
-        }(std::make_index_sequence<L::count>{});
-      });
+      detail::for_each_block(n, [&](const block_range& r) { run_block<C>(work, gradients, r); });
     }
+  }
+
+  // One block of component C: every segment of C steps through it. Flattened (block.hpp): with
+  // the segments' steps left out of line, GAIL's loss at 256 samples took about 1.11 of the
+  // hand-written loop's time, flattened about 1.04 (hoil_bench_losses, BM_GailLoss_ExprOverFused).
+  template <std::size_t C>
+  HOIL_LOSS_FLATTEN static void run_block(evaluators& work, const gradient_buffers& gradients, const block_range& r) {
+    using L = detail::layout<Terms...>;
+    detail::gradient_sink<scalar, L::slot_count> sink{gradients, r};
+    [&]<std::size_t... G>(std::index_sequence<G...>) {
+      (
+          [&] {
+            if constexpr (L::component[G] == C) {
+              work.template get<L::term_of[G]>().template step<L::segment_of[G]>(r, sink);
+            }
+          }(),
+          ...);
+    }(std::make_index_sequence<L::count>{});
   }
 
   std::tuple<Terms...> terms_;

@@ -174,7 +174,7 @@ struct rejection_term {
     }
 
     template <std::size_t S, typename Sink>
-    HOIL_LOSS_FLATTEN void step(const block_range& r, Sink& sink) {  // flattened: see reduce()
+    void step(const block_range& r, Sink& sink) {  // inlined into the expression's flattened block
       auto& s = segments_.template get<S>();
       s.loss.load(r);
       s.logits.load(r);
