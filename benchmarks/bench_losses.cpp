@@ -3,9 +3,9 @@
 //   IwreLoss: the D2/g2 objective, eqs. 9 + 17 (weighted BCE on the initial data, BCE on pi_2's
 //             samples, rejection loss over both with the coverage of eq. 18).
 //   GailLoss: GAIL's discriminator, eq. 1 (unweighted BCE, positives vs negatives).
-//   *_ExprOverFused: the two timed alternately in short runs within each iteration, so that a
-//             neighbour's load on this shared machine slows both alike; its counter `ratio` is
-//             Expr's time over Fused's, the figure the 1.05 target is about.
+//   *_ExprOverFused: Expr and Fused timed alternately in short runs within each iteration, so
+//             that a neighbour's load on a shared machine slows both alike; the counter `ratio`
+//             is Expr's time over Fused's (with `expr_ns` and `fused_ns` per evaluation).
 // n is the batch size, half positives, half negatives. Bytes count each input read once and each
 // gradient written once: IWRE 20 B per positive (z1, z2, s in; dz2, ds out) and 16 B per
 // negative; GAIL 8 B per sample.
@@ -279,8 +279,8 @@ void BM_GailLoss_Naive(benchmark::State& state) {
 
 // ---- Expr against Fused, paired ----
 
-// Evaluations per timed run: about 4096 samples' worth, so a run lasts a few microseconds and
-// the clock's overhead stays below 1% of it.
+// Evaluations per timed run: about 4096 samples' worth (at least one), so that even at 256
+// samples a run lasts over 10 microseconds and the clock's overhead stays below 1% of it.
 std::size_t evaluations_per_run(std::size_t n) { return std::max<std::size_t>(1, 4096 / n); }
 
 // Times `expr` and `fused` in alternating runs (the order flips each iteration) and reports the

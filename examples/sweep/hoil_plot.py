@@ -87,6 +87,7 @@ def mean_std(values):
 
 
 def mean_pm_std(values):
+    """'mean ± std' for the table, or the mean alone where there is one value."""
     m, s = mean_std(values)
     return f"{m:.1f}" if math.isnan(s) else f"{m:.1f} ± {s:.1f}"
 
