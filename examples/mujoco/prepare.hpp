@@ -90,7 +90,7 @@ Prepared prepare(const MujocoOptions& o) {
                                 {"expert_steps", expert_steps},
                                 {"expert_reward_scaling", ppo_defaults(Task::name).normalize_rewards},
                                 {"pi1_steps", pi1_steps},
-                                {"pi1_discriminator", discriminator_settings_json(GailRun{}.discriminator)},
+                                {"pi1_discriminator", discriminator_settings_json(single_view_gail_discriminator())},
                                 {"episodes", o.episodes}});
 
   // Cached datasets are checked (task, views, shapes, seal) before anything trains.
@@ -135,7 +135,7 @@ Prepared prepare(const MujocoOptions& o) {
   using Pi1 = typename GailOnView<Task, ExpertSide>::Learner;
   using Pi1Env = typename GailOnView<Task, ExpertSide>::Env;
   auto pi1 = std::make_shared<Pi1>(std::vector<Pi1Env>(1), process::instances(demos, View::expert),
-                                   learner_ppo_defaults(Task::name), GailRun{}.discriminator, pi1_seed, 1);
+                                   learner_ppo_defaults(Task::name), single_view_gail_discriminator(), pi1_seed, 1);
   pi1->agent().load_policy(pi1_dir / "policy");
 
   // The initial data: pi_1's episodes with both views.

@@ -60,6 +60,7 @@ void fractions_outside_the_range_are_refused() {
   HOIL_CHECK_THROWS(invalid_argument, classifier.set_learning_rate_fraction(-0.1), "fraction -0.1");
   HOIL_CHECK_THROWS(invalid_argument, classifier.set_learning_rate_fraction(std::numeric_limits<double>::quiet_NaN()),
                     "fraction nan");
+  HOIL_CHECK_CLOSE(classifier.learning_rate(), 1e-3, 1e-12, 0);  // a refused fraction changes nothing
   classifier.set_learning_rate_fraction(0.25);
   HOIL_CHECK_CLOSE(classifier.learning_rate(), 0.25e-3, 1e-12, 0);
 }

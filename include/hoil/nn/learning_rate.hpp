@@ -7,6 +7,8 @@
 #include <cmath>
 #include <cstdint>
 
+#include "hoil/core/error.hpp"
+
 namespace hoil::nn {
 
 struct ConstantRate {
@@ -33,6 +35,12 @@ struct ProgressDecay {
   static constexpr const char* name = "progress";
   double fraction = 1.0;
   [[nodiscard]] double rate(double base, std::uint64_t) const noexcept { return base * fraction; }
+  void set_fraction(double f) {
+    if (!(f >= 0 && f <= 1)) {
+      throw invalid_argument(hoil::detail::concat("hoil::nn: learning-rate fraction ", f, " is outside [0, 1]"));
+    }
+    fraction = f;
+  }
 };
 
 // base * gamma^step.

@@ -76,7 +76,7 @@ public:
   rl::PpoIteration iterate() {
     const rl::PpoIteration report = agent_.iterate([this](auto& rollout) { reward(rollout); });
     if (++iterations_ % settings_.discriminator_every == 0) {
-      if (settings_.decay_learning_rate) optimizer_.schedule().fraction = remaining_fraction(agent_.env_steps(), total_env_steps_);
+      if (settings_.decay_learning_rate) optimizer_.schedule().set_fraction(remaining_fraction(agent_.env_steps(), total_env_steps_));
       update_discriminator();
     }
     return report;

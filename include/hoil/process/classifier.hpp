@@ -21,7 +21,6 @@
 #include <vector>
 
 #include "hoil/core/archive.hpp"
-#include "hoil/core/error.hpp"
 #include "hoil/core/matrix.hpp"
 #include "hoil/core/network.hpp"
 #include "hoil/nn/adam.hpp"
@@ -96,13 +95,7 @@ public:
 
   // The next learn() steps at this fraction of the base learning rate (1 until set); the HOIL
   // learners lower it with training progress (DiscriminatorSettings::decay_learning_rate).
-  void set_learning_rate_fraction(double fraction) {
-    if (!(fraction >= 0 && fraction <= 1)) {
-      throw invalid_argument(hoil::detail::concat("hoil::process::Classifier: learning-rate fraction ", fraction,
-                                                  " is outside [0, 1]"));
-    }
-    optimizer_.schedule().fraction = fraction;
-  }
+  void set_learning_rate_fraction(double fraction) { optimizer_.schedule().set_fraction(fraction); }
   [[nodiscard]] double learning_rate() const noexcept { return optimizer_.current_learning_rate(); }
 
   [[nodiscard]] Net& network() noexcept { return net_; }

@@ -2,13 +2,13 @@
 // the paper's appendix where it gives a value; the others say why they are what they are.
 #pragma once
 
-#include <algorithm>
 #include <cstddef>
 #include <cstdint>
 #include <optional>
 
 #include "hoil/loss/importance_weights.hpp"
 #include "hoil/loss/rejection.hpp"
+#include "hoil/nn/learning_rate.hpp"
 #include "hoil/process/behaviour_cloning.hpp"
 #include "hoil/process/diagnostics.hpp"
 #include "hoil/process/query_budget.hpp"
@@ -34,9 +34,9 @@ struct DiscriminatorSettings {
   bool decay_learning_rate = true;
 };
 
-// 1 - done / total, in [0, 1]: the share of a run still ahead.
+// 1 - done / total, in [0, 1]: the share of a run still ahead (PPO's linear decay to zero).
 [[nodiscard]] inline double remaining_fraction(std::uint64_t done, std::uint64_t total) noexcept {
-  return 1.0 - std::min(1.0, double(done) / double(std::max<std::uint64_t>(1, total)));
+  return nn::LinearDecay{.total_steps = total}.rate(1.0, done);
 }
 
 struct LearnerSettings {
