@@ -251,6 +251,29 @@ if(HOIL_BUILD_TESTS)
                     ${sweep_tiny} --eval-every 4096)
   set_tests_properties(example_sweep_other_settings example_sweep_other_settings_status PROPERTIES
                        FIXTURES_REQUIRED sweep_resumed)
+  # The same runner over hoil-atari (found by its --list-games): cells of a built-in game, no work
+  # folder, then plotted; a name that is not one of its games is refused before anything runs.
+  set(sweep_arcade_dir ${CMAKE_CURRENT_BINARY_DIR}/example_sweep_arcade)
+  set(sweep_arcade ${HOIL_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/sweep/hoil_sweep.py --binary $<TARGET_FILE:hoil-atari>
+                   --results ${sweep_arcade_dir} --algos iwre,ppo --seeds 1 --steps 4096 --jobs 2)
+  add_test(NAME example_sweep_arcade_fresh COMMAND ${CMAKE_COMMAND} -E rm -rf ${sweep_arcade_dir})
+  set_tests_properties(example_sweep_arcade_fresh PROPERTIES FIXTURES_SETUP sweep_arcade_fresh)
+  add_test(NAME example_sweep_arcade COMMAND ${sweep_arcade} --tasks dodge
+                                             -- --episodes 2 --pretrain-epochs 1 --eval-every 4096 --eval-episodes 1)
+  set_tests_properties(example_sweep_arcade PROPERTIES FIXTURES_REQUIRED sweep_arcade_fresh FIXTURES_SETUP sweep_arcade_done
+                       PASS_REGULAR_EXPRESSION "2 of 2 cells finished; wrote .*results.csv")
+  add_test(NAME example_plot_arcade COMMAND ${HOIL_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/sweep/hoil_plot.py --results ${sweep_arcade_dir})
+  set_tests_properties(example_plot_arcade PROPERTIES FIXTURES_REQUIRED sweep_arcade_done
+                       PASS_REGULAR_EXPRESSION "\\| dodge \\| iwre \\| 0.1 \\| 1 \\|.*wrote .*table.md and 2 PNG files: curves-dodge-budget-0.1.png, hon-dodge-iwre-budget-0.1.png")
+  # A grid of one of those cells still gathers the other into the tree's CSVs.
+  add_test(NAME example_sweep_gathers_earlier_grids
+           COMMAND ${sweep_arcade} --tasks dodge --algos iwre --gather -- --episodes 2 --pretrain-epochs 1 --eval-every 4096 --eval-episodes 1)
+  set_tests_properties(example_sweep_gathers_earlier_grids PROPERTIES FIXTURES_REQUIRED sweep_arcade_done
+                       PASS_REGULAR_EXPRESSION "1 of 1 cells finished \\(and 1 of earlier grids in .*example_sweep_arcade\\)")
+  hoil_refusal_test(example_sweep_unknown_game "--tasks: 'pong' is not a game of hoil-atari \\(it offers bricks, dodge, climb\\)"
+                    ${sweep_arcade} --tasks dodge,pong)
+  hoil_refusal_test(example_sweep_arcade_expert "--algos: hoil-atari's 'expert' scores the scripted expert and trains nothing"
+                    ${sweep_arcade} --tasks dodge --algos iwre,expert)
   # The job array: its script parses, a cell outside the grid is refused, and its cells, run one by
   # one as its tasks would, then gathered, give the sequential sweep's results.
   set(sweep_script ${HOIL_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/sweep/hoil_sweep.py --binary $<TARGET_FILE:hoil-mujoco>)

@@ -119,6 +119,29 @@ inline nlohmann::json training_summary(const TrainingResult& r, std::uint64_t en
           {"best_env_steps", r.best_env_steps}};
 }
 
+// The fields of a learner's summary.json that hoil-sweep gathers into results.csv, the same in
+// hoil-mujoco and hoil-atari so that one runner and one plotting script serve both: the run's
+// names, its throughput, the expert's and pi_1's returns beside its final one, and its queries.
+inline nlohmann::json comparison_summary(std::string_view task, std::string_view algo, std::uint64_t seed,
+                                         const TrainingResult& r, std::uint64_t env_steps, double expert_return,
+                                         double pi1_return, std::uint64_t queries) {
+  const double steps = double(env_steps);
+  return {{"task", task},
+          {"algo", algo},
+          {"seed", seed},
+          {"env_steps", env_steps},
+          {"wall_seconds", r.wall_seconds},
+          {"env_steps_per_second", steps / r.wall_seconds},
+          {"expert_return_mean", expert_return},
+          {"pi1_return_mean", pi1_return},
+          {"final_return_mean", r.last.mean},
+          {"final_return_std", r.last.std},
+          {"best_return_mean", r.best.mean},
+          {"best_env_steps", r.best_env_steps},
+          {"queries", queries},
+          {"query_ratio", steps > 0 ? double(queries) / steps : 0.0}};
+}
+
 // The metrics.csv of a HOIL learner: the TrainingLoop's columns, then the queries so far and
 // the last H/O/N figures (accuracy and ratio of each region; empty until diagnostics ran).
 inline constexpr const char* learner_metrics_header =

@@ -158,21 +158,16 @@ int run_hoil(const AtariOptions& o) {
     const TrainingResult r = loop.run(o.steps, evaluations, o.out / "metrics.csv", learner_metrics_header, [&] { return learner.finished(); });
     learner.save_policy(o.out / "policy_final");
     const Statistics expert_score = statistics(play_expert<Game>(o.eval_episodes, evaluations.seed).scores);
-    typename Game::Expert pi1_player(Rng::derive(o.data_seed, 5).next(), o.pi1_epsilon);
-    const Statistics pi1_score = statistics(play<Game>([&](const arcade::RamBytes& ram) { return pi1_player.act(ram); },
-                                                       o.eval_episodes, evaluations.seed).scores);
-    nlohmann::json summary = training_summary(r, learner.env_steps(), o.eval_episodes);
+    const Statistics pi1_score = statistics(play_pi1<Game>(o.data_seed, o.pi1_epsilon, o.eval_episodes, evaluations.seed).scores);
+    // A game's "return" is its score over whole games, as in the paper's Atari tables.
+    nlohmann::json summary = comparison_summary(Game::name, Algorithm::name, o.seed, r, learner.env_steps(),
+                                                expert_score.mean, pi1_score.mean, learner.queries());
     summary.update({
-        {"game", Game::name},
-        {"algo", Algorithm::name},
-        {"seed", o.seed},
         {"data_seed", o.data_seed},
         {"budget", o.budget},
-        {"queries", learner.queries()},
+        {"eval_episodes", o.eval_episodes},
         {"total_wall_seconds", seconds()},
-        {"expert_score_mean", expert_score.mean},
-        {"expert_score_std", expert_score.std},
-        {"pi1_score_mean", pi1_score.mean},
+        {"expert_return_std", expert_score.std},
         {"pi1_epsilon", o.pi1_epsilon},
         {"score_ratio", r.last.mean / expert_score.mean},
         {"demonstrations", {{"episodes", o.episodes}, {"steps", demo_returns.size()}, {"return_per_life", demo.mean}}},

@@ -108,13 +108,13 @@ int run_ppo(const AtariOptions& o) {
       [&] { return agent.evaluate(View(whole_games<Game>()), evaluations.episodes, evaluations.seed); }, o.out,
       o.checkpoint, run_settings);
   const Statistics expert = statistics(play_expert<Game>(o.eval_episodes, evaluations.seed).scores);
-  nlohmann::json summary = training_summary(r, agent.env_steps(), o.eval_episodes);
+  const Statistics pi1 = statistics(play_pi1<Game>(o.data_seed, o.pi1_epsilon, o.eval_episodes, evaluations.seed).scores);
+  nlohmann::json summary = comparison_summary(Game::name, "ppo", o.seed, r, agent.env_steps(), expert.mean, pi1.mean, 0);
   summary.update({
-      {"game", Game::name},
-      {"algo", "ppo"},
-      {"seed", o.seed},
-      {"expert_score_mean", expert.mean},
-      {"expert_score_std", expert.std},
+      {"eval_episodes", o.eval_episodes},
+      {"expert_return_std", expert.std},
+      {"data_seed", o.data_seed},
+      {"pi1_epsilon", o.pi1_epsilon},
       {"score_ratio", r.last.mean / expert.mean},
       {"copies", atari_copies},
       {"threads", o.threads},

@@ -48,6 +48,14 @@ Played play_expert(std::size_t games, std::uint64_t seed) {
   return play<Game>([&](const arcade::RamBytes& ram) { return expert.act(ram); }, games, seed);
 }
 
+// pi_1 (the scripted expert acting at random with probability epsilon), its noise drawn from the
+// data seed, on the games play() would give it: its score beside the learners' in summary.json.
+template <typename Game>
+Played play_pi1(std::uint64_t data_seed, double epsilon, std::size_t games, std::uint64_t seed) {
+  typename Game::Expert pi1(Rng::derive(data_seed, 5).next(), epsilon);
+  return play<Game>([&](const arcade::RamBytes& ram) { return pi1.act(ram); }, games, seed);
+}
+
 inline nlohmann::json environment_settings(const arcade::AtariSettings& s) {
   return {{"frame_skip", s.frame_skip},
           {"noop_max", s.noop_max},

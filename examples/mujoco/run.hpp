@@ -101,26 +101,14 @@ int run_learner(const MujocoOptions& o, const Prepared& prepared) {
   std::optional<double> occupancy_return;
   if (o.occupancy_episodes > 0 && o.group->leader()) occupancy_return = record_occupancy<Task, Algorithm>(learner, o);
 
-  const double steps = double(learner.env_steps());
-  nlohmann::json summary = {{"task", Task::name},
-                            {"algo", Algorithm::name},
-                            {"seed", o.seed},
-                            {"data_seed", o.data_seed},
-                            {"env_steps", learner.env_steps()},
-                            {"wall_seconds", r.wall_seconds},
-                            {"env_steps_per_second", steps / r.wall_seconds},
-                            {"ranks", ranks},
-                            {"seconds_in_collectives", o.group->seconds_in_collectives()},
-                            {"expert_return_mean", prepared.expert_return},
-                            {"pi1_return_mean", prepared.pi1_return},
-                            {"final_return_mean", r.last.mean},
-                            {"final_return_std", r.last.std},
-                            {"best_return_mean", r.best.mean},
-                            {"eval_episodes", o.eval_episodes},
-                            {"queries", learner.queries()},
-                            {"query_ratio", steps > 0 ? double(learner.queries()) / steps : 0.0},
-                            {"settings", learner_settings_json(settings)},
-                            {"command_line", o.command_line}};
+  nlohmann::json summary = comparison_summary(Task::name, Algorithm::name, o.seed, r, learner.env_steps(),
+                                              prepared.expert_return, prepared.pi1_return, learner.queries());
+  summary.update({{"data_seed", o.data_seed},
+                  {"ranks", ranks},
+                  {"seconds_in_collectives", o.group->seconds_in_collectives()},
+                  {"eval_episodes", o.eval_episodes},
+                  {"settings", learner_settings_json(settings)},
+                  {"command_line", o.command_line}});
   summary["occupancy_episodes"] = occupancy_return ? o.occupancy_episodes : 0;
   if (occupancy_return) summary["occupancy_return_mean"] = *occupancy_return;
   std::ofstream(o.out / "summary.json") << summary.dump(2) << '\n';

@@ -1,13 +1,18 @@
 #!/usr/bin/python3
-"""hoil-sweep: a grid of hoil-mujoco runs (tasks x algorithms x seeds x budgets) as parallel
-processes, resumable, with one combined CSV; on one machine, under MPI or as a Slurm job array.
+"""hoil-sweep: a grid of hoil-mujoco or hoil-atari runs (tasks x algorithms x seeds x budgets) as
+parallel processes, resumable, with one combined CSV; on one machine, under MPI or as a Slurm job array.
 
   hoil_sweep.py --binary build/release/examples/hoil-mujoco --results results \\
       --tasks Hopper,Swimmer --algos iwre,gail,iw --seeds 1,2,3 --budgets 0.1 --steps 1000000
+  hoil_sweep.py --binary build/release/examples/hoil-atari --results results \\
+      --tasks bricks,dodge,climb --algos iwre,gail,ppo --seeds 1,2,3 --steps 2000000
 
 Each cell runs `hoil-mujoco --task T --algo A --seed S --budget B --steps N --out CELL --work WORK`
 with CELL = RESULTS/T/A/budget-B/seed-S and WORK = RESULTS/T/work (the task's cached expert,
-demonstrations, pi_1 and initial data, shared by its cells). A cell is finished when its
+demonstrations, pi_1 and initial data, shared by its cells). A --binary that answers --list-games
+is hoil-atari: its tasks are the built-in games it lists, and a cell runs `hoil-atari --game T
+--algo A --seed S --budget B --steps N --out CELL` (it makes its data in memory: no work folder).
+A cell is finished when its
 summary.json holds a final return; finished cells are skipped, and a cell stopped part-way
 continues from its checkpoint (--resume), so an interrupted sweep resumes where it stopped (a
 finished cell whose recorded command differs from this sweep's stops it before anything runs).
@@ -16,6 +21,7 @@ folder is not prepared, one of its cells prepares it and the others wait. Each c
 goes to CELL/log.txt and its outcome to CELL/sweep.json. At the end RESULTS/results.csv holds one
 row per finished cell (its summary) and RESULTS/curves.csv every evaluation of every finished cell
 (its metrics.csv), both with the cell's task, algo, budget and seed first; hoil_plot.py draws them.
+They cover the whole results tree: this grid's cells, then those that earlier grids left there.
 Exit status: 0 when every cell finished, 1 when some failed (named on stderr), 2 for bad input.
 
 Under MPI, `mpirun -np N /usr/bin/python3 hoil_sweep.py ...` (Open MPI, or MPICH; no mpi4py: the
@@ -132,9 +138,30 @@ def detect_launch():
     return Launch(rank, size, "/".join(shared) if shared else uuid.uuid4().hex)
 
 
+class Driver(NamedTuple):
+    """What --binary is: hoil-mujoco (tasks by --task, a shared work folder per task) or hoil-atari
+    (built-in games by --game, data made in memory by each cell)."""
+    name: str
+    task_option: str
+    shared_work: bool
+    tasks: tuple = ()  # the names the binary offers, when it lists them
+
+
+def detect_driver(binary):
+    """hoil-atari answers --list-games with its games' names; hoil-mujoco refuses the option."""
+    try:
+        listed = subprocess.run([str(binary), "--list-games"], capture_output=True, text=True, timeout=60,
+                                env=cell_environment())
+    except (OSError, subprocess.TimeoutExpired) as e:
+        fail(f"--binary {binary} does not run: {e}")
+    if listed.returncode == 0 and listed.stdout.split():
+        return Driver("hoil-atari", "--game", False, tuple(listed.stdout.split()))
+    return Driver("hoil-mujoco", "--task", True)
+
+
 class Cell:
-    def __init__(self, task, algo, budget, seed, results):
-        self.task, self.algo, self.budget, self.seed = task, algo, budget, seed
+    def __init__(self, task, algo, budget, seed, results, driver):
+        self.task, self.algo, self.budget, self.seed, self.driver = task, algo, budget, seed, driver
         self.folder = results / task / algo / budget_name(budget) / f"seed-{seed}"
         self.work = results / task / "work"
 
@@ -143,7 +170,7 @@ class Cell:
 
     def prepared(self):
         # initial.h5 is the last thing hoil-mujoco prepares (prepare.json comes first), renamed into place.
-        return (self.work / "initial.h5").exists()
+        return not self.driver.shared_work or (self.work / "initial.h5").exists()
 
     def summary(self):
         """The cell's summary if it finished, else None (missing, partly written or foreign)."""
@@ -174,8 +201,9 @@ class Cell:
         return None if words[1:] == wanted.split(" ") else recorded
 
     def command(self, binary, steps, extra):
-        return [str(binary), "--task", self.task, "--algo", self.algo, "--seed", str(self.seed), "--budget",
-                f"{self.budget:g}", "--steps", str(steps), "--out", str(self.folder), "--work", str(self.work)] + extra
+        work = ["--work", str(self.work)] if self.driver.shared_work else []
+        return [str(binary), self.driver.task_option, self.task, "--algo", self.algo, "--seed", str(self.seed),
+                "--budget", f"{self.budget:g}", "--steps", str(steps), "--out", str(self.folder)] + work + extra
 
 
 def wait_until(remaining, timeout):
@@ -280,6 +308,21 @@ def read_metrics(path):
         return list(csv.DictReader(f))
 
 
+def earlier_cells(results, cells, driver):
+    """The cells of the results tree outside this grid (an earlier grid's), in name order."""
+    grid = {c.folder for c in cells}
+    found = []
+    for folder in sorted(results.glob("*/*/budget-*/seed-*")):
+        task, algo, budget, seed = folder.relative_to(results).parts
+        try:
+            cell = Cell(task, algo, float(budget[len("budget-"):]), int(seed[len("seed-"):]), results, driver)
+        except ValueError:
+            continue
+        if cell.folder == folder and folder not in grid:
+            found.append(cell)
+    return found
+
+
 def write_combined(results, cells):
     """results.csv and curves.csv from the finished cells, written whole and renamed into place."""
     rows, curves, curve_fields = [], [], []
@@ -308,9 +351,14 @@ def write_combined(results, cells):
 
 
 def report_combined(results, cells, failed, what="failed"):
-    """Writes the CSVs and names the cells that did not finish; the exit status."""
-    finished = write_combined(results, cells)
-    print(f"hoil-sweep: {finished} of {len(cells)} cells finished; wrote {results / 'results.csv'} and "
+    """Writes the CSVs, over this grid's finished cells and those of earlier grids in the same tree,
+    and names this grid's cells that did not finish; the exit status."""
+    earlier = earlier_cells(results, cells, cells[0].driver)
+    written = write_combined(results, cells + earlier)
+    finished = sum(1 for c in cells if c.summary() is not None)
+    more = written - finished
+    also = f" (and {more} of earlier grids in {results})" if more else ""
+    print(f"hoil-sweep: {finished} of {len(cells)} cells finished{also}; wrote {results / 'results.csv'} and "
           f"{results / 'curves.csv'}", flush=True)
     if failed:
         print(f"hoil-sweep: {what} cells: " + ", ".join(c.name() for c in failed), file=sys.stderr)
@@ -393,9 +441,9 @@ def parse_arguments():
     description, _, epilog = __doc__.partition("\n\n")
     p = argparse.ArgumentParser(description=description, epilog=epilog,
                                 formatter_class=argparse.RawDescriptionHelpFormatter)
-    p.add_argument("--binary", required=True, type=Path, help="the hoil-mujoco executable")
+    p.add_argument("--binary", required=True, type=Path, help="the hoil-mujoco or hoil-atari executable")
     p.add_argument("--results", required=True, type=Path, help="the results tree")
-    p.add_argument("--tasks", required=True, help="comma-separated, e.g. Hopper,Swimmer")
+    p.add_argument("--tasks", required=True, help="comma-separated, e.g. Hopper,Swimmer (hoil-atari: games, e.g. bricks,dodge)")
     p.add_argument("--algos", required=True, help="comma-separated, e.g. iwre,gail,iw")
     p.add_argument("--seeds", default="1", help="comma-separated integers (default 1)")
     p.add_argument("--budgets", default="0.1", help="comma-separated query budget ratios in (0, 1] (default 0.1)")
@@ -413,7 +461,7 @@ def parse_arguments():
     mode.add_argument("--emit-job-array", type=Path, metavar="FILE",
                       help="run nothing: write a Slurm job-array script with one --cell task per cell")
     p.add_argument("extra", nargs=argparse.REMAINDER,
-                   help="after --: further hoil-mujoco options for every cell (e.g. -- --eval-every 20000)")
+                   help="after --: further options of --binary for every cell (e.g. -- --eval-every 20000)")
     return p.parse_args()
 
 
@@ -432,11 +480,18 @@ def main():
         if not 0 < b <= 1:
             fail(f"--budgets: {b:g} is outside (0, 1]")
     if a.extra and a.extra[0] != "--":
-        fail(f"unexpected argument '{a.extra[0]}'; options for hoil-mujoco go after --")
+        fail(f"unexpected argument '{a.extra[0]}'; options for --binary's runs go after --")
     extra = a.extra[1:]
-    for option in ["--task", "--algo", "--seed", "--budget", "--steps", "--out", "--work"]:
+    for option in ["--task", "--game", "--algo", "--seed", "--budget", "--steps", "--out", "--work"]:
         if any(token == option or token.startswith(option + "=") for token in extra):
             fail(f"{option} is set by the sweep for each cell; do not pass it after --")
+    driver = detect_driver(a.binary)
+    for t in tasks:
+        if driver.tasks and t not in driver.tasks:
+            fail(f"--tasks: '{t}' is not a game of {driver.name} (it offers {', '.join(driver.tasks)})")
+    if driver.name == "hoil-atari" and "expert" in algos:
+        fail("--algos: hoil-atari's 'expert' scores the scripted expert and trains nothing; every cell's row "
+             "already holds the expert's score (expert_return_mean)")
     count = len(tasks) * len(algos) * len(budgets) * len(seeds)
     if a.cell is not None and not 0 <= a.cell < count:
         fail(f"--cell {a.cell} is outside the grid's {count} cells (0 to {count - 1})")
@@ -449,7 +504,7 @@ def main():
     binary = a.binary.resolve()
     if a.emit_job_array:
         return emit_job_array(a.emit_job_array, a, results, binary, extra, count)
-    cells = [Cell(t, al, b, s, results) for t in tasks for al in algos for b in budgets for s in seeds]
+    cells = [Cell(t, al, b, s, results, driver) for t in tasks for al in algos for b in budgets for s in seeds]
     # Pending: unfinished, or finished by this launch. Every process of the launch finds the same
     # cells pending, however far the others have got, so they agree on the shares and the preparers.
     pending = []
