@@ -12,10 +12,10 @@ with CELL = RESULTS/T/A/budget-B/seed-S and WORK = RESULTS/T/work (the task's ca
 demonstrations, pi_1 and initial data, shared by its cells). A --binary that answers --list-games
 is hoil-atari: its tasks are the built-in games it lists, and a cell runs `hoil-atari --game T
 --algo A --seed S --budget B --steps N --out CELL` (it makes its data in memory: no work folder).
-A cell is finished when its
-summary.json holds a final return; finished cells are skipped, and a cell stopped part-way
-continues from its checkpoint (--resume), so an interrupted sweep resumes where it stopped (a
-finished cell whose recorded command differs from this sweep's stops it before anything runs).
+A cell is finished when its summary.json holds a final return; finished cells are skipped, and a
+cell stopped part-way continues from its checkpoint (--resume), so an interrupted sweep resumes
+where it stopped (a finished cell whose recorded command differs from this sweep's stops it
+before anything runs).
 At most --jobs cells run at once (default: the cores this process may use); while a task's work
 folder is not prepared, one of its cells prepares it and the others wait. Each cell's output
 goes to CELL/log.txt and its outcome to CELL/sweep.json. At the end RESULTS/results.csv holds one
