@@ -106,17 +106,23 @@ TrainingResult train_ppo(Agent& agent, std::uint64_t steps, const Evaluations& e
   return r;
 }
 
-// The fields every training summary.json has.
-inline nlohmann::json training_summary(const TrainingResult& r, std::uint64_t env_steps, std::size_t eval_episodes) {
+// A run's steps and wall time, in every summary.json of a training run.
+inline nlohmann::json throughput_summary(const TrainingResult& r, std::uint64_t env_steps) {
   return {{"env_steps", env_steps},
           {"wall_seconds", r.wall_seconds},
-          {"env_steps_per_second", double(env_steps) / r.wall_seconds},
-          {"eval_return_mean", r.last.mean},
-          {"eval_return_std", r.last.std},
-          {"eval_episodes", eval_episodes},
-          {"best_eval_return_mean", r.best.mean},
-          {"best_eval_return_std", r.best.std},
-          {"best_env_steps", r.best_env_steps}};
+          {"env_steps_per_second", double(env_steps) / r.wall_seconds}};
+}
+
+// The fields of an expert's summary.json (hoil-expert).
+inline nlohmann::json training_summary(const TrainingResult& r, std::uint64_t env_steps, std::size_t eval_episodes) {
+  nlohmann::json summary = throughput_summary(r, env_steps);
+  summary.update({{"eval_return_mean", r.last.mean},
+                  {"eval_return_std", r.last.std},
+                  {"eval_episodes", eval_episodes},
+                  {"best_eval_return_mean", r.best.mean},
+                  {"best_eval_return_std", r.best.std},
+                  {"best_env_steps", r.best_env_steps}});
+  return summary;
 }
 
 // The fields of a learner's summary.json that hoil-sweep gathers into results.csv, the same in
@@ -125,21 +131,19 @@ inline nlohmann::json training_summary(const TrainingResult& r, std::uint64_t en
 inline nlohmann::json comparison_summary(std::string_view task, std::string_view algo, std::uint64_t seed,
                                          const TrainingResult& r, std::uint64_t env_steps, double expert_return,
                                          double pi1_return, std::uint64_t queries) {
-  const double steps = double(env_steps);
-  return {{"task", task},
-          {"algo", algo},
-          {"seed", seed},
-          {"env_steps", env_steps},
-          {"wall_seconds", r.wall_seconds},
-          {"env_steps_per_second", steps / r.wall_seconds},
-          {"expert_return_mean", expert_return},
-          {"pi1_return_mean", pi1_return},
-          {"final_return_mean", r.last.mean},
-          {"final_return_std", r.last.std},
-          {"best_return_mean", r.best.mean},
-          {"best_env_steps", r.best_env_steps},
-          {"queries", queries},
-          {"query_ratio", steps > 0 ? double(queries) / steps : 0.0}};
+  nlohmann::json summary = throughput_summary(r, env_steps);
+  summary.update({{"task", task},
+                  {"algo", algo},
+                  {"seed", seed},
+                  {"expert_return_mean", expert_return},
+                  {"pi1_return_mean", pi1_return},
+                  {"final_return_mean", r.last.mean},
+                  {"final_return_std", r.last.std},
+                  {"best_return_mean", r.best.mean},
+                  {"best_env_steps", r.best_env_steps},
+                  {"queries", queries},
+                  {"query_ratio", env_steps > 0 ? double(queries) / double(env_steps) : 0.0}});
+  return summary;
 }
 
 // The metrics.csv of a HOIL learner: the TrainingLoop's columns, then the queries so far and

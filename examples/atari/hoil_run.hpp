@@ -169,7 +169,6 @@ int run_hoil(const AtariOptions& o) {
         {"total_wall_seconds", seconds()},
         {"expert_return_std", expert_score.std},
         {"pi1_epsilon", o.pi1_epsilon},
-        {"score_ratio", r.last.mean / expert_score.mean},
         {"demonstrations", {{"episodes", o.episodes}, {"steps", demo_returns.size()}, {"return_per_life", demo.mean}}},
         {"initial_data", {{"episodes", o.episodes}, {"return_per_life", initial.mean}}},
         {"copies", atari_copies},

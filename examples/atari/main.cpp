@@ -115,7 +115,6 @@ int run_ppo(const AtariOptions& o) {
       {"expert_return_std", expert.std},
       {"data_seed", o.data_seed},
       {"pi1_epsilon", o.pi1_epsilon},
-      {"score_ratio", r.last.mean / expert.mean},
       {"copies", atari_copies},
       {"threads", o.threads},
       {"ranks", settings.communicator.size()},
