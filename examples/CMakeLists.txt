@@ -92,6 +92,13 @@ if(HOIL_BUILD_TESTS)
                    --eval-episodes 1 --checkpoint-every 1024)
   add_test(NAME example_atari_bad_epsilon COMMAND hoil-atari --game climb --algo iwre --pi1-epsilon 1.5 --out ${atari_dir}/unused)
   set_tests_properties(example_atari_bad_epsilon PROPERTIES PASS_REGULAR_EXPRESSION "--pi1-epsilon 1.5 is outside \\[0, 1\\]")
+  # Data that would not fit in --data-memory end the run with a message, not an out-of-memory kill.
+  set(atari_too_much_data hoil-atari --game dodge --algo iwre --data-memory 0.01 --out ${atari_dir}/too_much_data)
+  add_test(NAME example_atari_data_memory COMMAND ${atari_too_much_data})
+  set_tests_properties(example_atari_data_memory PROPERTIES PASS_REGULAR_EXPRESSION
+                       "--episodes 20: the demonstrations would take more than 0.01 GB of memory \\(reached in life 1, after [0-9]+ steps\\); ask for fewer lives")
+  add_test(NAME example_atari_data_memory_status COMMAND ${atari_too_much_data})
+  set_tests_properties(example_atari_data_memory_status PROPERTIES WILL_FAIL TRUE)
   add_test(NAME example_atari_unknown_algo COMMAND hoil-atari --game climb --algo dagger --out ${atari_dir}/unused)
   set_tests_properties(example_atari_unknown_algo PROPERTIES PASS_REGULAR_EXPRESSION "unknown algorithm 'dagger'")
 endif()

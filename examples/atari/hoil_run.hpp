@@ -18,6 +18,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <numeric>
 #include <optional>
 #include <string>
@@ -35,13 +36,37 @@
 
 namespace hoil::examples {
 
+// What the demonstrations and the initial data may take in memory, in bytes: `gigabytes` when
+// positive (--data-memory), else what the machine has available now (Linux's MemAvailable;
+// unlimited where that cannot be read). A frame stack is 28 KB as bytes and 113 KB as floats, so
+// a few hundred long lives fill the machine; past the limit the run stops with a message instead
+// of being killed by the kernel.
+inline double data_memory_limit(double gigabytes) {
+  if (gigabytes > 0) return gigabytes * 1e9;
+  std::ifstream meminfo("/proc/meminfo");
+  std::string key, unit;
+  double kilobytes = 0;
+  while (meminfo >> key >> kilobytes >> unit) {
+    if (key == "MemAvailable:") return kilobytes * 1024;
+  }
+  return std::numeric_limits<double>::infinity();
+}
+
+// The bytes recorded data take until their matrices are built: the views as bytes, then as floats.
+struct DataMemory {
+  double limit;
+  double used = 0;
+};
+
 // Episodes of the training environment (an episode ends with a life) played by `act` (RAM ->
 // action) as instances (view; action) of each step, for the views asked for; the returns per
-// episode. Episode e's game is seeded from (seed, e) when it starts a new game.
+// episode. Episode e's game is seeded from (seed, e) when it starts a new game. `what` names the
+// data in the error thrown when they would take more than `memory` has left.
 template <typename Game, typename Act>
 std::vector<double> record_instances(Act&& act, std::size_t episodes, std::uint64_t seed, Matrix<float>* expert,
-                                     Matrix<float>* learner) {
+                                     Matrix<float>* learner, const char* what, DataMemory& memory) {
   constexpr std::size_t pixels = arcade::FrameStack::size, ram = arcade::ram_size;
+  const double bytes_per_step = double((expert ? pixels : 0) + (learner ? ram : 0)) * (1 + sizeof(float)) + 2 * sizeof(float);
   ArcadeEnvironment<Game> env;
   std::vector<std::uint8_t> frames, memories;
   std::vector<float> actions;
@@ -51,6 +76,13 @@ std::vector<double> record_instances(Act&& act, std::size_t episodes, std::uint6
     double total = 0;
     for (;;) {
       const auto& state = env.state();
+      memory.used += bytes_per_step;
+      if (memory.used > memory.limit) {
+        throw invalid_argument(hoil::detail::concat(
+            "--episodes ", episodes, ": the ", what, " would take more than ", memory.limit / 1e9,
+            " GB of memory (reached in life ", e + 1, ", after ", actions.size(), " steps); ask for fewer lives or "
+            "set --data-memory (GB) higher"));
+      }
       if (expert) frames.insert(frames.end(), state.frames.begin(), state.frames.end());
       if (learner) memories.insert(memories.end(), state.ram.begin(), state.ram.end());
       const int action = act(state.ram);
@@ -85,14 +117,15 @@ int run_hoil(const AtariOptions& o) {
   const auto seconds = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(); };
 
   process::HoilData data;
+  DataMemory memory{.limit = data_memory_limit(o.data_memory_gb)};
   typename Game::Expert expert(Rng::derive(o.data_seed, 1).next());
   const std::vector<double> demo_returns = record_instances<Game>(
       [&](const arcade::RamBytes& ram) { return expert.act(ram); }, o.episodes, Rng::derive(o.data_seed, 2).next(),
-      &data.demonstrations, nullptr);
+      &data.demonstrations, nullptr, "demonstrations", memory);
   typename Game::Expert pi1(Rng::derive(o.data_seed, 3).next(), o.pi1_epsilon);
   const std::vector<double> initial_returns = record_instances<Game>(
       [&](const arcade::RamBytes& ram) { return pi1.act(ram); }, o.episodes, Rng::derive(o.data_seed, 4).next(),
-      &data.initial_expert, &data.initial_learner);
+      &data.initial_expert, &data.initial_learner, "demonstrations and the initial data", memory);
   const Statistics demo = statistics(demo_returns), initial = statistics(initial_returns);
   std::printf("[1/3] data: %zu demonstration lives (%lld steps, %.1f +- %.1f a life), %zu of pi_1 with epsilon %.2f "
               "(%lld steps, %.1f +- %.1f a life), %.1f s\n",

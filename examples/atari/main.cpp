@@ -146,6 +146,9 @@ int run(int argc, char** argv, const ProcessGroup& group) {
   app.add_option("--episodes", o.episodes, "demonstration and initial-data episodes (lives)")->check(CLI::PositiveNumber);
   app.add_option("--pi1-epsilon", o.pi1_epsilon, "pi_1: how often the scripted expert acts at random, in [0, 1]");
   app.add_option("--pretrain-epochs", o.pretrain_epochs, "epochs of D1 and g1 on the screens")->check(CLI::PositiveNumber);
+  app.add_option("--data-memory", o.data_memory_gb,
+                 "GB the demonstrations and initial data may take (default: the memory available now)")
+      ->check(CLI::NonNegativeNumber);
   app.add_option("--eval-every", o.eval_every, "environment steps between evaluations")->check(CLI::PositiveNumber);
   app.add_option("--eval-episodes", o.eval_episodes, "whole games per evaluation")->check(CLI::PositiveNumber);
   app.add_option("--threads", o.threads, "threads stepping the 8 copies (results do not depend on it)")

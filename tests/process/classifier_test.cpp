@@ -1,14 +1,18 @@
 // The HOIL classifiers' decayed learning rate (DiscriminatorSettings::decay_learning_rate): a
 // fraction of the base rate set by the learner. Adam's first step moves every parameter by
 // about the rate (m / sqrt(v) = g / |g|), so the moves at fractions 1, 0.5 and 0 of the same
-// gradient are in the ratio 1 : 0.5 : 0; a fraction outside [0, 1] is refused by name.
+// gradient are in the ratio 1 : 0.5 : 0; a fraction outside [0, 1] is refused by name. And the
+// standardisation of the inputs leaves an action index that the network one-hot codes alone.
 #include <cmath>
 #include <limits>
 #include <vector>
 
 #include "check.hpp"
 #include "hoil/core/random.hpp"
+#include "hoil/nn/dense.hpp"
 #include "hoil/nn/mlp.hpp"
+#include "hoil/nn/one_hot.hpp"
+#include "hoil/nn/sequential.hpp"
 #include "hoil/process/classifier.hpp"
 
 namespace {
@@ -65,11 +69,33 @@ void fractions_outside_the_range_are_refused() {
   HOIL_CHECK_CLOSE(classifier.learning_rate(), 0.25e-3, 1e-12, 0);
 }
 
+// A network that one-hot codes an action index in its last row (nn/one_hot.hpp) gets the index
+// as it is and the features standardised with the reference's statistics.
+void an_action_index_is_not_standardised() {
+  using OneHotNet = nn::Sequential<nn::RealInput, nn::OneHotLastRow<float, 3, 4>, nn::Dense<float, 7, 1, nn::Identity>>;
+  Matrix<float> reference = random_matrix(4, 64, 4), batch = random_matrix(4, 8, 5);
+  for (Eigen::Index c = 0; c < reference.cols(); ++c) reference(3, c) = float(c % 4);
+  for (Eigen::Index c = 0; c < batch.cols(); ++c) batch(3, c) = float((c * 3) % 4);
+  reference.topRows(3).array() = reference.topRows(3).array() * 3.0f + 5.0f;
+  process::Classifier<OneHotNet> classifier(9, 1e-3, reference);
+  Matrix<float> expected_input = batch;
+  for (Eigen::Index r = 0; r < 3; ++r) {
+    const double mean = reference.row(r).cast<double>().mean();
+    const double variance = (reference.row(r).cast<double>().array() - mean).square().mean();
+    expected_input.row(r) = ((batch.row(r).cast<double>().array() - mean) / std::sqrt(variance + 1e-8)).cast<float>().matrix();
+  }
+  OneHotNet same = classifier.network();
+  const Matrix<float> expected = same.forward(expected_input);
+  HOIL_CHECK_MSG(classifier.forward(batch).isApprox(expected, 1e-5f),
+                 "the classifier did not pass the index raw and standardise the features");
+}
+
 }  // namespace
 
 int main() {
   return hoil::test::run("HOIL classifier learning rate", [] {
     moves_scale_with_the_fraction();
     fractions_outside_the_range_are_refused();
+    an_action_index_is_not_standardised();
   });
 }

@@ -2,9 +2,12 @@
 // screen, O_L the 128-byte RAM, discrete actions), as one policy type like DefaultNetworks:
 // - pi_2's policy and value networks: the baselines' MLP policy part (64-64 tanh; appendix),
 //   on the RAM bytes as floating point (PPO standardises them), with a categorical head;
-// - D2, g2 on (RAM; action index): the 100-100 tanh discriminator of the MuJoCo learners;
+// - D2, g2 on (RAM; action index): the 100-100 tanh discriminator of the MuJoCo learners, the
+//   action one-hot coded (nn::OneHotLastRow);
 // - D1, g1 on (screen; action index): the Nature CNN (Mnih et al. 2015), the action carried past
-//   the convolutions to the first dense layer (nn::Beside).
+//   the convolutions (nn::Beside) and one-hot coded for the first dense layer.
+// The instances keep the action as its index, one row, as everywhere in the process; the codes
+// exist only inside the networks (a Classifier leaves the index row unstandardised).
 // TPIL, GAMA and LBC need more (encoders, a map to pixels, a teacher on pixels) and are not
 // provided here; the paper omits GAMA on Atari.
 #pragma once
@@ -19,6 +22,7 @@
 #include "hoil/nn/dense.hpp"
 #include "hoil/nn/input.hpp"
 #include "hoil/nn/mlp.hpp"
+#include "hoil/nn/one_hot.hpp"
 #include "hoil/nn/sequential.hpp"
 #include "hoil/rl/policy_head.hpp"
 
@@ -34,12 +38,17 @@ struct AtariNetworks {
   using policy = nn::Mlp<float, nn::Tanh, learner_size, 64, 64, actions>;
   using value = nn::Mlp<float, nn::Tanh, learner_size, 64, 64, 1>;
   using head = rl::CategoricalHead<float, actions>;
-  using learner_discriminator = nn::Mlp<float, nn::Tanh, learner_size + 1, 100, 100, 1>;  // D2, g2
-  using expert_discriminator = nn::Sequential<nn::RealInput,                               // D1, g1
+  using learner_discriminator = nn::Sequential<nn::RealInput,  // D2, g2
+                                               nn::OneHotLastRow<float, learner_size, actions>,
+                                               nn::Dense<float, learner_size + actions, 100, nn::Tanh>,
+                                               nn::Dense<float, 100, 100, nn::Tanh>,
+                                               nn::Dense<float, 100, 1, nn::Identity>>;
+  using expert_discriminator = nn::Sequential<nn::RealInput,  // D1, g1
                                               nn::Beside<nn::Conv2d<float, 84, 84, 4, 32, 8, 4, nn::Relu>, 1>,
                                               nn::Beside<nn::Conv2d<float, 20, 20, 32, 64, 4, 2, nn::Relu>, 1>,
                                               nn::Beside<nn::Conv2d<float, 9, 9, 64, 64, 3, 1, nn::Relu>, 1>,
-                                              nn::Dense<float, 7 * 7 * 64 + 1, 512, nn::Relu>,
+                                              nn::OneHotLastRow<float, 7 * 7 * 64, actions>,
+                                              nn::Dense<float, 7 * 7 * 64 + actions, 512, nn::Relu>,
                                               nn::Dense<float, 512, 1, nn::Identity>>;
 };
 

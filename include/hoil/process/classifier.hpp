@@ -24,6 +24,7 @@
 #include "hoil/core/matrix.hpp"
 #include "hoil/core/network.hpp"
 #include "hoil/nn/adam.hpp"
+#include "hoil/nn/one_hot.hpp"
 #include "hoil/nn/serialize.hpp"
 #include "hoil/parallel/communicator.hpp"
 #include "hoil/process/probabilities.hpp"
@@ -52,9 +53,11 @@ public:
     normalizer_.update(reference);
   }
 
-  // Logits, one column per instance (kept until the next forward).
+  // Logits, one column per instance (kept until the next forward). A class index in the last
+  // row (an action the network one-hot codes, nn/one_hot.hpp) is passed as it is.
   const Matrix<T>& forward(const MatrixRef<T>& instances) {
     normalizer_.normalize(instances, normalized_);
+    if constexpr (nn::last_input_row_is_class_index<Net>) normalized_.bottomRows(1) = instances.bottomRows(1);
     return net_.forward(normalized_);
   }
 
