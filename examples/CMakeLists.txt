@@ -85,7 +85,13 @@ if(HOIL_BUILD_TESTS)
   add_test(NAME example_atari_iwre
            COMMAND hoil-atari --game dodge --algo iwre --steps 4096 --episodes 2 --pretrain-epochs 1 --eval-every 4096
                    --eval-episodes 1 --out ${atari_dir}/iwre)
-  set_tests_properties(example_atari_iwre PROPERTIES PASS_REGULAR_EXPRESSION "done: iwre on dodge, final eval score")
+  set_tests_properties(example_atari_iwre PROPERTIES PASS_REGULAR_EXPRESSION "done: iwre on dodge, final eval score"
+                       FIXTURES_SETUP atari_iwre)
+  # Its summary counts the data's steps, as the progress line does, not their lives.
+  add_test(NAME example_atari_iwre_summary
+           COMMAND /usr/bin/python3 -c "import json, sys; s = json.load(open(sys.argv[1])); print('demonstrations', s['demonstrations'], 'initial_data', s['initial_data']); sys.exit(0 if s['demonstrations']['steps'] > 10 * s['demonstrations']['episodes'] and s['initial_data']['steps'] > s['initial_data']['episodes'] else 1)"
+                   ${atari_dir}/iwre/summary.json)
+  set_tests_properties(example_atari_iwre_summary PROPERTIES FIXTURES_REQUIRED atari_iwre)
   add_test(NAME example_atari_iwre_resume
            COMMAND hoil_test_resume ${CMAKE_CURRENT_BINARY_DIR}/example_atari_iwre_resume $<TARGET_FILE:hoil-atari>
                    --game dodge --algo iwre --steps 8192 --episodes 2 --pretrain-epochs 1 --eval-every 4096

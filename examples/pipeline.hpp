@@ -229,6 +229,7 @@ inline nlohmann::json learner_settings_json(const process::LearnerSettings& s) {
           {"query_epochs", s.query_epochs},
           {"query_threshold", s.query_threshold},
           {"adopt_latent_demonstrations", s.adopt_latent_demonstrations},
+          {"query_fill_budget", s.query_fill_budget},
           {"diagnostics_every", s.diagnostics_every}};
 }
 

@@ -127,10 +127,12 @@ int run_hoil(const AtariOptions& o) {
       [&](const arcade::RamBytes& ram) { return pi1.act(ram); }, o.episodes, Rng::derive(o.data_seed, 4).next(),
       &data.initial_expert, &data.initial_learner, "demonstrations and the initial data", memory);
   const Statistics demo = statistics(demo_returns), initial = statistics(initial_returns);
+  const auto demo_steps = static_cast<long long>(data.demonstrations.cols());
+  const auto initial_steps = static_cast<long long>(data.initial_expert.cols());
   std::printf("[1/3] data: %zu demonstration lives (%lld steps, %.1f +- %.1f a life), %zu of pi_1 with epsilon %.2f "
               "(%lld steps, %.1f +- %.1f a life), %.1f s\n",
-              o.episodes, static_cast<long long>(data.demonstrations.cols()), demo.mean, demo.std, o.episodes,
-              o.pi1_epsilon, static_cast<long long>(data.initial_expert.cols()), initial.mean, initial.std, seconds());
+              o.episodes, demo_steps, demo.mean, demo.std, o.episodes, o.pi1_epsilon, initial_steps, initial.mean,
+              initial.std, seconds());
   std::fflush(stdout);
 
   process::LearnerSettings settings;
@@ -202,8 +204,8 @@ int run_hoil(const AtariOptions& o) {
         {"total_wall_seconds", seconds()},
         {"expert_return_std", expert_score.std},
         {"pi1_epsilon", o.pi1_epsilon},
-        {"demonstrations", {{"episodes", o.episodes}, {"steps", demo_returns.size()}, {"return_per_life", demo.mean}}},
-        {"initial_data", {{"episodes", o.episodes}, {"return_per_life", initial.mean}}},
+        {"demonstrations", {{"episodes", o.episodes}, {"steps", demo_steps}, {"return_per_life", demo.mean}}},
+        {"initial_data", {{"episodes", o.episodes}, {"steps", initial_steps}, {"return_per_life", initial.mean}}},
         {"copies", atari_copies},
         {"ranks", ranks},
         {"seconds_in_collectives", o.group->seconds_in_collectives()},

@@ -66,6 +66,8 @@ int run(int argc, char** argv, const hoil::examples::ProcessGroup& group) {
   app.add_option("--threads", o.threads, "threads stepping environment copies")->check(CLI::PositiveNumber);
   app.add_option("--adopt-latent", o.adopt_latent_demonstrations,
                  "IWRE: queried samples labelled H also join D2's positives (1) or teach D2 only through the query buffer (0, default)");
+  app.add_option("--query-fill-budget", o.query_fill_budget,
+                 "IWRE: every rollout queries what the budget allows, highest D2*g2 first (1), or only samples with D2 and g2 above 0.5 (0, default)");
   app.add_option("--weight-bound", o.weight_bound,
                  "IW, IWRE, IW-Rand: clip bound of the importance weights alpha = exp(z1)")
       ->check(CLI::PositiveNumber)

@@ -30,6 +30,7 @@ struct MujocoOptions {
   std::size_t occupancy_episodes = 20;  // of the final pi_2 into DIR/occupancy.h5 (0: none; paper: 20)
   std::size_t threads = 1;
   bool adopt_latent_demonstrations = false;  // IWRE: LearnerSettings::adopt_latent_demonstrations
+  bool query_fill_budget = false;            // IWRE: LearnerSettings::query_fill_budget
   double weight_bound = process::LearnerSettings{}.weight_bound;  // clip bound of alpha = exp(z1)
   std::size_t discriminator_every = process::DiscriminatorSettings{}.discriminator_every;  // PPO iterations per D2 (g2) pass
   bool discriminator_decay = process::DiscriminatorSettings{}.decay_learning_rate;  // D2 and g2's rate decays with pi_2's steps

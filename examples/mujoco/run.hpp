@@ -29,6 +29,7 @@ inline process::LearnerSettings learner_settings(const MujocoOptions& o) {
   s.ppo.communicator = o.group->communicator();
   s.budget = process::QueryBudget::ratio(o.budget);
   s.adopt_latent_demonstrations = o.adopt_latent_demonstrations;
+  s.query_fill_budget = o.query_fill_budget;
   s.weight_bound = o.weight_bound;
   s.expert_pretraining.epochs = o.expert_pretraining_epochs;
   s.discriminator.decay_learning_rate = o.discriminator_decay;

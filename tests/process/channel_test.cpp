@@ -68,6 +68,12 @@ void strategies() {
   RejectionQuery{}.select({d2, g2}, 2, rng, chosen);
   HOIL_CHECK(chosen == (std::vector<std::size_t>{0, 4}));
   HOIL_CHECK_THROWS(invalid_argument, RejectionQuery{}.select({d2, {}}, 2, rng, chosen), "coverage scores: expected 5, got 0");
+  // fill_budget: samples below the thresholds qualify too, ranked by D2 * g2: 0.72 (0), 0.665 (4),
+  // 0.36 (3), 0.21 (2), 0.18 (1).
+  RejectionQuery{.fill_budget = true}.select({d2, g2}, 4, rng, chosen);
+  HOIL_CHECK(chosen == (std::vector<std::size_t>{0, 4, 3, 2}));
+  RejectionQuery{.fill_budget = true}.select({d2, g2}, 10, rng, chosen);
+  HOIL_CHECK(chosen == (std::vector<std::size_t>{0, 1, 2, 3, 4}));  // all fit: batch order
   ThresholdQuery{}.select({d2, {}}, 10, rng, chosen);
   HOIL_CHECK(chosen == (std::vector<std::size_t>{0, 2, 3, 4}));
   NeverQuery{}.select({d2, g2}, 10, rng, chosen);

@@ -78,6 +78,20 @@ void decay_changes_d2() {
   HOIL_CHECK_MSG(policy_after(true) != policy_after(false), "IWRE's policy does not depend on D2's learning-rate decay");
 }
 
+// query_fill_budget reaches the query rule: every rollout then queries what the ratio budget
+// allows (0.2 of each rollout's samples), past D2's and g2's thresholds or not.
+void fill_budget_spends_the_budget() {
+  const auto toy = test::two_view_reach_data(8);
+  process::LearnerSettings s = toy_settings();
+  s.query_fill_budget = true;
+  ToyLearner<algo::IWRE> learner(std::vector<Env>(copies), toy.data, s, 4, 4 * test::toy_iteration_steps);
+  for (int i = 0; i < 4; ++i) learner.iterate();
+  const auto allowed = std::uint64_t(0.2 * double(learner.env_steps()));
+  HOIL_CHECK_MSG(learner.queries() + 4 >= allowed && learner.queries() <= allowed,
+                 "IWRE with query_fill_budget queried " + std::to_string(learner.queries()) + " of the " +
+                     std::to_string(allowed) + " samples its budget allows");
+}
+
 void refuses_bad_data() {
   auto toy = test::two_view_reach_data(7, 2);
   process::HoilData wrong = toy.data;
@@ -108,6 +122,7 @@ int main() {
     refuses_bad_data();
     same_seed_same_result();
     decay_changes_d2();
+    fill_budget_spends_the_budget();
     iwre_beats_gail();
   });
 }

@@ -228,7 +228,9 @@ private:
       // Spend the budget at the rate its ratio allows (an absolute budget: as fast as it lasts).
       return RandomQuery{.probability = s.budget.is_ratio() ? s.budget.fraction() : 1.0};
     } else if constexpr (std::is_same_v<Query, RejectionQuery>) {
-      return RejectionQuery{.discriminator_threshold = s.query_threshold, .coverage_threshold = s.query_threshold};
+      return RejectionQuery{.discriminator_threshold = s.query_threshold,
+                            .coverage_threshold = s.query_threshold,
+                            .fill_budget = s.query_fill_budget};
     } else if constexpr (std::is_same_v<Query, ThresholdQuery>) {
       return ThresholdQuery{.threshold = s.query_threshold};
     } else {

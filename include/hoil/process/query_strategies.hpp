@@ -58,16 +58,19 @@ struct ThresholdQuery {
 // g2 > 0.5 (covered): the samples pi_2 takes for latent demonstrations, whose O_E view D1 and g1
 // then confirm or correct. Thresholds 0.5 for both (appendix). When the budget cannot take them
 // all, the highest D2 * g2 go first (appendix, query efficiency: "preferentially queries those
-// data with high <D2, g2> output"); ties keep batch order.
+// data with high <D2, g2> output"); ties keep batch order. With `fill_budget` every sample
+// qualifies, so the budget is spent in full on the highest D2 * g2 (not the paper's rule: an
+// option to tell whether IWRE lacks the right labels or only enough of them).
 struct RejectionQuery {
   double discriminator_threshold = 0.5;
   double coverage_threshold = 0.5;
+  bool fill_budget = false;
 
   void select(const QueryScores& scores, std::size_t budget, Rng&, std::vector<std::size_t>& chosen) const {
     detail::require_scores(scores.coverage, scores.discriminator.size(), "RejectionQuery", "coverage");
     chosen.clear();
     for (std::size_t i = 0; i < scores.discriminator.size(); ++i) {
-      if (scores.discriminator[i] > discriminator_threshold && scores.coverage[i] > coverage_threshold) {
+      if (fill_budget || (scores.discriminator[i] > discriminator_threshold && scores.coverage[i] > coverage_threshold)) {
         chosen.push_back(i);
       }
     }
