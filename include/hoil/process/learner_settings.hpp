@@ -66,10 +66,13 @@ struct LearnerSettings {
   // through the query buffer's updates. Measured at 1M steps: on raised Hopper's mean final
   // return over 3 seeds from 794 to 1016; on Reacher, seed 1, it fell from -26.5 to -75 (D1
   // calls pi_2's out-of-support samples expert-like and the adopted positives feed that back).
+  // At 2M steps over 5 seeds it lowered Hopper's from 752 to 469 (README, Hopper results).
   bool adopt_latent_demonstrations = false;
   // IWRE: when on, every rollout queries as many samples as the budget allows, those with the
   // highest D2 * g2 first, past the thresholds or not (RejectionQuery::fill_budget). Off (the
   // default, algorithm 2 line 6): only samples with D2 > 0.5 and g2 > 0.5 are queried.
+  // Hopper, 2M steps, 5 seeds: 772 +- 222 against the default's 752 +- 502; with
+  // adopt_latent_demonstrations as well, 1026 +- 21, IW-Rand's level.
   bool query_fill_budget = false;
   // H/O/N figures every this many iterations (0: never). They read the hidden O_E view through
   // the evaluation-only path and cost four discriminator passes over the rollout.
