@@ -79,17 +79,29 @@ void decay_changes_d2() {
 }
 
 // query_fill_budget reaches the query rule: every rollout then queries what the ratio budget
-// allows (0.2 of each rollout's samples), past D2's and g2's thresholds or not.
+// allows (0.2 of each rollout's samples), past D2's and g2's thresholds or not. The paper's rule,
+// on the same data and seed, leaves most of the budget once D2 has learnt to tell pi_2 apart.
 void fill_budget_spends_the_budget() {
   const auto toy = test::two_view_reach_data(8);
-  process::LearnerSettings s = toy_settings();
-  s.query_fill_budget = true;
-  ToyLearner<algo::IWRE> learner(std::vector<Env>(copies), toy.data, s, 4, 4 * test::toy_iteration_steps);
-  for (int i = 0; i < 4; ++i) learner.iterate();
-  const auto allowed = std::uint64_t(0.2 * double(learner.env_steps()));
-  HOIL_CHECK_MSG(learner.queries() + 4 >= allowed && learner.queries() <= allowed,
-                 "IWRE with query_fill_budget queried " + std::to_string(learner.queries()) + " of the " +
-                     std::to_string(allowed) + " samples its budget allows");
+  const auto queries_after = [&](bool fill, std::uint64_t& allowed) {
+    process::LearnerSettings s = toy_settings();
+    s.query_fill_budget = fill;
+    constexpr int iterations = 40;
+    ToyLearner<algo::IWRE> learner(std::vector<Env>(copies), toy.data, s, 4, iterations * test::toy_iteration_steps);
+    for (int i = 0; i < iterations; ++i) learner.iterate();
+    allowed = std::uint64_t(0.2 * double(learner.env_steps()));
+    return learner.queries();
+  };
+  std::uint64_t allowed = 0;
+  const std::uint64_t filled = queries_after(true, allowed), thresholded = queries_after(false, allowed);
+  std::printf("queries in %llu samples' budget: %llu filling it, %llu by the thresholds\n",
+              static_cast<unsigned long long>(allowed), static_cast<unsigned long long>(filled),
+              static_cast<unsigned long long>(thresholded));
+  HOIL_CHECK_MSG(filled + 4 >= allowed && filled <= allowed,
+                 "IWRE with query_fill_budget queried " + std::to_string(filled) + " of the " + std::to_string(allowed) +
+                     " samples its budget allows");
+  HOIL_CHECK_MSG(thresholded < allowed / 2, "the thresholded rule queried " + std::to_string(thresholded) + " of " +
+                                                std::to_string(allowed) + ": this toy cannot tell the two rules apart");
 }
 
 void refuses_bad_data() {
