@@ -257,6 +257,25 @@ if(HOIL_BUILD_TESTS)
   set_tests_properties(example_tsne_missing_file example_tsne_missing_file_status example_tsne_foreign_file
                        example_tsne_foreign_file_status example_tsne_bad_policy example_tsne_bad_policy_status
                        PROPERTIES FIXTURES_REQUIRED sweep_done)
+  # Episode lengths, endings and forward speed: a Hopper-tagged file whose answers are known (see
+  # tests/sweep/write_hopper_episodes.py), and the tiny sweep's Reacher demonstrations (3 episodes,
+  # each cut at Reacher's 50-step time limit, no forward speed); missing and foreign files refused.
+  set(episodes ${HOIL_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/sweep/hoil_episodes.py)
+  set(known_episodes ${CMAKE_CURRENT_BINARY_DIR}/known_episodes.h5)
+  add_test(NAME example_episodes_fixture COMMAND ${HOIL_PYTHON} ${PROJECT_SOURCE_DIR}/tests/sweep/write_hopper_episodes.py
+                                                 ${known_episodes})
+  set_tests_properties(example_episodes_fixture PROPERTIES FIXTURES_SETUP known_episodes)
+  add_test(NAME example_episodes_known COMMAND ${episodes} known=${known_episodes}
+                                               --csv ${CMAKE_CURRENT_BINARY_DIR}/known_episodes.csv)
+  set_tests_properties(example_episodes_known PROPERTIES FIXTURES_REQUIRED known_episodes PASS_REGULAR_EXPRESSION
+                       "known +Hopper +2 +4 \\(3-5\\) +1 +1 +6.5 \\+- 4.9 +1.75\n")
+  add_test(NAME example_episodes_reacher COMMAND ${episodes} demos=${sweep_dir}/Reacher/work/demos.h5)
+  set_tests_properties(example_episodes_reacher PROPERTIES FIXTURES_REQUIRED sweep_done PASS_REGULAR_EXPRESSION
+                       "demos +Reacher +3 +50 \\(50-50\\) +0 +3 .* n/a\n")
+  hoil_refusal_test(example_episodes_missing_file "hoil_episodes: .*no_such/occupancy.h5: no such file"
+                    ${episodes} ${CMAKE_CURRENT_BINARY_DIR}/no_such/occupancy.h5)
+  hoil_refusal_test(example_episodes_foreign_file "hoil_episodes: .*malformed/results.csv: not an HDF5 file"
+                    ${episodes} ${PROJECT_SOURCE_DIR}/tests/sweep/malformed/results.csv)
   hoil_refusal_test(example_sweep_bad_budget "--budgets: 2 is outside \\(0, 1\\]"
                     ${HOIL_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/sweep/hoil_sweep.py --binary $<TARGET_FILE:hoil-mujoco>
                     --results ${CMAKE_CURRENT_BINARY_DIR}/unused --tasks Reacher --algos iwre --budgets 0.1,2)

@@ -17,40 +17,25 @@ A missing or foreign file, or a file without the view, stops it with a message n
 and the group (exit status 2). Needs Debian's python3-h5py, python3-numpy and python3-matplotlib.
 """
 import argparse
-import re
 import sys
 from pathlib import Path
 
+from hoil_dataset_file import InputError, open_episodes
+
 VIEWS = ("expert", "learner", "full")
-
-
-class InputError(Exception):
-    pass
 
 
 def read_view(path, view):
     """(observations, episode and step indices) of every step of every episode of a dataset file,
     in the Minari layout hoil writes: /episode_<i>/observations/<view>. Each episode holds its
     steps' observations and the one after its last action, in every set alike."""
-    try:
-        import h5py
-    except ImportError:
-        raise InputError("python3-h5py is not installed (scripts/install-deps.sh installs it)") from None
     import numpy as np
     path = Path(path)
-    if not path.is_file():
-        raise InputError(f"{path}: no such file")
-    try:
-        f = h5py.File(path, "r")
-    except OSError as e:
-        raise InputError(f"{path}: not an HDF5 file ({e})") from None
+    f, episodes = open_episodes(path)
     with f:
-        numbered = [(int(m.group(1)), k) for k in f.keys() if (m := re.fullmatch(r"episode_(\d+)", k))]
-        if not numbered:
-            raise InputError(f"{path}: no episode_<i> groups (not a hoil or Minari dataset)")
         parts, where = [], []
         width = None
-        for index, name in sorted(numbered):
+        for index, name in episodes:
             group = f"{name}/observations/{view}"
             if group not in f:
                 raise InputError(f"{path}: missing dataset '{group}' (the file holds no '{view}' view)")
