@@ -200,6 +200,12 @@ if(HOIL_BUILD_TESTS)
   set_tests_properties(example_mujoco_bad_budget PROPERTIES PASS_REGULAR_EXPRESSION "query budget ratio 1.5 is outside \\(0, 1\\]")
   add_test(NAME example_mujoco_bad_weight_bound COMMAND hoil-mujoco --task Hopper --algo iw --weight-bound nan --out ${CMAKE_CURRENT_BINARY_DIR}/unused)
   set_tests_properties(example_mujoco_bad_weight_bound PROPERTIES PASS_REGULAR_EXPRESSION "weight_bound nan must be positive and finite")
+  # A 0/1 switch refuses other numbers (CLI11 alone would read 2 as "on"), in hoil-mujoco and hoil-gail.
+  add_test(NAME example_mujoco_bad_switch COMMAND hoil-mujoco --task Hopper --algo iwre --adopt-latent 2 --out ${CMAKE_CURRENT_BINARY_DIR}/unused)
+  set_tests_properties(example_mujoco_bad_switch PROPERTIES PASS_REGULAR_EXPRESSION "--adopt-latent: 2 not in \\{0,1\\}")
+  add_test(NAME example_gail_bad_switch COMMAND hoil-gail --task Hopper --demos ${CMAKE_CURRENT_BINARY_DIR}/unused.h5
+                                                --discriminator-decay 2 --out ${CMAKE_CURRENT_BINARY_DIR}/unused)
+  set_tests_properties(example_gail_bad_switch PROPERTIES PASS_REGULAR_EXPRESSION "--discriminator-decay: 2 not in \\{0,1\\}")
 endif()
 if(HOIL_BUILD_TESTS)
   # The reproduction runner and its plots (examples/sweep; Debian's Python with python3-matplotlib):

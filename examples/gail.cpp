@@ -11,6 +11,9 @@
 // SIGINT/SIGTERM, from which `--resume DIR` (with the same options) continues bit for bit. Under
 // an MPI launcher (`mpirun -np N hoil-gail ...`) the N processes train one policy and one D on N
 // times the samples per update (examples/process_group.hpp); --steps counts all of them.
+// D passes over the rollout every 3 PPO iterations at a constant rate (gail_training.hpp);
+// --discriminator-every and --discriminator-decay change that as hoil-mujoco's do for D2, so that
+// GAIL on O_L can be run with the HOIL learners' recipe (every 9, decaying).
 #include <CLI/CLI.hpp>
 
 #include <cstdio>
@@ -22,6 +25,7 @@
 #include <hoil/process/hoil_data.hpp>
 
 #include "checkpoint_cli.hpp"
+#include "cli_switch.hpp"
 #include "gail_training.hpp"
 #include "process_group.hpp"
 
@@ -59,6 +63,12 @@ int run_gail(int argc, char** argv, const hoil::examples::ProcessGroup& group) {
   app.add_option("--seed", o.run.seed, "random seed");
   app.add_option("--eval-every", o.run.eval_every, "environment steps between evaluations")->check(CLI::PositiveNumber);
   app.add_option("--eval-episodes", o.run.eval_episodes, "episodes per evaluation")->check(CLI::PositiveNumber);
+  app.add_option("--discriminator-every", o.run.discriminator.discriminator_every,
+                 "PPO iterations per pass of D over the rollout (hoil-mujoco's learners default to 9)")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  hoil::examples::add_switch(app, "--discriminator-decay", o.run.discriminator.decay_learning_rate,
+                             "D learns at a rate decayed linearly to zero over the run (1, hoil-mujoco's learners' default) or at a constant one (0)");
   app.add_option("--out", o.run.out, "output folder");
   std::filesystem::path resume;
   hoil::examples::add_checkpoint_options(app, o.run.checkpoint, resume);
