@@ -64,7 +64,8 @@ int run_gail(int argc, char** argv, const hoil::examples::ProcessGroup& group) {
   app.add_option("--eval-every", o.run.eval_every, "environment steps between evaluations")->check(CLI::PositiveNumber);
   app.add_option("--eval-episodes", o.run.eval_episodes, "episodes per evaluation")->check(CLI::PositiveNumber);
   app.add_option("--discriminator-every", o.run.discriminator.discriminator_every,
-                 "PPO iterations per pass of D over the rollout (hoil-mujoco's learners default to 9)")
+                 "PPO iterations per pass of D over the rollout (hoil-mujoco's learners default to " +
+                     std::to_string(hoil::process::DiscriminatorSettings{}.discriminator_every) + ")")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
   hoil::examples::add_switch(app, "--discriminator-decay", o.run.discriminator.decay_learning_rate,
