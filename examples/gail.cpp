@@ -69,7 +69,9 @@ int run_gail(int argc, char** argv, const hoil::examples::ProcessGroup& group) {
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
   hoil::examples::add_switch(app, "--discriminator-decay", o.run.discriminator.decay_learning_rate,
-                             "D learns at a rate decayed linearly to zero over the run (1, hoil-mujoco's learners' default) or at a constant one (0)");
+                             std::string("D learns at a rate decayed linearly to zero over the run (1) or at a constant one (0); ") +
+                                 "hoil-mujoco's learners default to " +
+                                 (hoil::process::DiscriminatorSettings{}.decay_learning_rate ? "1" : "0"));
   app.add_option("--out", o.run.out, "output folder");
   std::filesystem::path resume;
   hoil::examples::add_checkpoint_options(app, o.run.checkpoint, resume);

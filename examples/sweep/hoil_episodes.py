@@ -70,10 +70,10 @@ def summarise(name, path):
                                      f"expected ({rewards.size + 1}, more than {forward} features)")
                 speeds.append(full[1:, forward])  # the velocity after each action
     n = len(returns)
-    mean = sum(returns) / n
-    std = math.sqrt(sum((r - mean) ** 2 for r in returns) / (n - 1)) if n > 1 else 0.0
+    mean = float(np.mean(returns))
+    std = float(np.std(returns, ddof=1)) if n > 1 else 0.0
     speed = float(np.concatenate(speeds).mean()) if speeds else float("nan")
-    return {"name": name, "file": str(path), "task": task, "episodes": n, "length_mean": sum(lengths) / n,
+    return {"name": name, "file": str(path), "task": task, "episodes": n, "length_mean": float(np.mean(lengths)),
             "length_min": min(lengths), "length_max": max(lengths), "terminated": terminated, "truncated": truncated,
             "return_mean": mean, "return_std": std, "forward_speed_mean": speed}
 

@@ -79,21 +79,21 @@ void decay_changes_d2() {
 }
 
 // query_fill_budget reaches the query rule: every rollout then queries what the ratio budget
-// allows (0.2 of each rollout's samples), past D2's and g2's thresholds or not. The paper's rule,
+// allows (toy_settings' ratio of each rollout's samples), past D2's and g2's thresholds or not. The paper's rule,
 // on the same data and seed, leaves most of the budget once D2 has learnt to tell pi_2 apart.
 void fill_budget_spends_the_budget() {
   const auto toy = test::two_view_reach_data(8);
-  const auto queries_after = [&](bool fill, std::uint64_t& allowed) {
+  constexpr int iterations = 40;
+  const auto queries_after = [&](bool fill) {
     process::LearnerSettings s = toy_settings();
     s.query_fill_budget = fill;
-    constexpr int iterations = 40;
     ToyLearner<algo::IWRE> learner(std::vector<Env>(copies), toy.data, s, 4, iterations * test::toy_iteration_steps);
     for (int i = 0; i < iterations; ++i) learner.iterate();
-    allowed = std::uint64_t(0.2 * double(learner.env_steps()));
+    HOIL_CHECK(learner.env_steps() == std::uint64_t(iterations) * test::toy_iteration_steps);
     return learner.queries();
   };
-  std::uint64_t allowed = 0;
-  const std::uint64_t filled = queries_after(true, allowed), thresholded = queries_after(false, allowed);
+  const auto allowed = std::uint64_t(toy_settings().budget.fraction() * double(iterations * test::toy_iteration_steps));
+  const std::uint64_t filled = queries_after(true), thresholded = queries_after(false);
   std::printf("queries in %llu samples' budget: %llu filling it, %llu by the thresholds\n",
               static_cast<unsigned long long>(allowed), static_cast<unsigned long long>(filled),
               static_cast<unsigned long long>(thresholded));
