@@ -79,8 +79,9 @@ if(HOIL_BUILD_TESTS)
                    --game bricks --algo ppo --steps 40960 --eval-every 8192 --eval-episodes 1 --checkpoint-every 2048)
   add_test(NAME example_atari_unknown_game COMMAND hoil-atari --game pong --algo ppo --out ${atari_dir}/unused)
   set_tests_properties(example_atari_unknown_game PROPERTIES PASS_REGULAR_EXPRESSION "unknown built-in game 'pong'; the games are bricks, dodge, climb")
-  add_test(NAME example_atari_tpil_not_offered COMMAND hoil-atari --game climb --algo tpil --out ${atari_dir}/unused)
-  set_tests_properties(example_atari_tpil_not_offered PROPERTIES PASS_REGULAR_EXPRESSION "--algo tpil is not available on the arcade games")
+  add_test(NAME example_atari_gama_not_offered COMMAND hoil-atari --game climb --algo gama --out ${atari_dir}/unused)
+  set_tests_properties(example_atari_gama_not_offered PROPERTIES PASS_REGULAR_EXPRESSION
+                       "--algo gama is not available on the arcade games; .*GAMA is omitted on Atari, as in the paper")
   # The HOIL process, briefly: data, D1/g1 on the screens, pi_2 on the RAM.
   add_test(NAME example_atari_iwre
            COMMAND hoil-atari --game dodge --algo iwre --steps 4096 --episodes 2 --pretrain-epochs 1 --eval-every 4096
@@ -96,6 +97,24 @@ if(HOIL_BUILD_TESTS)
            COMMAND hoil_test_resume ${CMAKE_CURRENT_BINARY_DIR}/example_atari_iwre_resume $<TARGET_FILE:hoil-atari>
                    --game dodge --algo iwre --steps 8192 --episodes 2 --pretrain-epochs 1 --eval-every 4096
                    --eval-episodes 1 --checkpoint-every 1024)
+  # TPIL's encoder takes the screens through the Nature CNN's convolutions; it queries O_E.
+  add_test(NAME example_atari_tpil
+           COMMAND hoil-atari --game bricks --algo tpil --steps 4096 --episodes 2 --pretrain-epochs 1 --eval-every 4096
+                   --eval-episodes 1 --out ${atari_dir}/tpil)
+  set_tests_properties(example_atari_tpil PROPERTIES PASS_REGULAR_EXPRESSION
+                       "TPIL's encoder on the screens for 1 epochs.*done: tpil on bricks, final eval score .*, [1-9][0-9]* queries")
+  # LBC's teacher is pi_1 cloned on the screens from its play; the buffer of 5000 fills once in
+  # 8192 steps, and every sample is queried.
+  add_test(NAME example_atari_lbc
+           COMMAND hoil-atari --game dodge --algo lbc --steps 8192 --episodes 2 --teacher-steps 300 --teacher-epochs 2 --eval-every 8192
+                   --eval-episodes 1 --out ${atari_dir}/lbc)
+  set_tests_properties(example_atari_lbc PROPERTIES PASS_REGULAR_EXPRESSION
+                       "LBC's teacher: [0-9]+ steps of pi_1 cloned, loss .*LBC's teacher, pi_1 on the screen: cloned from [0-9]+ steps of pi_1 for 2 epochs each, agrees with the expert on [0-9.]+% of the demonstrations' steps \\(its most frequent action: [0-9.]+%\\).*done: lbc on dodge, final eval score .*, 8192 queries"
+                       FIXTURES_SETUP atari_lbc)
+  add_test(NAME example_atari_lbc_summary
+           COMMAND /usr/bin/python3 -c "import json, sys; t = json.load(open(sys.argv[1]))['teacher']; print(t); sys.exit(0 if t['epochs'] == 2 and t['steps'] >= 300 and 0 <= t['agreement_with_expert'] <= 1 and 0 < t['expert_most_frequent_action'] <= 1 and t['score_mean'] >= 0 else 1)"
+                   ${atari_dir}/lbc/summary.json)
+  set_tests_properties(example_atari_lbc_summary PROPERTIES FIXTURES_REQUIRED atari_lbc)
   add_test(NAME example_atari_bad_epsilon COMMAND hoil-atari --game climb --algo iwre --pi1-epsilon 1.5 --out ${atari_dir}/unused)
   set_tests_properties(example_atari_bad_epsilon PROPERTIES PASS_REGULAR_EXPRESSION "--pi1-epsilon 1.5 is outside \\[0, 1\\]")
   # Data that would not fit in --data-memory end the run with a message, not an out-of-memory kill.

@@ -1,14 +1,14 @@
 // The HOIL process on a built-in arcade game (hoil-atari --algo iwre, gail, iw, gail-rand,
-// iw-rand, bc): demonstrations of the scripted expert on O_E (the 84 x 84 x 4 screen), pi_1 and
-// its initial data on both views, then pi_2 on the RAM with the chosen algorithm.
+// iw-rand, tpil, bc, lbc): demonstrations of the scripted expert on O_E (the 84 x 84 x 4
+// screen), pi_1 and its initial data on both views, then pi_2 on the RAM with the chosen algorithm.
 //
 // pi_1 is "directly provided" (paper section 3.2: it "can be directly provided by any sources"):
 // the scripted expert taking a uniformly random action with probability --pi1-epsilon, so that
 // its occupancy is the paper's mixture of an expert part and a non-expert part. It reads the
-// game's state, not the screen; the algorithms run here use pi_1 only through its data (LBC,
-// which needs a teacher on pixels, is not offered). The data stay in memory (a frame stack is
-// 28,224 values; 20 episodes of each kind come to a few GB as floats) and are made afresh from
-// --data-seed by every run, in seconds.
+// game's state, not the screen, so the algorithms use it through its data. LBC needs pi_1 on O_E
+// as its teacher: a Nature CNN cloned from pi_1's play on the screen (clone_teacher).
+// The data stay in memory (a frame stack is 28,224 values; 20 episodes of each kind come to a few
+// GB as floats) and are made afresh from --data-seed by every run, in seconds.
 #pragma once
 
 #include <nlohmann/json.hpp>
@@ -19,14 +19,17 @@
 #include <filesystem>
 #include <fstream>
 #include <limits>
+#include <memory>
 #include <numeric>
 #include <optional>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 #include <hoil/algorithms.hpp>
 #include <hoil/env/arcade.hpp>
 #include <hoil/process/atari_networks.hpp>
+#include <hoil/process/cloned_policy.hpp>
 #include <hoil/process/hoil_data.hpp>
 
 #include "../pipeline.hpp"
@@ -105,8 +108,113 @@ std::vector<double> record_instances(Act&& act, std::size_t episodes, std::uint6
   return returns;
 }
 
-// The algorithms hoil-atari runs through the HOIL process.
-using AtariAlgorithms = AlgorithmList<algo::IWRE, algo::GAIL, algo::IW, algo::GAIL_Rand, algo::IW_Rand, algo::BC>;
+// The algorithms hoil-atari runs through the HOIL process (GAMA is omitted, as in the paper).
+using AtariAlgorithms =
+    AlgorithmList<algo::IWRE, algo::GAIL, algo::IW, algo::GAIL_Rand, algo::IW_Rand, algo::TPIL, algo::BC, algo::LBC>;
+
+// What an algorithm's pretraining learned on the screens, for the progress line.
+template <typename Algorithm>
+std::string pretrained_on_screens(std::size_t epochs) {
+  if constexpr (std::is_same_v<Algorithm, algo::BC> || std::is_same_v<Algorithm, algo::LBC>) {
+    return "nothing on the screens";
+  } else {
+    const char* what = std::is_same_v<Algorithm, algo::TPIL> ? "TPIL's encoder" : "D1 and g1";
+    return hoil::detail::concat(what, " on the screens for ", epochs, " epochs");
+  }
+}
+
+// What LBC's teacher is: its last epoch's loss, its agreement with the scripted expert on the
+// demonstrations' steps (data it did not learn from) beside the share of those steps that take
+// the expert's most frequent action (what always playing that action would agree on), and its
+// score on whole games from the screen.
+struct TeacherFigures {
+  std::uint64_t steps;  // of pi_1's play, whole lives: at least --teacher-steps
+  double loss;
+  double agreement_with_expert;
+  double expert_most_frequent_action;
+  Statistics score;
+};
+
+// The share of the instances (last row: the action index) that take the most frequent action.
+inline double most_frequent_action_share(const Matrix<float>& instances, std::size_t actions) {
+  std::vector<std::size_t> counts(actions, 0);
+  for (Eigen::Index c = 0; c < instances.cols(); ++c) ++counts.at(std::size_t(instances(instances.rows() - 1, c)));
+  return double(std::ranges::max(counts)) / double(instances.cols());
+}
+
+// LBC's teacher, pi_1 on O_E: a Nature CNN (AtariNetworks::auxiliary_policy) cloned from pi_1's
+// play on the screen, its actions the mode of its logits. As on MuJoCo, where the teacher gives
+// pi_1's deterministic action, the labels are pi_1's deterministic action, the scripted expert's
+// choice before pi_1's random actions (so with this pi_1 the teacher tends to the expert as it
+// learns), on the states pi_1 visits as it plays with them. pi_1 plays lives (its noise and its
+// games from streams 8 and 9 of --data-seed, so every run of one data seed has the same teacher)
+// for --teacher-steps steps; each chunk of at least teacher_chunk_steps steps is cloned for
+// --teacher-epochs epochs and then dropped, so that memory holds one chunk. (In the paper pi_1
+// learns on O_E for a quarter of pi_2's steps.) It becomes data.auxiliary_policy.
+inline constexpr Eigen::Index teacher_chunk_steps = 4096;
+
+// Whole lives of pi_1 from life `life` on, at least `steps` steps (life counts on): each step's
+// screen and pi_1's deterministic action on it, one column each.
+template <typename Game>
+Matrix<float> teacher_chunk(typename Game::Expert& pi1, std::uint64_t lives_seed, std::uint64_t& life, Eigen::Index steps) {
+  typename Game::Expert deterministic(0, 0.0);
+  ArcadeEnvironment<Game> env;
+  std::vector<std::uint8_t> frames;
+  std::vector<float> labels;
+  while (Eigen::Index(labels.size()) < steps) {
+    env.reset(Rng::derive(lives_seed, life++).next());
+    for (;;) {
+      const auto& state = env.state();
+      frames.insert(frames.end(), state.frames.begin(), state.frames.end());
+      labels.push_back(float(deterministic.act(state.ram)));
+      const StepResult r = env.step(pi1.act(state.ram));
+      if (r.terminated || r.truncated) break;
+    }
+  }
+  constexpr auto pixels = Eigen::Index(arcade::FrameStack::size);
+  const auto n = Eigen::Index(labels.size());
+  Matrix<float> chunk(pixels + 1, n);
+  chunk.topRows(pixels) = Eigen::Map<const Matrix<std::uint8_t>>(frames.data(), pixels, n).cast<float>();
+  chunk.bottomRows(1) = Eigen::Map<const Matrix<float>>(labels.data(), 1, n);
+  return chunk;
+}
+
+template <typename Game, typename Networks, typename Seconds>
+TeacherFigures clone_teacher(process::HoilData& data, const AtariOptions& o, std::uint64_t games_seed, Seconds seconds) {
+  using Teacher = process::ClonedPolicy<typename Networks::auxiliary_policy, typename Networks::auxiliary_head>;
+  const auto teacher = std::make_shared<Teacher>(Rng::derive(o.data_seed, 6).next(), 1.0f / 255.0f,
+                                                 process::SupervisedSettings{.minibatch_size = o.teacher_minibatch});
+  typename Game::Expert pi1(Rng::derive(o.data_seed, 8).next(), o.pi1_epsilon);
+  const std::uint64_t lives_seed = Rng::derive(o.data_seed, 9).next();
+  const Matrix<float> probe = data.demonstrations.leftCols(std::min<Eigen::Index>(2048, data.demonstrations.cols()));
+  TeacherFigures figures{};
+  std::uint64_t cloned = 0, life = 0;
+  while (cloned < o.teacher_steps) {
+    const auto wanted = std::min<std::uint64_t>(teacher_chunk_steps, o.teacher_steps - cloned);
+    const Matrix<float> chunk = teacher_chunk<Game>(pi1, lives_seed, life, Eigen::Index(wanted));
+    figures.loss = teacher->clone(chunk, o.teacher_epochs);
+    cloned += std::uint64_t(chunk.cols());
+    std::printf("      LBC's teacher: %llu steps of pi_1 cloned, loss %.3f, agrees with the expert on %.1f%% of %lld "
+                "demonstration steps, %.1f s\n",
+                static_cast<unsigned long long>(cloned), figures.loss, 100 * teacher->agreement(probe),
+                static_cast<long long>(probe.cols()), seconds());
+    std::fflush(stdout);
+  }
+  figures.steps = cloned;
+  figures.agreement_with_expert = teacher->agreement(data.demonstrations);
+  figures.expert_most_frequent_action = most_frequent_action_share(data.demonstrations, Game::action_count);
+  Matrix<float> screen(Eigen::Index(arcade::FrameStack::size), 1), action;
+  figures.score = statistics(play<Game>(
+                                 [&](const auto& state) {
+                                   std::ranges::copy(state.frames, screen.data());
+                                   teacher->act(screen, action);
+                                   return int(action(0, 0));
+                                 },
+                                 o.eval_episodes, games_seed)
+                                 .scores);
+  data.auxiliary_policy = [teacher](const Matrix<float>& screens, Matrix<float>& actions) { teacher->act(screens, actions); };
+  return figures;
+}
 
 template <typename Game, typename Algorithm>
 int run_hoil(const AtariOptions& o) {
@@ -135,6 +243,18 @@ int run_hoil(const AtariOptions& o) {
               initial.std, seconds());
   std::fflush(stdout);
 
+  const Evaluations evaluations{.every = o.eval_every, .episodes = o.eval_episodes, .seed = 1'000'000 + o.seed};
+  std::optional<TeacherFigures> teacher;
+  if constexpr (std::is_same_v<Algorithm, algo::LBC>) {
+    teacher = clone_teacher<Game, Networks>(data, o, evaluations.seed, seconds);
+    std::printf("      LBC's teacher, pi_1 on the screen: cloned from %llu steps of pi_1 for %zu epochs each, agrees with "
+                "the expert on %.1f%% of the demonstrations' steps (its most frequent action: %.1f%%), scores %.1f +- "
+                "%.1f, %.1f s\n",
+                static_cast<unsigned long long>(teacher->steps), o.teacher_epochs, 100 * teacher->agreement_with_expert,
+                100 * teacher->expert_most_frequent_action, teacher->score.mean, teacher->score.std, seconds());
+    std::fflush(stdout);
+  }
+
   process::LearnerSettings settings;
   settings.ppo = atari_ppo_defaults();
   settings.ppo.normalize_rewards = false;  // the learners' rewards are normalised into [0, 1] (appendix)
@@ -150,8 +270,8 @@ int run_hoil(const AtariOptions& o) {
     const Matrix<float> demo_probe = data.demonstrations.leftCols(std::min<Eigen::Index>(512, data.demonstrations.cols()));
     const Matrix<float> initial_probe = data.initial_expert.leftCols(std::min<Eigen::Index>(512, data.initial_expert.cols()));
     Learner learner(std::vector<Env>(atari_copies), std::move(data), settings, o.seed, o.steps);
-    std::printf("[2/3] %s: pretrained (D1 and g1 on the screens for %zu epochs, pi_2 on the RAM), %.1f s\n",
-                std::string(Algorithm::name).c_str(), o.pretrain_epochs, seconds());
+    std::printf("[2/3] %s: pretrained (%s, pi_2 on the RAM), %.1f s\n", std::string(Algorithm::name).c_str(),
+                pretrained_on_screens<Algorithm>(o.pretrain_epochs).c_str(), seconds());
     if constexpr (requires(std::vector<float>& p) { learner.expert_side(demo_probe, p, p); }) {
       std::vector<float> d1, g1;
       const auto mean = [](const std::vector<float>& v) { return std::accumulate(v.begin(), v.end(), 0.0) / double(v.size()); };
@@ -165,7 +285,6 @@ int run_hoil(const AtariOptions& o) {
                 static_cast<unsigned long long>(o.seed), o.budget);
     std::fflush(stdout);
     std::optional<process::RegionFigures> regions;
-    const Evaluations evaluations{.every = o.eval_every, .episodes = o.eval_episodes, .seed = 1'000'000 + o.seed};
     nlohmann::json run_settings = {{"game", Game::name},
                                    {"algo", Algorithm::name},
                                    {"seed", o.seed},
@@ -176,6 +295,9 @@ int run_hoil(const AtariOptions& o) {
                                    {"eval_every", o.eval_every},
                                    {"eval_episodes", o.eval_episodes},
                                    {"settings", learner_settings_json(settings)}};
+    if (teacher) {
+      run_settings["teacher"] = {{"steps", o.teacher_steps}, {"epochs", o.teacher_epochs}, {"minibatch", o.teacher_minibatch}};
+    }
     run_settings["settings"]["ppo"].erase("threads");  // results do not depend on it
     const int ranks = settings.ppo.communicator.size();
     if (ranks > 1) run_settings["ranks"] = ranks;  // absent: one process
@@ -212,6 +334,16 @@ int run_hoil(const AtariOptions& o) {
         {"settings", learner_settings_json(settings)},
         {"environment", environment_settings(arcade::AtariSettings{})},
         {"command_line", o.command_line}});
+    if (teacher) {
+      summary["teacher"] = {{"steps", teacher->steps},
+                            {"epochs", o.teacher_epochs},
+                            {"minibatch", o.teacher_minibatch},
+                            {"loss", teacher->loss},
+                            {"agreement_with_expert", teacher->agreement_with_expert},
+                            {"expert_most_frequent_action", teacher->expert_most_frequent_action},
+                            {"score_mean", teacher->score.mean},
+                            {"score_std", teacher->score.std}};
+    }
     std::ofstream(o.out / "summary.json") << summary.dump(2) << '\n';
     std::filesystem::remove(o.out / "checkpoint");  // the run is complete: nothing left to resume
     std::printf("done: %s on %s, final eval score %.1f +- %.1f (expert %.1f, pi_1 %.1f, ratio %.2f), best %.1f at %llu "

@@ -11,11 +11,11 @@
 // DIR/metrics.csv (env_steps, wall_seconds, eval_return_mean, eval_return_std,
 // train_return_mean; training returns are per life), DIR/policy (best evaluated), DIR/policy_final
 // and DIR/summary.json, which also holds the scripted expert's score on the same games.
-// --algo iwre, gail, iw, gail-rand, iw-rand or bc runs the HOIL process (hoil_run.hpp):
+// --algo iwre, gail, iw, gail-rand, iw-rand, tpil, bc or lbc runs the HOIL process (hoil_run.hpp):
 // demonstrations of the scripted expert on the screen, pi_1's initial data on both views, D1 and
-// g1 on the screens (Nature CNN), pi_2 on the RAM; DIR/metrics.csv (env_steps, wall_seconds,
-// eval_return_mean, eval_return_std, queries), DIR/policy, DIR/policy_final, DIR/summary.json.
-// TPIL, GAMA and LBC are not offered on the arcade games (see hoil/process/atari_networks.hpp).
+// g1 (or TPIL's encoder, or LBC's teacher) on the screens (Nature CNN), pi_2 on the RAM;
+// DIR/metrics.csv (env_steps, wall_seconds, eval_return_mean, eval_return_std, queries),
+// DIR/policy, DIR/policy_final, DIR/summary.json. GAMA is not offered, as in the paper.
 // Under an MPI launcher (`mpirun -np N hoil-atari ...`, examples/process_group.hpp) PPO and the
 // adversarial algorithms train one model on N processes, --steps counting all of them; rank 0
 // writes the run's files, rank k its own into DIR/rank-k.
@@ -52,7 +52,7 @@ int run_expert(const AtariOptions& o) {
   const Played expert = play_expert<Game>(o.eval_episodes, o.seed);
   const double expert_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   Rng rng(Rng::derive(o.seed, 8'000).next());
-  const Played random = play<Game>([&](const arcade::RamBytes&) { return int(rng.below(Game::action_count)); },
+  const Played random = play<Game>([&](const auto&) { return int(rng.below(Game::action_count)); },
                                    o.eval_episodes, o.seed);
   std::ofstream csv(o.out / "scores.csv");
   csv << "player,episode,seed,score,steps\n";
@@ -138,14 +138,21 @@ int run(int argc, char** argv, const ProcessGroup& group) {
   CLI::App app{"The pixel -> RAM setting on hoil's built-in arcade games: scripted experts, PPO on RAM and the HOIL process."};
   app.add_flag("--list-games", list_games, "print the built-in games' names and exit");
   app.add_option("--game", o.game, "a built-in game (--list-games)");
-  app.add_option("--algo", o.algo, "expert (the scripted expert and a random player), ppo (PPO on RAM), iwre, gail, iw, gail-rand, iw-rand or bc");
+  app.add_option("--algo", o.algo, "expert (the scripted expert and a random player), ppo (PPO on RAM), iwre, gail, iw, gail-rand, iw-rand, "
+                 "tpil, bc or lbc");
   app.add_option("--seed", o.seed, "random seed");
   app.add_option("--steps", o.steps, "the learner's environment steps")->check(CLI::PositiveNumber);
   app.add_option("--budget", o.budget, "query budget as a ratio of pi_2's samples, in (0, 1]");
   app.add_option("--data-seed", o.data_seed, "seed of the demonstrations and the initial data");
   app.add_option("--episodes", o.episodes, "demonstration and initial-data episodes (lives)")->check(CLI::PositiveNumber);
   app.add_option("--pi1-epsilon", o.pi1_epsilon, "pi_1: how often the scripted expert acts at random, in [0, 1]");
-  app.add_option("--pretrain-epochs", o.pretrain_epochs, "epochs of D1 and g1 on the screens")->check(CLI::PositiveNumber);
+  app.add_option("--pretrain-epochs", o.pretrain_epochs, "epochs of D1 and g1 (TPIL: its encoder) on the screens")->check(CLI::PositiveNumber);
+  app.add_option("--teacher-steps", o.teacher_steps, "lbc: steps of pi_1's play on the screen that LBC's teacher is cloned from")
+      ->check(CLI::PositiveNumber);
+  app.add_option("--teacher-epochs", o.teacher_epochs, "lbc: epochs of the teacher's cloning over each chunk of 4096 steps")
+      ->check(CLI::PositiveNumber);
+  app.add_option("--teacher-minibatch", o.teacher_minibatch, "lbc: minibatch of the teacher's cloning")
+      ->check(CLI::PositiveNumber);
   app.add_option("--data-memory", o.data_memory_gb,
                  "GB the demonstrations and initial data may take (default: the memory available now)")
       ->check(CLI::NonNegativeNumber);
@@ -178,7 +185,8 @@ int run(int argc, char** argv, const ProcessGroup& group) {
       with_algorithm(o.algo, [](auto) {});  // an unknown name gets the list of algorithms
       if (std::ranges::find(AtariAlgorithms::names, std::string_view(o.algo)) == AtariAlgorithms::names.end()) {
         throw invalid_argument(hoil::detail::concat("--algo ", o.algo, " is not available on the arcade games; "
-                                                    "hoil-atari runs expert, ppo, iwre, gail, iw, gail-rand, iw-rand and bc"));
+                                                    "hoil-atari runs expert, ppo, iwre, gail, iw, gail-rand, iw-rand, tpil, bc and lbc "
+                                                    "(GAMA is omitted on Atari, as in the paper)"));
       }
       return AtariAlgorithms::dispatch(o.algo, [&](auto algorithm) { return run_hoil<Game, typename decltype(algorithm)::type>(o); });
     });

@@ -21,6 +21,9 @@ struct AtariOptions {
   std::size_t episodes = 20;          // demonstration and initial-data episodes (lives), paper: 20 each
   double pi1_epsilon = 0.5;           // pi_1: the scripted expert acting at random this often
   std::size_t pretrain_epochs = 3;    // D1 and g1 on the pixels
+  std::uint64_t teacher_steps = 100'000;  // LBC's teacher: steps of pi_1's play it is cloned from,
+  std::size_t teacher_epochs = 2;          // and the epochs over each chunk of them
+  std::size_t teacher_minibatch = 64;
   double data_memory_gb = 0;          // the most the HOIL data may take (0: what the machine has available)
   std::uint64_t eval_every = 100'000;
   std::size_t eval_episodes = 10;

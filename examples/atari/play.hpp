@@ -1,5 +1,6 @@
-// Whole games of the built-in arcade games played by a RAM -> action function: how hoil-atari
-// scores the scripted expert, pi_1 and a random player on the same games as its learners.
+// Whole games of the built-in arcade games played by a function of the game's state (its RAM and
+// its frame stack) to an action: how hoil-atari scores the scripted expert, pi_1, a random player
+// and LBC's teacher on the same games as its learners.
 #pragma once
 
 #include <nlohmann/json.hpp>
@@ -30,7 +31,7 @@ Played play(Act&& act, std::size_t games, std::uint64_t seed) {
     double score = 0;
     std::size_t steps = 0;
     for (;;) {
-      const StepResult r = env.step(act(env.state().ram));
+      const StepResult r = env.step(act(env.state()));
       score += r.reward;
       ++steps;
       if (r.terminated || r.truncated) break;
@@ -45,7 +46,7 @@ Played play(Act&& act, std::size_t games, std::uint64_t seed) {
 template <typename Game>
 Played play_expert(std::size_t games, std::uint64_t seed) {
   typename Game::Expert expert(Rng::derive(seed, 7'000).next());
-  return play<Game>([&](const arcade::RamBytes& ram) { return expert.act(ram); }, games, seed);
+  return play<Game>([&](const auto& state) { return expert.act(state.ram); }, games, seed);
 }
 
 // pi_1 (the scripted expert acting at random with probability epsilon), its noise drawn from the
@@ -53,7 +54,7 @@ Played play_expert(std::size_t games, std::uint64_t seed) {
 template <typename Game>
 Played play_pi1(std::uint64_t data_seed, double epsilon, std::size_t games, std::uint64_t seed) {
   typename Game::Expert pi1(Rng::derive(data_seed, 5).next(), epsilon);
-  return play<Game>([&](const arcade::RamBytes& ram) { return pi1.act(ram); }, games, seed);
+  return play<Game>([&](const auto& state) { return pi1.act(state.ram); }, games, seed);
 }
 
 inline nlohmann::json environment_settings(const arcade::AtariSettings& s) {

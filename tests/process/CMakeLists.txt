@@ -1,5 +1,6 @@
 hoil_add_test(test_process_channel channel_test.cpp)
 hoil_add_test(test_process_classifier classifier_test.cpp)
+hoil_add_test(test_process_cloned_policy cloned_policy_test.cpp)
 hoil_add_test(test_process_diagnostics diagnostics_test.cpp)
 hoil_add_test(test_process_gail gail_test.cpp)
 hoil_add_test(test_process_learner learner_test.cpp)

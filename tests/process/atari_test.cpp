@@ -1,10 +1,12 @@
 // The HOIL process on the Atari setting: discrete actions enter the discriminators' instances as
 // their index (never clipped like Gaussian actions), inference in chunks gives the logits a single
 // pass gives, and IWRE runs on a built-in game with D1/g1 on the screens and pi_2 on the RAM:
-// it queries, its rewards are finite, and the same seed gives the same policy.
+// it queries, its rewards are finite, and the same seed gives the same policy; so do TPIL and LBC.
 #include <cmath>
 #include <cstdint>
 #include <limits>
+#include <memory>
+#include <string>
 #include <vector>
 
 #include "check.hpp"
@@ -12,6 +14,7 @@
 #include "hoil/env/arcade.hpp"
 #include "hoil/process/atari_networks.hpp"
 #include "hoil/process/classifier.hpp"
+#include "hoil/process/cloned_policy.hpp"
 #include "hoil/process/rollout_instances.hpp"
 
 namespace {
@@ -111,6 +114,37 @@ void iwre_on_a_game() {
   HOIL_CHECK(train() == train());
 }
 
+// TPIL (its encoder's O_E input layer on the screens) and LBC (its teacher pi_1 cloned on the
+// screens) run on a game: finite rewards, queries within the budget (every sample for LBC), and
+// the same seed gives the same policy.
+template <typename Algorithm>
+std::vector<float> run_on_a_game(bool every_sample_queried) {
+  using Learner = hoil::Learner<Algorithm, Env, Networks>;
+  HoilData data = small_data();
+  using Teacher = ClonedPolicy<Networks::auxiliary_policy, Networks::auxiliary_head>;
+  const auto teacher = std::make_shared<Teacher>(3, 1.0f / 255.0f, SupervisedSettings{.minibatch_size = 32});
+  teacher->clone(data.initial_expert, 1);
+  data.auxiliary_policy = [teacher](const Matrix<float>& screens, Matrix<float>& actions) { teacher->act(screens, actions); };
+  LearnerSettings settings = small_settings();
+  settings.lbc.epochs = 2;
+  Learner learner(std::vector<Env>(2), std::move(data), settings, 5, 192);
+  for (int i = 0; i < 3; ++i) {
+    const LearnerIteration report = learner.iterate();
+    HOIL_CHECK_MSG(std::isfinite(report.ppo.mean_reward), std::string(Algorithm::name) + ": non-finite reward");
+  }
+  HOIL_CHECK_MSG(learner.queries() > 0, std::string(Algorithm::name) + " made no query on Dodge");
+  HOIL_CHECK(every_sample_queried ? learner.queries() == learner.env_steps() : learner.queries() <= learner.env_steps() / 2);
+  const std::vector<double> scores = learner.evaluate(Env(arcade::BuiltinConsole<arcade::Dodge>{}, {.max_episode_steps = 50}), 1, 9);
+  HOIL_CHECK(scores.size() == 1 && std::isfinite(scores[0]));
+  return std::vector<float>(learner.agent().policy().parameters().begin(), learner.agent().policy().parameters().end());
+}
+
+template <typename Algorithm>
+void runs_on_a_game(bool every_sample_queried) {
+  HOIL_CHECK_MSG(run_on_a_game<Algorithm>(every_sample_queried) == run_on_a_game<Algorithm>(every_sample_queried),
+                 std::string(Algorithm::name) + ": the same seed gave another policy");
+}
+
 }  // namespace
 
 int main() {
@@ -118,5 +152,7 @@ int main() {
     discrete_actions_are_indices();
     chunked_inference();
     iwre_on_a_game();
+    runs_on_a_game<algo::TPIL>(false);
+    runs_on_a_game<algo::LBC>(true);
   });
 }

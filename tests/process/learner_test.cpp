@@ -83,16 +83,16 @@ void decay_changes_d2() {
 // on the same data and seed, leaves most of the budget once D2 has learnt to tell pi_2 apart.
 void fill_budget_spends_the_budget() {
   const auto toy = test::two_view_reach_data(8);
-  constexpr int iterations = 40;
+  constexpr int fill_iterations = 40;
   const auto queries_after = [&](bool fill) {
     process::LearnerSettings s = toy_settings();
     s.query_fill_budget = fill;
-    ToyLearner<algo::IWRE> learner(std::vector<Env>(copies), toy.data, s, 4, iterations * test::toy_iteration_steps);
-    for (int i = 0; i < iterations; ++i) learner.iterate();
-    HOIL_CHECK(learner.env_steps() == std::uint64_t(iterations) * test::toy_iteration_steps);
+    ToyLearner<algo::IWRE> learner(std::vector<Env>(copies), toy.data, s, 4, fill_iterations * test::toy_iteration_steps);
+    for (int i = 0; i < fill_iterations; ++i) learner.iterate();
+    HOIL_CHECK(learner.env_steps() == std::uint64_t(fill_iterations) * test::toy_iteration_steps);
     return learner.queries();
   };
-  const auto allowed = std::uint64_t(toy_settings().budget.fraction() * double(iterations * test::toy_iteration_steps));
+  const auto allowed = std::uint64_t(toy_settings().budget.fraction() * double(fill_iterations * test::toy_iteration_steps));
   const std::uint64_t filled = queries_after(true), thresholded = queries_after(false);
   std::printf("queries in %llu samples' budget: %llu filling it, %llu by the thresholds\n",
               static_cast<unsigned long long>(allowed), static_cast<unsigned long long>(filled),

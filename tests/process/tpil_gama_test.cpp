@@ -1,10 +1,11 @@
 // TPIL and GAMA (hoil/algo/tpil.hpp, gama.hpp). Finite differences: the gradient-reversal layer
 // (identity forward, -factor times the gradient backward), TPIL's class/domain step (the heads
 // descend their losses, the encoder class - factor * domain) and alignment step, GAMA's psi and
-// D steps. On the two-view toy task (two_view_reach.hpp): both learners run to the end with
-// finite rewards and within the budget, the same seed gives the same run, TPIL queries and ends
-// clearly above its pretrained pi_2, and GAMA (pi_1 through psi) ends clearly above random
-// actions and above its untrained self; GAMA refuses data without pi_1 and saves psi.
+// D steps; an action index that TPIL's input layers one-hot code is not standardised. On the
+// two-view toy task (two_view_reach.hpp): both learners run to the end with finite rewards and
+// within the budget, the same seed gives the same run, TPIL queries and ends clearly above its
+// pretrained pi_2, and GAMA (pi_1 through psi) ends clearly above random actions and above its
+// untrained self; GAMA refuses data without pi_1 and saves psi.
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -21,6 +22,7 @@
 #include "hoil/nn/dense.hpp"
 #include "hoil/nn/gradient_reversal.hpp"
 #include "hoil/nn/mlp.hpp"
+#include "hoil/nn/one_hot.hpp"
 #include "hoil/nn/sequential.hpp"
 #include "process/toy_learner.hpp"
 #include "process/two_view_reach.hpp"
@@ -137,6 +139,49 @@ void tpil_gradients() {
                             [&] { return model.alignment_gradients(learner, paired_expert); });
   HOIL_CHECK_THROWS(invalid_argument, model.gradients(expert, 0, learner), "needs demonstrations");
   HOIL_CHECK_THROWS(invalid_argument, model.alignment_gradients(learner, expert), "paired O_L instances");
+}
+
+// Input layers that one-hot code the action (AtariNetworks' TPIL): the index reaches them as it
+// is, the view's features standardised by the reference's statistics; the class logits and the
+// alignment loss are those of the networks on inputs made so by hand.
+struct OneHotNetworks : test::TpilNetworks<double, 3, 4, 5, 4, 3> {
+  using tpil_expert_input = nn::Sequential<nn::RealInput, nn::OneHotLastRow<double, 2, 4>, nn::Dense<double, 6, 5, nn::Tanh>>;
+  using tpil_learner_input = nn::Sequential<nn::RealInput, nn::OneHotLastRow<double, 3, 4>, nn::Dense<double, 7, 5, nn::Tanh>>;
+};
+
+// Rows but the last standardised by `reference`'s statistics; the last (an action index) kept.
+Matrix<double> standardised_but_index(const Matrix<double>& reference, const Matrix<double>& instances) {
+  Matrix<double> out = instances;
+  for (Eigen::Index r = 0; r + 1 < instances.rows(); ++r) {
+    const double mean = reference.row(r).mean();
+    const double variance = (reference.row(r).array() - mean).square().mean();
+    out.row(r) = (instances.row(r).array() - mean) / std::sqrt(variance + 1e-8);
+  }
+  return out;
+}
+
+Matrix<double> with_indices(Matrix<double> m, std::size_t seed) {
+  for (Eigen::Index c = 0; c < m.cols(); ++c) m(m.rows() - 1, c) = double((std::size_t(c) * 3 + seed) % 4);
+  return m;
+}
+
+void tpil_passes_an_action_index() {
+  Rng rng(13);
+  const Matrix<double> expert_reference = with_indices(test::random_matrix(3, 40, rng), 0);
+  const Matrix<double> learner_reference = with_indices(test::random_matrix(4, 40, rng), 1);
+  process::TpilModel<OneHotNetworks> model(6, 1e-3, expert_reference, learner_reference);
+  const Matrix<double> learner = with_indices(test::random_matrix(4, 6, rng), 2), expert = with_indices(test::random_matrix(3, 6, rng), 3);
+  auto learner_input = model.learner_input();
+  auto expert_input = model.expert_input();
+  auto trunk = model.trunk();
+  auto class_head = model.class_head();
+  const Matrix<double> f_l = trunk.forward(learner_input.forward(standardised_but_index(learner_reference, learner)));
+  const Matrix<double> expected_logits = class_head.forward(f_l);
+  HOIL_CHECK_MSG(model.class_logits(learner).isApprox(expected_logits, 1e-12),
+                 "TPIL's class logits: the O_L instances' index was standardised, or their features were not");
+  const Matrix<double> f_e = trunk.forward(expert_input.forward(standardised_but_index(expert_reference, expert)));
+  const double expected_alignment = 0.5 * (f_l - f_e).squaredNorm() / double(f_l.size());
+  HOIL_CHECK_CLOSE(model.alignment_gradients(learner, expert), expected_alignment, 1e-12, 1e-15);
 }
 
 // GAMA's steps: psi's gradient is that of the adversarial + supervised terms (D unchanged, its
@@ -286,6 +331,7 @@ int main() {
   return test::run("process_tpil_gama", [] {
     gradient_reversal_layer();
     tpil_gradients();
+    tpil_passes_an_action_index();
     gama_gradients();
     gama_needs_pi_1_and_saves_psi();
     same_seed_same_result<algo::TPIL>();

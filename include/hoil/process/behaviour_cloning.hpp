@@ -49,7 +49,7 @@ public:
   // `epochs` passes over the pairs (columns of `observations` and `actions`, raw observations as
   // the environment gives them) in shuffled minibatches; returns the last epoch's mean loss. The
   // agent's observation normaliser must already know these observations (Agent::observe).
-  double train(Agent& agent, const Matrix<Input>& observations, const Matrix<T>& actions, std::size_t epochs) {
+  double train(Agent& agent, const MatrixRef<Input>& observations, const MatrixRef<T>& actions, std::size_t epochs) {
     require_size("BehaviourCloning: action columns", std::size_t(actions.cols()), std::size_t(observations.cols()));
     require_size("BehaviourCloning: action rows", std::size_t(actions.rows()), Head::action_rows);
     const auto n = std::size_t(observations.cols());

@@ -20,8 +20,19 @@
 
 namespace hoil::process {
 
+// TPIL's shared trunk and heads (tpil_model.hpp) on the 100 features of each task's input layers
+// (DefaultNetworks below, AtariNetworks): a 100 tanh trunk, so that an input layer and the trunk
+// are the discriminators' 100-100 tanh; a linear class head; the domain head behind the gradient
+// reversal (factor 0.2, DESIGN.md) with a 100 tanh layer.
+struct TpilTrunkAndHeads {
+  using tpil_trunk = nn::Sequential<nn::RealInput, nn::Dense<float, 100, 100, nn::Tanh>>;
+  using tpil_class_head = nn::Mlp<float, nn::Tanh, 100, 1>;
+  using tpil_domain_head = nn::Sequential<nn::RealInput, nn::GradientReversal<float, 100, std::ratio<1, 5>>,
+                                          nn::Dense<float, 100, 100, nn::Tanh>, nn::Dense<float, 100, 1>>;
+};
+
 template <typename Env>
-struct DefaultNetworks {
+struct DefaultNetworks : TpilTrunkAndHeads {
   static constexpr std::size_t learner_size = Env::learner_space::flat_size();
   static constexpr std::size_t expert_size = Env::expert_space::flat_size();
   static constexpr std::size_t action_size = Env::action_space::flat_size();
@@ -34,15 +45,9 @@ struct DefaultNetworks {
   using learner_discriminator = nn::Mlp<float, nn::Tanh, learner_size + action_size, 100, 100, 1>;  // D2, g2
   using expert_discriminator = nn::Mlp<float, nn::Tanh, expert_size + action_size, 100, 100, 1>;    // D1, g1
 
-  // TPIL (tpil_model.hpp): one input layer per view into a shared trunk, together the 100-100 tanh
-  // of the discriminators; a linear class head; the domain head behind the gradient reversal
-  // (factor 0.2, DESIGN.md) with a 100 tanh layer.
+  // TPIL (tpil_model.hpp): one input layer per view into the shared trunk (TpilTrunkAndHeads).
   using tpil_expert_input = nn::Sequential<nn::RealInput, nn::Dense<float, expert_size + action_size, 100, nn::Tanh>>;
   using tpil_learner_input = nn::Sequential<nn::RealInput, nn::Dense<float, learner_size + action_size, 100, nn::Tanh>>;
-  using tpil_trunk = nn::Sequential<nn::RealInput, nn::Dense<float, 100, 100, nn::Tanh>>;
-  using tpil_class_head = nn::Mlp<float, nn::Tanh, 100, 1>;
-  using tpil_domain_head = nn::Sequential<nn::RealInput, nn::GradientReversal<float, 100, std::ratio<1, 5>>,
-                                          nn::Dense<float, 100, 100, nn::Tanh>, nn::Dense<float, 100, 1>>;
   // GAMA (gama_model.hpp): psi, O_L -> O_E, 64-64 tanh as the policy part; D on O_E observations.
   using gama_map = nn::Mlp<float, nn::Tanh, learner_size, 64, 64, expert_size>;
   using gama_discriminator = nn::Mlp<float, nn::Tanh, expert_size, 100, 100, 1>;

@@ -9,7 +9,7 @@
 // entries are zero) and leave the encoder nothing it could confuse; here the two input layers
 // must learn codes that the trunk makes alike. Instances are (view; action), as every
 // discriminator of the process takes them, each view standardised by fixed statistics of its
-// reference data.
+// reference data, except an action index that an input layer one-hot codes.
 //
 // Signs (DESIGN.md): sigmoid(class logit) is the probability of the expert-like class;
 // sigmoid(domain logit) the probability that the features came from O_L, so a domain output
@@ -42,6 +42,7 @@
 #include "hoil/loss/objectives.hpp"
 #include "hoil/nn/adam.hpp"
 #include "hoil/nn/gradient_reversal.hpp"
+#include "hoil/nn/one_hot.hpp"
 #include "hoil/nn/serialize.hpp"
 #include "hoil/nn/sequential.hpp"
 #include "hoil/process/probabilities.hpp"
@@ -169,7 +170,7 @@ public:
     namespace hl = hoil::loss;
     require_size("TPIL: O_E views of the paired O_L instances", std::size_t(expert_instances.cols()),
                  std::size_t(learner_instances.cols()));
-    expert_normalizer_.normalize(expert_instances, normalized_);
+    standardize<ExpertInput>(expert_normalizer_, expert_instances, normalized_);
     target_ = trunk_.forward(expert_input_.forward(normalized_));  // f_E, held fixed
     const Matrix<T>& features = learner_features(learner_instances);
     alignment_gradient_.resize(features.rows(), features.cols());
@@ -223,16 +224,24 @@ private:
   const Matrix<T>& encode(const MatrixRef<T>& expert_instances, const MatrixRef<T>& learner_instances) {
     const Eigen::Index ne = expert_instances.cols(), nl = learner_instances.cols();
     hidden_.resize(Eigen::Index(Trunk::input_size), ne + nl);
-    expert_normalizer_.normalize(expert_instances, normalized_);
+    standardize<ExpertInput>(expert_normalizer_, expert_instances, normalized_);
     hidden_.leftCols(ne) = expert_input_.forward(normalized_);
-    learner_normalizer_.normalize(learner_instances, normalized_);
+    standardize<LearnerInput>(learner_normalizer_, learner_instances, normalized_);
     hidden_.rightCols(nl) = learner_input_.forward(normalized_);
     return trunk_.forward(hidden_);
   }
 
   const Matrix<T>& learner_features(const MatrixRef<T>& learner_instances) {
-    learner_normalizer_.normalize(learner_instances, normalized_);
+    standardize<LearnerInput>(learner_normalizer_, learner_instances, normalized_);
     return trunk_.forward(learner_input_.forward(normalized_));
+  }
+
+  // Instances standardised for the input layer `Net`; a class index in their last row (an
+  // action the layer one-hot codes, nn/one_hot.hpp) is passed as it is.
+  template <typename Net>
+  static void standardize(const rl::RunningNormalizer<T>& normalizer, const MatrixRef<T>& instances, Matrix<T>& out) {
+    normalizer.normalize(instances, out);
+    if constexpr (nn::last_input_row_is_class_index<Net>) out.bottomRows(1) = instances.bottomRows(1);
   }
 
   void zero_gradients() noexcept {
