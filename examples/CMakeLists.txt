@@ -115,6 +115,16 @@ if(HOIL_BUILD_TESTS)
            COMMAND /usr/bin/python3 -c "import json, sys; t = json.load(open(sys.argv[1]))['teacher']; print(t); sys.exit(0 if t['epochs'] == 2 and t['steps'] >= 300 and 0 <= t['agreement_with_expert'] <= 1 and 0 < t['expert_most_frequent_action'] <= 1 and t['score_mean'] >= 0 else 1)"
                    ${atari_dir}/lbc/summary.json)
   set_tests_properties(example_atari_lbc_summary PROPERTIES FIXTURES_REQUIRED atari_lbc)
+  # Killed and resumed, LBC clones the same teacher again from --data-seed and ends as a run never
+  # interrupted; so does TPIL, with its encoder's CNN and query buffer in the checkpoint.
+  add_test(NAME example_atari_lbc_resume
+           COMMAND hoil_test_resume ${CMAKE_CURRENT_BINARY_DIR}/example_atari_lbc_resume $<TARGET_FILE:hoil-atari>
+                   --game dodge --algo lbc --steps 8192 --episodes 2 --teacher-steps 300 --eval-every 4096
+                   --eval-episodes 1 --checkpoint-every 1024)
+  add_test(NAME example_atari_tpil_resume
+           COMMAND hoil_test_resume ${CMAKE_CURRENT_BINARY_DIR}/example_atari_tpil_resume $<TARGET_FILE:hoil-atari>
+                   --game dodge --algo tpil --steps 8192 --episodes 2 --pretrain-epochs 1 --eval-every 4096
+                   --eval-episodes 1 --checkpoint-every 1024)
   add_test(NAME example_atari_bad_epsilon COMMAND hoil-atari --game climb --algo iwre --pi1-epsilon 1.5 --out ${atari_dir}/unused)
   set_tests_properties(example_atari_bad_epsilon PROPERTIES PASS_REGULAR_EXPRESSION "--pi1-epsilon 1.5 is outside \\[0, 1\\]")
   # Data that would not fit in --data-memory end the run with a message, not an out-of-memory kill.
