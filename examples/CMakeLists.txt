@@ -93,10 +93,17 @@ if(HOIL_BUILD_TESTS)
            COMMAND /usr/bin/python3 -c "import json, sys; s = json.load(open(sys.argv[1])); print('demonstrations', s['demonstrations'], 'initial_data', s['initial_data']); sys.exit(0 if s['demonstrations']['steps'] > 10 * s['demonstrations']['episodes'] and s['initial_data']['steps'] > s['initial_data']['episodes'] else 1)"
                    ${atari_dir}/iwre/summary.json)
   set_tests_properties(example_atari_iwre_summary PROPERTIES FIXTURES_REQUIRED atari_iwre)
-  add_test(NAME example_atari_iwre_resume
-           COMMAND hoil_test_resume ${CMAKE_CURRENT_BINARY_DIR}/example_atari_iwre_resume $<TARGET_FILE:hoil-atari>
-                   --game dodge --algo iwre --steps 8192 --episodes 2 --pretrain-epochs 1 --eval-every 4096
-                   --eval-episodes 1 --checkpoint-every 1024)
+  # Killed and resumed, a HOIL run on a game ends as one never interrupted: IWRE; LBC, which clones
+  # the same teacher again from --data-seed; TPIL, with its encoder's CNN and query buffer in the
+  # checkpoint.
+  set(atari_resume_brief --game dodge --steps 8192 --episodes 2 --eval-every 4096 --eval-episodes 1 --checkpoint-every 1024)
+  foreach(algo_and_options "iwre --pretrain-epochs 1" "lbc --teacher-steps 300" "tpil --pretrain-epochs 1")
+    separate_arguments(algo_and_options)
+    list(GET algo_and_options 0 algo)
+    add_test(NAME example_atari_${algo}_resume
+             COMMAND hoil_test_resume ${CMAKE_CURRENT_BINARY_DIR}/example_atari_${algo}_resume $<TARGET_FILE:hoil-atari>
+                     ${atari_resume_brief} --algo ${algo_and_options})
+  endforeach()
   # TPIL's encoder takes the screens through the Nature CNN's convolutions; it queries O_E.
   add_test(NAME example_atari_tpil
            COMMAND hoil-atari --game bricks --algo tpil --steps 4096 --episodes 2 --pretrain-epochs 1 --eval-every 4096
@@ -115,16 +122,6 @@ if(HOIL_BUILD_TESTS)
            COMMAND /usr/bin/python3 -c "import json, sys; t = json.load(open(sys.argv[1]))['teacher']; print(t); sys.exit(0 if t['epochs'] == 2 and t['steps'] >= 300 and 0 <= t['agreement_with_expert'] <= 1 and 0 < t['expert_most_frequent_action'] <= 1 and t['score_mean'] >= 0 else 1)"
                    ${atari_dir}/lbc/summary.json)
   set_tests_properties(example_atari_lbc_summary PROPERTIES FIXTURES_REQUIRED atari_lbc)
-  # Killed and resumed, LBC clones the same teacher again from --data-seed and ends as a run never
-  # interrupted; so does TPIL, with its encoder's CNN and query buffer in the checkpoint.
-  add_test(NAME example_atari_lbc_resume
-           COMMAND hoil_test_resume ${CMAKE_CURRENT_BINARY_DIR}/example_atari_lbc_resume $<TARGET_FILE:hoil-atari>
-                   --game dodge --algo lbc --steps 8192 --episodes 2 --teacher-steps 300 --eval-every 4096
-                   --eval-episodes 1 --checkpoint-every 1024)
-  add_test(NAME example_atari_tpil_resume
-           COMMAND hoil_test_resume ${CMAKE_CURRENT_BINARY_DIR}/example_atari_tpil_resume $<TARGET_FILE:hoil-atari>
-                   --game dodge --algo tpil --steps 8192 --episodes 2 --pretrain-epochs 1 --eval-every 4096
-                   --eval-episodes 1 --checkpoint-every 1024)
   add_test(NAME example_atari_bad_epsilon COMMAND hoil-atari --game climb --algo iwre --pi1-epsilon 1.5 --out ${atari_dir}/unused)
   set_tests_properties(example_atari_bad_epsilon PROPERTIES PASS_REGULAR_EXPRESSION "--pi1-epsilon 1.5 is outside \\[0, 1\\]")
   # Data that would not fit in --data-memory end the run with a message, not an out-of-memory kill.
