@@ -13,3 +13,7 @@ hoil_benchmark(hoil_bench_env bench_env.cpp)
 # PPO end to end, in the same binary as the environment benchmarks (BM_RawMjStep is its floor).
 hoil_benchmark(hoil_bench_e2e bench_e2e.cpp bench_env.cpp)
 hoil_benchmark(hoil_bench_arcade bench_arcade.cpp)
+if(TARGET hoil_ale)
+  target_link_libraries(hoil_bench_arcade PRIVATE hoil_ale)
+  target_compile_definitions(hoil_bench_arcade PRIVATE HOIL_BENCH_WITH_ALE=1)
+endif()

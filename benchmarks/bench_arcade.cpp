@@ -4,13 +4,20 @@
 // step (4 frames, 2 screens, the maximum, the resize to 84 x 84, the frame stack). Items per
 // second are frames for the first two and environment steps for the last; BM_ArcadeStep also
 // counts emulated frames per second. Games restart where they end, inside the timing.
+// BM_RomStep, built where ALE was found and run when HOIL_BENCH_ROM names a ROM, is the same step
+// on that ROM through ALE (hoil/env/ale.hpp) with its 18 actions, for the ratio in one run.
 #include <cstddef>
 #include <cstdint>
+#include <cstdlib>
+#include <filesystem>
 #include <vector>
 
 #include <benchmark/benchmark.h>
 
 #include "hoil/env/arcade.hpp"
+#ifdef HOIL_BENCH_WITH_ALE
+#include "hoil/env/ale.hpp"
+#endif
 
 namespace {
 
@@ -19,11 +26,10 @@ using namespace hoil::arcade;
 
 constexpr std::size_t action_pool = 4096;
 
-template <typename Game>
-std::vector<int> random_actions() {
+std::vector<int> random_actions(std::size_t action_count) {
   Rng rng(17);
   std::vector<int> actions(action_pool);
-  for (int& a : actions) a = int(rng.below(Game::action_count));
+  for (int& a : actions) a = int(rng.below(action_count));
   return actions;
 }
 
@@ -41,7 +47,7 @@ template <typename Game>
 void BM_ArcadeFrame(benchmark::State& state) {
   BuiltinConsole<Game> console;
   console.reset(1);
-  const std::vector<int> actions = random_actions<Game>();
+  const std::vector<int> actions = random_actions(Game::action_count);
   std::size_t k = 0;
   std::uint64_t games = 1;
   for (auto _ : state) {
@@ -80,12 +86,11 @@ void BM_MaxAndResize(benchmark::State& state) {
   state.SetItemsProcessed(state.iterations());
 }
 
-template <typename Game>
-void BM_ArcadeStep(benchmark::State& state) {
-  Environment<BuiltinConsole<Game>> env;
+template <typename C>
+void time_steps(benchmark::State& state, Environment<C> env) {
   std::uint64_t episodes = 0;
   env.reset(episodes);
-  const std::vector<int> actions = random_actions<Game>();
+  const std::vector<int> actions = random_actions(C::action_count);
   std::size_t k = 0;
   for (auto _ : state) {
     const StepResult r = env.step(actions[k]);
@@ -97,6 +102,24 @@ void BM_ArcadeStep(benchmark::State& state) {
   state.counters["frames/s"] = benchmark::Counter(double(state.iterations()) * env.settings().frame_skip,
                                                   benchmark::Counter::kIsRate);
 }
+
+template <typename Game>
+void BM_ArcadeStep(benchmark::State& state) {
+  time_steps(state, Environment<BuiltinConsole<Game>>{});
+}
+
+#ifdef HOIL_BENCH_WITH_ALE
+const bool rom_step_registered = [] {
+  const char* rom = std::getenv("HOIL_BENCH_ROM");
+  if (rom != nullptr && *rom != '\0') {
+    ::ale::Logger::setMode(::ale::Logger::Warning);
+    benchmark::RegisterBenchmark("BM_RomStep", [path = std::filesystem::path(rom)](benchmark::State& state) {
+      time_steps(state, Environment<hoil::ale::FullActionConsole>(hoil::ale::FullActionConsole(path)));
+    });
+  }
+  return true;
+}();
+#endif
 
 BENCHMARK(BM_ArcadeFrame<Bricks>);
 BENCHMARK(BM_ArcadeFrame<Dodge>);

@@ -29,3 +29,20 @@ if(HOIL_MPIEXEC)
     set(HOIL_MPIEXEC_OPTIONS --allow-run-as-root --oversubscribe)
   endif()
 endif()
+
+# The optional ALE adapter (hoil/env/ale.hpp), where ALE's C++ library is installed (e.g.
+# -DCMAKE_PREFIX_PATH=<ALE prefix>): hoil_ale links ALE for test_env_ale and for hoil-atari's
+# --rom. ALE's config exports <prefix>/include/ale while its headers include "ale/...", so
+# hoil_ale adds <prefix>/include too. hoil itself never builds or ships ALE (GPL-2.0).
+find_package(ale CONFIG QUIET)
+if(ale_FOUND)
+  get_target_property(ale_include_dirs ale::ale-lib INTERFACE_INCLUDE_DIRECTORIES)
+  set(ale_include_parents)
+  foreach(dir IN LISTS ale_include_dirs)
+    cmake_path(GET dir PARENT_PATH parent)
+    list(APPEND ale_include_parents ${parent})
+  endforeach()
+  add_library(hoil_ale INTERFACE)
+  target_link_libraries(hoil_ale INTERFACE ale::ale-lib)
+  target_include_directories(hoil_ale SYSTEM INTERFACE ${ale_include_parents})
+endif()

@@ -61,10 +61,15 @@ if(HOIL_BUILD_TESTS)
   set_tests_properties(example_unknown_task PROPERTIES PASS_REGULAR_EXPRESSION "unknown MuJoCo task 'Cheetah'")
 endif()
 
-# hoil-atari: the pixel -> RAM setting on the built-in arcade games.
+# hoil-atari: the pixel -> RAM setting on the built-in arcade games, and on Atari ROMs (--rom)
+# where ALE was found (cmake/hoilTargets.cmake).
 hoil_example(hoil-atari atari/main.cpp)
 target_link_libraries(hoil-atari PRIVATE nlohmann_json::nlohmann_json)
 hoil_example_with_mpi(hoil-atari)
+if(TARGET hoil_ale)
+  target_link_libraries(hoil-atari PRIVATE hoil_ale)
+  target_compile_definitions(hoil-atari PRIVATE HOIL_ATARI_WITH_ALE=1)
+endif()
 if(HOIL_BUILD_TESTS)
   set(atari_dir ${CMAKE_CURRENT_BINARY_DIR}/example_atari)
   add_test(NAME example_atari_list_games COMMAND hoil-atari --list-games)
@@ -133,6 +138,38 @@ if(HOIL_BUILD_TESTS)
   set_tests_properties(example_atari_data_memory_status PROPERTIES WILL_FAIL TRUE)
   add_test(NAME example_atari_unknown_algo COMMAND hoil-atari --game climb --algo dagger --out ${atari_dir}/unused)
   set_tests_properties(example_atari_unknown_algo PROPERTIES PASS_REGULAR_EXPRESSION "unknown algorithm 'dagger'")
+  add_test(NAME example_atari_game_and_rom COMMAND hoil-atari --game dodge --rom game.bin --algo ppo --out ${atari_dir}/unused)
+  set_tests_properties(example_atari_game_and_rom PROPERTIES PASS_REGULAR_EXPRESSION "--game and --rom: give one of them")
+  # ROMs (--rom) through ALE. Without ALE, --rom says how to get it. With ALE, a missing ROM is
+  # named; and with -DHOIL_TEST_ROM=<a ROM ALE supports> (no ROM ships with hoil) a ROM plays
+  # through the whole process: PPO trains its expert, IWRE learns from it, a killed IWRE run
+  # resumes to the same end (the emulator's state is in the checkpoint).
+  set(HOIL_TEST_ROM "" CACHE FILEPATH "An Atari ROM for hoil-atari's --rom tests (where ALE was found)")
+  if(NOT TARGET hoil_ale)
+    add_test(NAME example_atari_rom_needs_ale COMMAND hoil-atari --rom game.bin --algo ppo --out ${atari_dir}/unused)
+    set_tests_properties(example_atari_rom_needs_ale PROPERTIES PASS_REGULAR_EXPRESSION
+                         "--rom game.bin: this hoil-atari was built without the Arcade Learning Environment")
+  else()
+    add_test(NAME example_atari_rom_missing COMMAND hoil-atari --rom ${atari_dir}/no_such.bin --algo ppo --out ${atari_dir}/unused)
+    set_tests_properties(example_atari_rom_missing PROPERTIES PASS_REGULAR_EXPRESSION "cannot load ROM '.*no_such.bin': no such file")
+    if(HOIL_TEST_ROM)
+      add_test(NAME example_atari_rom_ppo
+               COMMAND hoil-atari --rom ${HOIL_TEST_ROM} --algo ppo --steps 8192 --eval-every 8192 --eval-episodes 1
+                       --out ${atari_dir}/rom_ppo)
+      set_tests_properties(example_atari_rom_ppo PROPERTIES PASS_REGULAR_EXPRESSION
+                           "18 actions.*final eval score .*no expert given" FIXTURES_SETUP atari_rom_expert)
+      set(atari_rom_brief --rom ${HOIL_TEST_ROM} --expert ${atari_dir}/rom_ppo/policy --episodes 2 --eval-episodes 1)
+      add_test(NAME example_atari_rom_iwre
+               COMMAND hoil-atari ${atari_rom_brief} --algo iwre --steps 4096 --pretrain-epochs 1 --eval-every 4096
+                       --out ${atari_dir}/rom_iwre)
+      set_tests_properties(example_atari_rom_iwre PROPERTIES PASS_REGULAR_EXPRESSION "done: iwre on .*, final eval score"
+                           FIXTURES_REQUIRED atari_rom_expert)
+      add_test(NAME example_atari_rom_iwre_resume
+               COMMAND hoil_test_resume ${CMAKE_CURRENT_BINARY_DIR}/example_atari_rom_iwre_resume $<TARGET_FILE:hoil-atari>
+                       ${atari_rom_brief} --algo iwre --steps 8192 --pretrain-epochs 1 --eval-every 4096 --checkpoint-every 1024)
+      set_tests_properties(example_atari_rom_iwre_resume PROPERTIES FIXTURES_REQUIRED atari_rom_expert)
+    endif()
+  endif()
 endif()
 
 # hoil-mujoco: the HOIL process with any algorithm on any MuJoCo task (one unit per task).

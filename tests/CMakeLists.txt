@@ -11,22 +11,6 @@ function(hoil_add_test name source)
   endif()
 endfunction()
 
-# The optional ALE adapter (hoil/env/ale.hpp) is tested only where ALE's C++ library is installed
-# (e.g. -DCMAKE_PREFIX_PATH=<ALE prefix>). Its config exports <prefix>/include/ale while its headers
-# include "ale/...", so hoil_test_ale adds <prefix>/include too.
-find_package(ale CONFIG QUIET)
-if(ale_FOUND)
-  get_target_property(ale_include_dirs ale::ale-lib INTERFACE_INCLUDE_DIRECTORIES)
-  set(ale_include_parents)
-  foreach(dir IN LISTS ale_include_dirs)
-    cmake_path(GET dir PARENT_PATH parent)
-    list(APPEND ale_include_parents ${parent})
-  endforeach()
-  add_library(hoil_test_ale INTERFACE)
-  target_link_libraries(hoil_test_ale INTERFACE ale::ale-lib)
-  target_include_directories(hoil_test_ale SYSTEM INTERFACE ${ale_include_parents})
-endif()
-
 add_subdirectory(core)
 add_subdirectory(nn)
 add_subdirectory(loss)
@@ -66,7 +50,7 @@ foreach(header IN LISTS public_headers)
   list(APPEND header_units ${unit_file})
 endforeach()
 add_library(hoil_header_units OBJECT EXCLUDE_FROM_ALL ${header_units})
-target_link_libraries(hoil_header_units PRIVATE hoil::hoil $<TARGET_NAME_IF_EXISTS:hoil_test_ale>
+target_link_libraries(hoil_header_units PRIVATE hoil::hoil $<TARGET_NAME_IF_EXISTS:hoil_ale>
                       $<TARGET_NAME_IF_EXISTS:hoil::mpi>)
 target_compile_options(hoil_header_units PRIVATE ${HOIL_WARNINGS})
 add_test(NAME headers_compile_alone

@@ -1,5 +1,5 @@
-// PPO on a built-in arcade game's RAM (O_L) with the game's own reward: the paper's PPO-RAM
-// contender, as hoil-atari's --algo ppo runs it. The networks are the baselines' MLP policy part
+// PPO on a game's RAM (O_L) with the game's own reward: the paper's PPO-RAM contender, as
+// hoil-atari's --algo ppo runs it (on a ROM, also how its expert is trained; tasks.hpp). The networks are the baselines' MLP policy part
 // (64-64 tanh; paper appendix), fed the 128 RAM bytes as floating point and standardised by
 // PPO's running normaliser: bytes scaled to [0, 1] alone left a ball's or a paddle's position a
 // few thousandths apart and PPO and behaviour cloning learned next to nothing from them.
@@ -17,14 +17,11 @@
 
 namespace hoil::examples {
 
-template <typename Game>
-using ArcadeEnvironment = arcade::Environment<arcade::BuiltinConsole<Game>>;
-
-template <typename Game>
-using RamPpo = rl::Ppo<LearnerView<ArcadeEnvironment<Game>>,
-                       nn::Mlp<float, nn::Tanh, arcade::ram_size, 64, 64, Game::action_count>,
+template <typename Task>
+using RamPpo = rl::Ppo<LearnerView<typename Task::Env>,
+                       nn::Mlp<float, nn::Tanh, arcade::ram_size, 64, 64, Task::action_count>,
                        nn::Mlp<float, nn::Tanh, arcade::ram_size, 64, 64, 1>,
-                       rl::CategoricalHead<float, Game::action_count>>;
+                       rl::CategoricalHead<float, Task::action_count>>;
 
 inline constexpr std::size_t atari_copies = 8;
 
@@ -35,12 +32,6 @@ inline rl::PpoSettings atari_ppo_defaults() {
                     .normalize_observations = true};
   s.normalize_rewards = true;
   return s;
-}
-
-// Whole games, for evaluation: a score is what a game makes over all its lives.
-template <typename Game>
-ArcadeEnvironment<Game> whole_games() {
-  return ArcadeEnvironment<Game>(arcade::BuiltinConsole<Game>{}, {.terminal_on_life_loss = false});
 }
 
 }  // namespace hoil::examples

@@ -1,11 +1,12 @@
-// The HOIL process on a built-in arcade game (hoil-atari --algo iwre, gail, iw, gail-rand,
-// iw-rand, tpil, bc, lbc): demonstrations of the scripted expert on O_E (the 84 x 84 x 4
-// screen), pi_1 and its initial data on both views, then pi_2 on the RAM with the chosen algorithm.
+// The HOIL process on a task (tasks.hpp; hoil-atari --algo iwre, gail, iw, gail-rand, iw-rand,
+// tpil, bc, lbc): demonstrations of the expert on O_E (the 84 x 84 x 4 screen), pi_1 and its
+// initial data on both views, then pi_2 on the RAM with the chosen algorithm.
 //
 // pi_1 is "directly provided" (paper section 3.2: it "can be directly provided by any sources"):
-// the scripted expert taking a uniformly random action with probability --pi1-epsilon, so that
-// its occupancy is the paper's mixture of an expert part and a non-expert part. It reads the
-// game's state, not the screen, so the algorithms use it through its data. LBC needs pi_1 on O_E
+// the expert (a built-in game's scripted player, or a ROM's RAM policy) taking a uniformly random
+// action with probability --pi1-epsilon, so that its occupancy is the paper's mixture of an expert
+// part and a non-expert part. It reads the game's RAM, not the screen, so the algorithms use it
+// through its data. LBC needs pi_1 on O_E
 // as its teacher: a Nature CNN cloned from pi_1's play on the screen (clone_teacher).
 // The data stay in memory (a frame stack is 28,224 values; 20 episodes of each kind come to a few
 // GB as floats) and are made afresh from --data-seed by every run, in seconds.
@@ -36,6 +37,7 @@
 #include "atari_ppo.hpp"
 #include "options.hpp"
 #include "play.hpp"
+#include "tasks.hpp"
 
 namespace hoil::examples {
 
@@ -65,12 +67,12 @@ struct DataMemory {
 // action) as instances (view; action) of each step, for the views asked for; the returns per
 // episode. Episode e's game is seeded from (seed, e) when it starts a new game. `what` names the
 // data in the error thrown when they would take more than `memory` has left.
-template <typename Game, typename Act>
-std::vector<double> record_instances(Act&& act, std::size_t episodes, std::uint64_t seed, Matrix<float>* expert,
-                                     Matrix<float>* learner, const char* what, DataMemory& memory) {
+template <typename Task, typename Act>
+std::vector<double> record_instances(const Task& task, Act&& act, std::size_t episodes, std::uint64_t seed,
+                                     Matrix<float>* expert, Matrix<float>* learner, const char* what, DataMemory& memory) {
   constexpr std::size_t pixels = arcade::FrameStack::size, ram = arcade::ram_size;
   const double bytes_per_step = double((expert ? pixels : 0) + (learner ? ram : 0)) * (1 + sizeof(float)) + 2 * sizeof(float);
-  ArcadeEnvironment<Game> env;
+  typename Task::Env env = task.environment();
   std::vector<std::uint8_t> frames, memories;
   std::vector<float> actions;
   std::vector<double> returns;
@@ -144,7 +146,7 @@ inline double most_frequent_action_share(const Matrix<float>& instances, std::si
 
 // LBC's teacher, pi_1 on O_E: a Nature CNN (AtariNetworks::auxiliary_policy) cloned from pi_1's
 // play on the screen, its actions the mode of its logits. As on MuJoCo, where the teacher gives
-// pi_1's deterministic action, the labels are pi_1's deterministic action, the scripted expert's
+// pi_1's deterministic action, the labels are pi_1's deterministic action, the expert's
 // choice before pi_1's random actions (so with this pi_1 the teacher tends to the expert as it
 // learns), on the states pi_1 visits as it plays with them. pi_1 plays lives (its noise and its
 // games from streams 8 and 9 of --data-seed, so every run of one data seed has the same teacher)
@@ -155,10 +157,11 @@ inline constexpr Eigen::Index teacher_chunk_steps = 4096;
 
 // Whole lives of pi_1 from life `life` on, at least `steps` steps (life counts on): each step's
 // screen and pi_1's deterministic action on it, one column each.
-template <typename Game>
-Matrix<float> teacher_chunk(typename Game::Expert& pi1, std::uint64_t lives_seed, std::uint64_t& life, Eigen::Index steps) {
-  typename Game::Expert deterministic(0, 0.0);
-  ArcadeEnvironment<Game> env;
+template <typename Task, typename Player>
+Matrix<float> teacher_chunk(const Task& task, Player& pi1, std::uint64_t lives_seed, std::uint64_t& life,
+                            Eigen::Index steps) {
+  auto deterministic = task.expert(0, 0.0);
+  typename Task::Env env = task.environment();
   std::vector<std::uint8_t> frames;
   std::vector<float> labels;
   while (Eigen::Index(labels.size()) < steps) {
@@ -179,19 +182,20 @@ Matrix<float> teacher_chunk(typename Game::Expert& pi1, std::uint64_t lives_seed
   return chunk;
 }
 
-template <typename Game, typename Networks, typename Seconds>
-TeacherFigures clone_teacher(process::HoilData& data, const AtariOptions& o, std::uint64_t games_seed, Seconds seconds) {
+template <typename Networks, typename Task, typename Seconds>
+TeacherFigures clone_teacher(const Task& task, process::HoilData& data, const AtariOptions& o, std::uint64_t games_seed,
+                             Seconds seconds) {
   using Teacher = process::ClonedPolicy<typename Networks::auxiliary_policy, typename Networks::auxiliary_head>;
   const auto teacher = std::make_shared<Teacher>(Rng::derive(o.data_seed, 6).next(), 1.0f / 255.0f,
                                                  process::SupervisedSettings{.minibatch_size = o.teacher_minibatch});
-  typename Game::Expert pi1(Rng::derive(o.data_seed, 8).next(), o.pi1_epsilon);
+  auto pi1 = task.expert(Rng::derive(o.data_seed, 8).next(), o.pi1_epsilon);
   const std::uint64_t lives_seed = Rng::derive(o.data_seed, 9).next();
   const Matrix<float> probe = data.demonstrations.leftCols(std::min<Eigen::Index>(2048, data.demonstrations.cols()));
   TeacherFigures figures{};
   std::uint64_t cloned = 0, life = 0;
   while (cloned < o.teacher_steps) {
     const auto wanted = std::min<std::uint64_t>(teacher_chunk_steps, o.teacher_steps - cloned);
-    const Matrix<float> chunk = teacher_chunk<Game>(pi1, lives_seed, life, Eigen::Index(wanted));
+    const Matrix<float> chunk = teacher_chunk(task, pi1, lives_seed, life, Eigen::Index(wanted));
     figures.loss = teacher->clone(chunk, o.teacher_epochs);
     cloned += std::uint64_t(chunk.cols());
     std::printf("      LBC's teacher: %llu steps of pi_1 cloned, loss %.3f, agrees with the expert on %.1f%% of %lld "
@@ -202,9 +206,9 @@ TeacherFigures clone_teacher(process::HoilData& data, const AtariOptions& o, std
   }
   figures.steps = cloned;
   figures.agreement_with_expert = teacher->agreement(data.demonstrations);
-  figures.expert_most_frequent_action = most_frequent_action_share(data.demonstrations, Game::action_count);
+  figures.expert_most_frequent_action = most_frequent_action_share(data.demonstrations, Task::action_count);
   Matrix<float> screen(Eigen::Index(arcade::FrameStack::size), 1), action;
-  figures.score = statistics(play<Game>(
+  figures.score = statistics(play(task,
                                  [&](const auto& state) {
                                    std::ranges::copy(state.frames, screen.data());
                                    teacher->act(screen, action);
@@ -216,9 +220,9 @@ TeacherFigures clone_teacher(process::HoilData& data, const AtariOptions& o, std
   return figures;
 }
 
-template <typename Game, typename Algorithm>
-int run_hoil(const AtariOptions& o) {
-  using Env = ArcadeEnvironment<Game>;
+template <typename Algorithm, typename Task>
+int run_hoil(const Task& task, const AtariOptions& o) {
+  using Env = typename Task::Env;
   using Networks = process::AtariNetworks<Env>;
   std::filesystem::create_directories(o.out);
   const auto start = std::chrono::steady_clock::now();
@@ -226,13 +230,13 @@ int run_hoil(const AtariOptions& o) {
 
   process::HoilData data;
   DataMemory memory{.limit = data_memory_limit(o.data_memory_gb)};
-  typename Game::Expert expert(Rng::derive(o.data_seed, 1).next());
-  const std::vector<double> demo_returns = record_instances<Game>(
-      [&](const arcade::RamBytes& ram) { return expert.act(ram); }, o.episodes, Rng::derive(o.data_seed, 2).next(),
+  auto expert = task.expert(Rng::derive(o.data_seed, 1).next());
+  const std::vector<double> demo_returns = record_instances(
+      task, [&](const arcade::RamBytes& ram) { return expert.act(ram); }, o.episodes, Rng::derive(o.data_seed, 2).next(),
       &data.demonstrations, nullptr, "demonstrations", memory);
-  typename Game::Expert pi1(Rng::derive(o.data_seed, 3).next(), o.pi1_epsilon);
-  const std::vector<double> initial_returns = record_instances<Game>(
-      [&](const arcade::RamBytes& ram) { return pi1.act(ram); }, o.episodes, Rng::derive(o.data_seed, 4).next(),
+  auto pi1 = task.expert(Rng::derive(o.data_seed, 3).next(), o.pi1_epsilon);
+  const std::vector<double> initial_returns = record_instances(
+      task, [&](const arcade::RamBytes& ram) { return pi1.act(ram); }, o.episodes, Rng::derive(o.data_seed, 4).next(),
       &data.initial_expert, &data.initial_learner, "demonstrations and the initial data", memory);
   const Statistics demo = statistics(demo_returns), initial = statistics(initial_returns);
   const auto demo_steps = static_cast<long long>(data.demonstrations.cols());
@@ -246,7 +250,7 @@ int run_hoil(const AtariOptions& o) {
   const Evaluations evaluations{.every = o.eval_every, .episodes = o.eval_episodes, .seed = 1'000'000 + o.seed};
   std::optional<TeacherFigures> teacher;
   if constexpr (std::is_same_v<Algorithm, algo::LBC>) {
-    teacher = clone_teacher<Game, Networks>(data, o, evaluations.seed, seconds);
+    teacher = clone_teacher<Networks>(task, data, o, evaluations.seed, seconds);
     std::printf("      LBC's teacher, pi_1 on the screen: cloned from %llu steps of pi_1 for %zu epochs each, agrees with "
                 "the expert on %.1f%% of the demonstrations' steps (its most frequent action: %.1f%%), scores %.1f +- "
                 "%.1f, %.1f s\n",
@@ -269,7 +273,7 @@ int run_hoil(const AtariOptions& o) {
     // A look at what D1 learned: its mean probability on the first samples of each set.
     const Matrix<float> demo_probe = data.demonstrations.leftCols(std::min<Eigen::Index>(512, data.demonstrations.cols()));
     const Matrix<float> initial_probe = data.initial_expert.leftCols(std::min<Eigen::Index>(512, data.initial_expert.cols()));
-    Learner learner(std::vector<Env>(atari_copies), std::move(data), settings, o.seed, o.steps);
+    Learner learner(std::vector<Env>(atari_copies, task.environment()), std::move(data), settings, o.seed, o.steps);
     std::printf("[2/3] %s: pretrained (%s, pi_2 on the RAM), %.1f s\n", std::string(Algorithm::name).c_str(),
                 pretrained_on_screens<Algorithm>(o.pretrain_epochs).c_str(), seconds());
     if constexpr (requires(std::vector<float>& p) { learner.expert_side(demo_probe, p, p); }) {
@@ -281,20 +285,20 @@ int run_hoil(const AtariOptions& o) {
       std::printf("      sigmoid(D1): %.3f on demonstrations, %.3f on initial data (training samples)\n", on_demos, mean(d1));
     }
     std::printf("[3/3] %s on %s's RAM, %llu steps, seed %llu, budget %.3g\n", std::string(Algorithm::name).c_str(),
-                std::string(Game::name).c_str(), static_cast<unsigned long long>(o.steps),
+                task.name().c_str(), static_cast<unsigned long long>(o.steps),
                 static_cast<unsigned long long>(o.seed), o.budget);
     std::fflush(stdout);
     std::optional<process::RegionFigures> regions;
-    nlohmann::json run_settings = {{"game", Game::name},
-                                   {"algo", Algorithm::name},
-                                   {"seed", o.seed},
-                                   {"steps", o.steps},
-                                   {"data_seed", o.data_seed},
-                                   {"episodes", o.episodes},
-                                   {"pi1_epsilon", o.pi1_epsilon},
-                                   {"eval_every", o.eval_every},
-                                   {"eval_episodes", o.eval_episodes},
-                                   {"settings", learner_settings_json(settings)}};
+    nlohmann::json run_settings = task.describe();
+    run_settings.update({{"algo", Algorithm::name},
+                         {"seed", o.seed},
+                         {"steps", o.steps},
+                         {"data_seed", o.data_seed},
+                         {"episodes", o.episodes},
+                         {"pi1_epsilon", o.pi1_epsilon},
+                         {"eval_every", o.eval_every},
+                         {"eval_episodes", o.eval_episodes},
+                         {"settings", learner_settings_json(settings)}});
     if (teacher) {
       run_settings["teacher"] = {{"steps", o.teacher_steps}, {"epochs", o.teacher_epochs}, {"minibatch", o.teacher_minibatch}};
     }
@@ -307,17 +311,18 @@ int run_hoil(const AtariOptions& o) {
                                   const process::LearnerIteration it = learner.iterate();
                                   if (it.regions) regions = it.regions;
                                 },
-                            .evaluate = [&] { return learner.evaluate(whole_games<Game>(), evaluations.episodes, evaluations.seed); },
+                            .evaluate = [&] { return learner.evaluate(task.whole_games(), evaluations.episodes, evaluations.seed); },
                             .save_best = [&] { learner.save_policy(o.out / "policy"); },
                             .extra = [&] { return learner_metrics_columns(learner.queries(), regions); },
                             .checkpoints = learner_checkpoints(learner, regions, o.out, o.checkpoint, run_settings),
                             .ranks = settings.ppo.communicator};
     const TrainingResult r = loop.run(o.steps, evaluations, o.out / "metrics.csv", learner_metrics_header, [&] { return learner.finished(); });
     learner.save_policy(o.out / "policy_final");
-    const Statistics expert_score = statistics(play_expert<Game>(o.eval_episodes, evaluations.seed).scores);
-    const Statistics pi1_score = statistics(play_pi1<Game>(o.data_seed, o.pi1_epsilon, o.eval_episodes, evaluations.seed).scores);
+    const Statistics expert_score = statistics(play_expert(task, o.eval_episodes, evaluations.seed).scores);
+    const Statistics pi1_score =
+        statistics(play_pi1(task, o.data_seed, o.pi1_epsilon, o.eval_episodes, evaluations.seed).scores);
     // A game's "return" is its score over whole games, as in the paper's Atari tables.
-    nlohmann::json summary = comparison_summary(Game::name, Algorithm::name, o.seed, r, learner.env_steps(),
+    nlohmann::json summary = comparison_summary(task.name(), Algorithm::name, o.seed, r, learner.env_steps(),
                                                 expert_score.mean, pi1_score.mean, learner.queries());
     summary.update({
         {"data_seed", o.data_seed},
@@ -334,6 +339,7 @@ int run_hoil(const AtariOptions& o) {
         {"settings", learner_settings_json(settings)},
         {"environment", environment_settings(arcade::AtariSettings{})},
         {"command_line", o.command_line}});
+    summary.update(task.describe());
     if (teacher) {
       summary["teacher"] = {{"steps", teacher->steps},
                             {"epochs", o.teacher_epochs},
@@ -348,7 +354,7 @@ int run_hoil(const AtariOptions& o) {
     std::filesystem::remove(o.out / "checkpoint");  // the run is complete: nothing left to resume
     std::printf("done: %s on %s, final eval score %.1f +- %.1f (expert %.1f, pi_1 %.1f, ratio %.2f), best %.1f at %llu "
                 "steps, %llu queries, %.0f s;\nwrote %s/{policy (best),policy_final,metrics.csv,summary.json}\n",
-                std::string(Algorithm::name).c_str(), std::string(Game::name).c_str(), r.last.mean, r.last.std,
+                std::string(Algorithm::name).c_str(), task.name().c_str(), r.last.mean, r.last.std,
                 expert_score.mean, pi1_score.mean, r.last.mean / expert_score.mean, r.best.mean,
                 static_cast<unsigned long long>(r.best_env_steps), static_cast<unsigned long long>(learner.queries()),
                 seconds(), o.out.c_str());

@@ -1,8 +1,11 @@
-// hoil-atari: the paper's pixel -> RAM setting (section 5.1) on hoil's built-in arcade games.
+// hoil-atari: the paper's pixel -> RAM setting (section 5.1) on hoil's built-in arcade games, and
+// (built with ALE) on Atari 2600 ROMs.
 //
 //   hoil-atari --list-games
 //   hoil-atari --game dodge --algo expert --out runs/dodge-expert
 //   hoil-atari --game dodge --algo ppo --steps 1000000 --seed 1 --out runs/dodge-ppo
+//   hoil-atari --rom qbert.bin --algo ppo --steps 10000000 --out runs/qbert-expert
+//   hoil-atari --rom qbert.bin --expert runs/qbert-expert/policy --algo iwre --out runs/qbert-iwre
 //
 // --algo expert plays --eval-episodes whole games with the game's scripted expert and with a
 // random player: DIR/scores.csv (player, episode, seed, score, steps) and DIR/summary.json.
@@ -16,6 +19,8 @@
 // g1 (or TPIL's encoder, or LBC's teacher) on the screens (Nature CNN), pi_2 on the RAM;
 // DIR/metrics.csv (env_steps, wall_seconds, eval_return_mean, eval_return_std, queries),
 // DIR/policy, DIR/policy_final, DIR/summary.json. GAMA is not offered, as in the paper.
+// With --rom (rom_task.hpp) the game is the ROM through ALE with its 18 actions, and the expert is
+// the RAM policy of a --algo ppo run on that ROM, given as --expert; --algo ppo needs none.
 // Under an MPI launcher (`mpirun -np N hoil-atari ...`, examples/process_group.hpp) PPO and the
 // adversarial algorithms train one model on N processes, --steps counting all of them; rank 0
 // writes the run's files, rank k its own into DIR/rank-k.
@@ -27,6 +32,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -39,21 +45,25 @@
 #include "hoil_run.hpp"
 #include "options.hpp"
 #include "play.hpp"
+#include "tasks.hpp"
+#ifdef HOIL_ATARI_WITH_ALE
+#include "rom_task.hpp"
+#endif
 
 namespace {
 
 using namespace hoil;
 using namespace hoil::examples;
 
-template <typename Game>
-int run_expert(const AtariOptions& o) {
+template <typename Task>
+int run_expert(const Task& task, const AtariOptions& o) {
   std::filesystem::create_directories(o.out);
   const auto start = std::chrono::steady_clock::now();
-  const Played expert = play_expert<Game>(o.eval_episodes, o.seed);
+  const Played expert = play_expert(task, o.eval_episodes, o.seed);
   const double expert_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   Rng rng(Rng::derive(o.seed, 8'000).next());
-  const Played random = play<Game>([&](const auto&) { return int(rng.below(Game::action_count)); },
-                                   o.eval_episodes, o.seed);
+  const Played random = play(task, [&](const auto&) { return int(rng.below(Task::action_count)); },
+                             o.eval_episodes, o.seed);
   std::ofstream csv(o.out / "scores.csv");
   csv << "player,episode,seed,score,steps\n";
   for (const auto& [name, played] : {std::pair{"expert", &expert}, std::pair{"random", &random}}) {
@@ -65,51 +75,58 @@ int run_expert(const AtariOptions& o) {
   const Statistics e = statistics(expert.scores), r = statistics(random.scores);
   std::size_t expert_steps = 0;
   for (const std::size_t s : expert.steps) expert_steps += s;
-  const nlohmann::json summary = {{"game", Game::name},
-                                  {"seed", o.seed},
-                                  {"episodes", o.eval_episodes},
-                                  {"expert_score_mean", e.mean},
-                                  {"expert_score_std", e.std},
-                                  {"expert_epsilon", Game::Expert::default_epsilon},
-                                  {"random_score_mean", r.mean},
-                                  {"random_score_std", r.std},
-                                  {"expert_steps_per_second", double(expert_steps) / expert_seconds},
-                                  {"environment", environment_settings(whole_games<Game>().settings())},
-                                  {"command_line", o.command_line}};
+  nlohmann::json summary = task.describe();
+  summary.update({{"seed", o.seed},
+                  {"episodes", o.eval_episodes},
+                  {"expert_score_mean", e.mean},
+                  {"expert_score_std", e.std},
+                  {"expert_epsilon", task.expert_epsilon()},
+                  {"random_score_mean", r.mean},
+                  {"random_score_std", r.std},
+                  {"expert_steps_per_second", double(expert_steps) / expert_seconds},
+                  {"environment", environment_settings(task.whole_games().settings())},
+                  {"command_line", o.command_line}});
   std::ofstream(o.out / "summary.json") << summary.dump(2) << '\n';
   std::printf("%s: expert %.1f +- %.1f, random %.1f +- %.1f over %zu games; wrote %s/{scores.csv,summary.json}\n",
-              std::string(Game::name).c_str(), e.mean, e.std, r.mean, r.std, o.eval_episodes, o.out.c_str());
+              task.name().c_str(), e.mean, e.std, r.mean, r.std, o.eval_episodes, o.out.c_str());
   return 0;
 }
 
-template <typename Game>
-int run_ppo(const AtariOptions& o) {
-  using Agent = RamPpo<Game>;
-  using View = LearnerView<ArcadeEnvironment<Game>>;
+template <typename Task>
+int run_ppo(const Task& task, const AtariOptions& o) {
+  using Agent = RamPpo<Task>;
+  using View = LearnerView<typename Task::Env>;
   rl::PpoSettings settings = atari_ppo_defaults();
   settings.threads = o.threads;
   settings.communicator = o.group->communicator();
-  Agent agent(std::vector<View>(atari_copies), settings, o.seed, o.steps);
+  Agent agent(std::vector<View>(atari_copies, View(task.environment())), settings, o.seed, o.steps);
   std::printf("ppo on %s's RAM (%zu bytes, %zu actions), %llu steps, seed %llu, %zu copies\n",
-              std::string(Game::name).c_str(), arcade::ram_size, Game::action_count,
+              task.name().c_str(), arcade::ram_size, Task::action_count,
               static_cast<unsigned long long>(o.steps), static_cast<unsigned long long>(o.seed), atari_copies);
   const Evaluations evaluations{.every = o.eval_every, .episodes = o.eval_episodes, .seed = 1'000'000 + o.seed};
-  nlohmann::json run_settings = {{"game", Game::name},
-                                 {"algo", "ppo"},
-                                 {"steps", o.steps},
-                                 {"seed", o.seed},
-                                 {"eval_every", o.eval_every},
-                                 {"eval_episodes", o.eval_episodes},
-                                 {"ppo", ppo_settings_json(settings)}};
+  nlohmann::json run_settings = task.describe();
+  run_settings.update({{"algo", "ppo"},
+                       {"steps", o.steps},
+                       {"seed", o.seed},
+                       {"eval_every", o.eval_every},
+                       {"eval_episodes", o.eval_episodes},
+                       {"ppo", ppo_settings_json(settings)}});
   run_settings["ppo"].erase("threads");  // results do not depend on it
   if (settings.communicator.size() > 1) run_settings["ranks"] = settings.communicator.size();  // absent: one process
   const TrainingResult r = train_ppo(
       agent, o.steps, evaluations,
-      [&] { return agent.evaluate(View(whole_games<Game>()), evaluations.episodes, evaluations.seed); }, o.out,
+      [&] { return agent.evaluate(View(task.whole_games()), evaluations.episodes, evaluations.seed); }, o.out,
       o.checkpoint, run_settings);
-  const Statistics expert = statistics(play_expert<Game>(o.eval_episodes, evaluations.seed).scores);
-  const Statistics pi1 = statistics(play_pi1<Game>(o.data_seed, o.pi1_epsilon, o.eval_episodes, evaluations.seed).scores);
-  nlohmann::json summary = comparison_summary(Game::name, "ppo", o.seed, r, agent.env_steps(), expert.mean, pi1.mean, 0);
+  // On a ROM trained without --expert (this run trains one) there is no expert to compare with:
+  // its scores are null.
+  constexpr double none = std::numeric_limits<double>::quiet_NaN();
+  Statistics expert{none, none}, pi1{none, none};
+  if (task.has_expert()) {
+    expert = statistics(play_expert(task, o.eval_episodes, evaluations.seed).scores);
+    pi1 = statistics(play_pi1(task, o.data_seed, o.pi1_epsilon, o.eval_episodes, evaluations.seed).scores);
+  }
+  nlohmann::json summary = comparison_summary(task.name(), "ppo", o.seed, r, agent.env_steps(), expert.mean, pi1.mean, 0);
+  summary.update(task.describe());
   summary.update({
       {"eval_episodes", o.eval_episodes},
       {"expert_return_std", expert.std},
@@ -123,29 +140,56 @@ int run_ppo(const AtariOptions& o) {
       {"ppo", ppo_settings_json(settings)},
       {"command_line", o.command_line}});
   std::ofstream(o.out / "summary.json") << summary.dump(2) << '\n';
-  std::printf("done: ppo on %s, final eval score %.1f +- %.1f (expert %.1f, ratio %.2f), best %.1f at %llu steps, "
+  char against[64] = " (no expert given)";
+  if (task.has_expert()) {
+    std::snprintf(against, sizeof against, " (expert %.1f, ratio %.2f)", expert.mean, r.last.mean / expert.mean);
+  }
+  std::printf("done: ppo on %s, final eval score %.1f +- %.1f%s, best %.1f at %llu steps, "
               "%.0f steps/s;\nwrote %s/{policy (best),policy_final,metrics.csv,summary.json}\n",
-              std::string(Game::name).c_str(), r.last.mean, r.last.std, expert.mean, r.last.mean / expert.mean,
+              task.name().c_str(), r.last.mean, r.last.std, against,
               r.best.mean, static_cast<unsigned long long>(r.best_env_steps),
               double(agent.env_steps()) / r.wall_seconds, o.out.c_str());
   return 0;
+}
+
+// --rom: the ROM as a task (rom_task.hpp), or, built without ALE, an error saying so.
+template <typename RunTask>
+int run_on_rom(const AtariOptions& o, const RunTask& run_task) {
+#ifdef HOIL_ATARI_WITH_ALE
+  if (o.expert_policy.empty() && o.algo != "ppo") {
+    throw invalid_argument(hoil::detail::concat("--algo ", o.algo, " on a ROM needs --expert: the policy file (DIR/policy) of "
+                                                "`hoil-atari --rom ", o.rom.string(), " --algo ppo --out DIR`"));
+  }
+  ::ale::Logger::setMode(::ale::Logger::Warning);
+  return run_task(RomTask(o.rom, o.expert_policy));
+#else
+  (void)run_task;
+  throw invalid_argument(hoil::detail::concat("--rom ", o.rom.string(), ": this hoil-atari was built without the Arcade "
+                                              "Learning Environment; configure hoil where find_package(ale CONFIG) finds "
+                                              "ALE's C++ library (e.g. -DCMAKE_PREFIX_PATH=<ALE prefix>) to play ROMs"));
+#endif
 }
 
 int run(int argc, char** argv, const ProcessGroup& group) {
   AtariOptions o;
   o.group = &group;
   bool list_games = false;
-  CLI::App app{"The pixel -> RAM setting on hoil's built-in arcade games: scripted experts, PPO on RAM and the HOIL process."};
+  CLI::App app{"The pixel -> RAM setting on hoil's built-in arcade games (and, built with ALE, on Atari ROMs): experts, "
+               "PPO on RAM and the HOIL process."};
   app.add_flag("--list-games", list_games, "print the built-in games' names and exit");
   app.add_option("--game", o.game, "a built-in game (--list-games)");
-  app.add_option("--algo", o.algo, "expert (the scripted expert and a random player), ppo (PPO on RAM), iwre, gail, iw, gail-rand, iw-rand, "
+  app.add_option("--rom", o.rom, "instead of --game: an Atari 2600 ROM, played through ALE with its 18 actions (needs a "
+                 "hoil-atari built with ALE)");
+  app.add_option("--expert", o.expert_policy, "with --rom: the expert, the policy file of a --algo ppo run on the same ROM "
+                 "(DIR/policy); every algorithm but ppo needs it");
+  app.add_option("--algo", o.algo, "expert (the expert and a random player), ppo (PPO on RAM), iwre, gail, iw, gail-rand, iw-rand, "
                  "tpil, bc or lbc");
   app.add_option("--seed", o.seed, "random seed");
   app.add_option("--steps", o.steps, "the learner's environment steps")->check(CLI::PositiveNumber);
   app.add_option("--budget", o.budget, "query budget as a ratio of pi_2's samples, in (0, 1]");
   app.add_option("--data-seed", o.data_seed, "seed of the demonstrations and the initial data");
   app.add_option("--episodes", o.episodes, "demonstration and initial-data episodes (lives)")->check(CLI::PositiveNumber);
-  app.add_option("--pi1-epsilon", o.pi1_epsilon, "pi_1: how often the scripted expert acts at random, in [0, 1]");
+  app.add_option("--pi1-epsilon", o.pi1_epsilon, "pi_1: how often the expert acts at random, in [0, 1]");
   app.add_option("--pretrain-epochs", o.pretrain_epochs, "epochs of D1 and g1 (TPIL: its encoder) on the screens")->check(CLI::PositiveNumber);
   app.add_option("--teacher-steps", o.teacher_steps, "lbc: steps of pi_1's play on the screen that LBC's teacher is cloned from")
       ->check(CLI::PositiveNumber);
@@ -170,7 +214,13 @@ int run(int argc, char** argv, const ProcessGroup& group) {
   }
   for (int i = 0; i < argc; ++i) o.command_line += (i ? " " : "") + std::string(argv[i]);
   try {
-    if (o.game.empty() || o.algo.empty()) throw invalid_argument("--game, --algo and --out are required (or --list-games)");
+    if ((o.game.empty() && o.rom.empty()) || o.algo.empty()) {
+      throw invalid_argument("--game (or --rom), --algo and --out are required (or --list-games)");
+    }
+    if (!o.game.empty() && !o.rom.empty()) throw invalid_argument("--game and --rom: give one of them");
+    if (o.rom.empty() && !o.expert_policy.empty()) {
+      throw invalid_argument("--expert is for ROMs (--rom); a built-in game's expert is its scripted player");
+    }
     resolve_output_folder(o.out, resume, o.checkpoint);
     if (o.checkpoint.resume && o.algo == "expert") throw invalid_argument("--resume: --algo expert trains nothing");
     o.out = group.own_folder(o.out);
@@ -178,18 +228,21 @@ int run(int argc, char** argv, const ProcessGroup& group) {
     if (!(o.pi1_epsilon >= 0 && o.pi1_epsilon <= 1)) {
       throw invalid_argument(hoil::detail::concat("--pi1-epsilon ", o.pi1_epsilon, " is outside [0, 1]"));
     }
-    return arcade::with_game(o.game, [&](auto game) {
-      using Game = typename decltype(game)::type;
-      if (o.algo == "expert") return run_expert<Game>(o);
-      if (o.algo == "ppo") return run_ppo<Game>(o);
+    if (o.algo != "expert" && o.algo != "ppo") {
       with_algorithm(o.algo, [](auto) {});  // an unknown name gets the list of algorithms
       if (std::ranges::find(AtariAlgorithms::names, std::string_view(o.algo)) == AtariAlgorithms::names.end()) {
         throw invalid_argument(hoil::detail::concat("--algo ", o.algo, " is not available on the arcade games; "
                                                     "hoil-atari runs expert, ppo, iwre, gail, iw, gail-rand, iw-rand, tpil, bc and lbc "
                                                     "(GAMA is omitted on Atari, as in the paper)"));
       }
-      return AtariAlgorithms::dispatch(o.algo, [&](auto algorithm) { return run_hoil<Game, typename decltype(algorithm)::type>(o); });
-    });
+    }
+    const auto run_task = [&](const auto& task) {
+      if (o.algo == "expert") return run_expert(task, o);
+      if (o.algo == "ppo") return run_ppo(task, o);
+      return AtariAlgorithms::dispatch(o.algo, [&](auto algorithm) { return run_hoil<typename decltype(algorithm)::type>(task, o); });
+    };
+    if (!o.rom.empty()) return run_on_rom(o, run_task);
+    return arcade::with_game(o.game, [&](auto game) { return run_task(BuiltinTask<typename decltype(game)::type>{}); });
   } catch (const Interrupted& e) {
     std::fprintf(stderr, "hoil-atari: %s\n", e.what());
     return 130;

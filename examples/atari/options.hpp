@@ -12,7 +12,9 @@
 namespace hoil::examples {
 
 struct AtariOptions {
-  std::string game;
+  std::string game;                   // a built-in game, or
+  std::filesystem::path rom;          // an Atari ROM (built with ALE), with
+  std::filesystem::path expert_policy;  // its expert: a --algo ppo run's policy file
   std::string algo;
   std::uint64_t seed = 1;             // the learner's (PPO's) seed
   std::uint64_t steps = 2'000'000;    // the learner's environment steps

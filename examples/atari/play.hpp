@@ -1,6 +1,6 @@
-// Whole games of the built-in arcade games played by a function of the game's state (its RAM and
-// its frame stack) to an action: how hoil-atari scores the scripted expert, pi_1, a random player
-// and LBC's teacher on the same games as its learners.
+// Whole games of a task (tasks.hpp) played by a function of the game's state (its RAM and its
+// frame stack) to an action: how hoil-atari scores the expert, pi_1, a random player and LBC's
+// teacher on the same games as its learners.
 #pragma once
 
 #include <nlohmann/json.hpp>
@@ -12,7 +12,6 @@
 #include <hoil/core/random.hpp>
 #include <hoil/env/arcade.hpp>
 
-#include "atari_ppo.hpp"
 
 namespace hoil::examples {
 
@@ -22,9 +21,9 @@ struct Played {
 };
 
 // Game e is reset with a seed derived from (seed, e).
-template <typename Game, typename Act>
-Played play(Act&& act, std::size_t games, std::uint64_t seed) {
-  ArcadeEnvironment<Game> env = whole_games<Game>();
+template <typename Task, typename Act>
+Played play(const Task& task, Act&& act, std::size_t games, std::uint64_t seed) {
+  typename Task::Env env = task.whole_games();
   Played played;
   for (std::size_t e = 0; e < games; ++e) {
     env.reset(Rng::derive(seed, e).next());
@@ -42,19 +41,19 @@ Played play(Act&& act, std::size_t games, std::uint64_t seed) {
   return played;
 }
 
-// The scripted expert (its default epsilon) on the games play() would give it.
-template <typename Game>
-Played play_expert(std::size_t games, std::uint64_t seed) {
-  typename Game::Expert expert(Rng::derive(seed, 7'000).next());
-  return play<Game>([&](const auto& state) { return expert.act(state.ram); }, games, seed);
+// The expert (its own epsilon) on the games play() would give it.
+template <typename Task>
+Played play_expert(const Task& task, std::size_t games, std::uint64_t seed) {
+  auto expert = task.expert(Rng::derive(seed, 7'000).next());
+  return play(task, [&](const auto& state) { return expert.act(state.ram); }, games, seed);
 }
 
-// pi_1 (the scripted expert acting at random with probability epsilon), its noise drawn from the
-// data seed, on the games play() would give it: its score beside the learners' in summary.json.
-template <typename Game>
-Played play_pi1(std::uint64_t data_seed, double epsilon, std::size_t games, std::uint64_t seed) {
-  typename Game::Expert pi1(Rng::derive(data_seed, 5).next(), epsilon);
-  return play<Game>([&](const auto& state) { return pi1.act(state.ram); }, games, seed);
+// pi_1 (the expert acting at random with probability epsilon), its noise drawn from the data
+// seed, on the games play() would give it: its score beside the learners' in summary.json.
+template <typename Task>
+Played play_pi1(const Task& task, std::uint64_t data_seed, double epsilon, std::size_t games, std::uint64_t seed) {
+  auto pi1 = task.expert(Rng::derive(data_seed, 5).next(), epsilon);
+  return play(task, [&](const auto& state) { return pi1.act(state.ram); }, games, seed);
 }
 
 inline nlohmann::json environment_settings(const arcade::AtariSettings& s) {

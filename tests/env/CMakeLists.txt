@@ -4,11 +4,11 @@ hoil_add_test(test_env_mujoco_dynamics dynamics_test.cpp)
 hoil_add_test(test_env_mujoco_errors errors_test.cpp)
 hoil_add_test(test_env_mujoco_vector vector_test.cpp)
 
-# The ALE adapter: built and run where ALE was found (tests/CMakeLists.txt), reported skipped
+# The ALE adapter: built and run where ALE was found (cmake/hoilTargets.cmake), reported skipped
 # otherwise. HOIL_ALE_ROM (and HOIL_ALE_ACTIONS) in the environment add the part that plays a ROM.
 if(ale_FOUND)
   hoil_add_test(test_env_ale ale_test.cpp)
-  target_link_libraries(test_env_ale PRIVATE hoil_test_ale)
+  target_link_libraries(test_env_ale PRIVATE hoil_ale)
 else()
   add_test(NAME test_env_ale
            COMMAND ${CMAKE_COMMAND} -E echo "ALE not found (find_package(ale CONFIG)); the adapter test is skipped")

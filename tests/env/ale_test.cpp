@@ -1,9 +1,11 @@
 // hoil::ale::Console against a local ALE: it models hoil::arcade::Console; a path that is not a
 // ROM ALE accepts is a file_error naming the path, thrown before ALE could end the process. With
 // HOIL_ALE_ROM naming a ROM whose minimal action set has HOIL_ALE_ACTIONS actions (6 by default,
-// as pong.bin has; breakout.bin has 4), a few hundred random frames check the screen, the RAM,
-// lives and game_over, and that the same actions from a newly loaded console give the same RAM
-// sequence. No ROM ships with hoil; without one that part is skipped (and says so).
+// as pong.bin has; breakout.bin has 4, tetris.bin 5), a few hundred random frames check the
+// screen, the RAM, lives and game_over, and that the same actions from a newly loaded console
+// give the same RAM sequence; a console's saved state, restored into a newly loaded one,
+// continues the game frame for frame, and a state of another ROM is refused; the full action set
+// has 18 actions. No ROM ships with hoil; without one that part is skipped (and says so).
 #include <cstddef>
 #include <cstdint>
 #include <cstdio>
@@ -17,6 +19,7 @@
 #include <vector>
 
 #include "check.hpp"
+#include "hoil/core/checkpoint.hpp"
 #include "hoil/env/ale.hpp"
 
 namespace {
@@ -27,6 +30,8 @@ static_assert(arcade::Console<hoil::ale::Console<6>>, "hoil::ale::Console must m
 static_assert(arcade::Console<hoil::ale::Console<18>>);
 static_assert(hoil::ale::Console<4>::action_count == 4);
 static_assert(std::is_copy_constructible_v<hoil::ale::Console<6>> && std::is_nothrow_move_constructible_v<hoil::ale::Console<6>>);
+static_assert(Checkpointable<hoil::ale::Console<6>> && Checkpointable<hoil::ale::FullActionConsole>);
+static_assert(arcade::Console<hoil::ale::FullActionConsole> && hoil::ale::FullActionConsole::action_count == 18);
 
 // One directory a run, so that test runs of several build trees do not share files.
 const std::filesystem::path& scratch_dir() {
@@ -69,19 +74,62 @@ void foreign_files() {
     out.write(block.data(), std::streamsize(block.size()));
   }
   HOIL_CHECK_THROWS(file_error, hoil::ale::Console<6>{huge}, "more than the 524288");
-  std::filesystem::remove_all(scratch_dir());
 }
 
-template <std::size_t Actions>
-std::vector<arcade::RamBytes> play(hoil::ale::Console<Actions>& console, const std::vector<int>& actions) {
-  std::vector<arcade::RamBytes> rams;
-  console.reset(0);
-  rams.push_back(console.ram());
+// The RAM after each of `actions` (and before the first), continuing the game in progress.
+template <typename C>
+std::vector<arcade::RamBytes> continue_playing(C& console, const std::vector<int>& actions) {
+  std::vector<arcade::RamBytes> rams{console.ram()};
   for (const int a : actions) {
     (void)console.act(a);
     rams.push_back(console.ram());
   }
   return rams;
+}
+
+template <typename C>
+std::vector<arcade::RamBytes> play(C& console, const std::vector<int>& actions) {
+  console.reset(0);
+  return continue_playing(console, actions);
+}
+
+std::vector<int> random_actions(std::size_t count, std::size_t actions, std::uint64_t seed) {
+  std::mt19937_64 rng(seed);
+  std::uniform_int_distribution<int> pick(0, int(actions) - 1);
+  std::vector<int> out(count);
+  for (int& a : out) a = pick(rng);
+  return out;
+}
+
+// A game played halfway, saved, and continued both by the console itself and by a newly loaded
+// console that restored the state: the same RAM at every frame. A state whose ROM is another is
+// refused before the console changes.
+template <typename C>
+void save_and_restore(const std::filesystem::path& rom) {
+  C console(rom);
+  console.reset(0);
+  (void)continue_playing(console, random_actions(300, C::action_count, 11));
+  ArchiveWriter writer;
+  console.save_state(writer, "console/");
+  const auto file = scratch_dir() / "console_state";
+  writer.write(file);
+  const std::vector<int> rest = random_actions(400, C::action_count, 12);
+  const auto continued = continue_playing(console, rest);
+
+  C restored(rom);
+  restored.reset(0);
+  restored.load_state(ArchiveReader(file), "console/");
+  HOIL_CHECK_MSG(restored.ram() == continued.front(), "the restored console's RAM is not the saved console's");
+  HOIL_CHECK_MSG(continue_playing(restored, rest) == continued,
+                 "a restored console did not continue the game as the saved one did");
+
+  ArchiveWriter foreign;
+  foreign.add_text("console/rom_md5", "00000000000000000000000000000000");
+  foreign.add<std::uint8_t>("console/ale_state", std::vector<std::uint8_t>{1, 2, 3});
+  foreign.write(file);
+  const arcade::RamBytes before = restored.ram();
+  HOIL_CHECK_THROWS(file_error, restored.load_state(ArchiveReader(file), "console/"), "a state of another ROM");
+  HOIL_CHECK_MSG(restored.ram() == before, "a refused state changed the console");
 }
 
 template <std::size_t Actions>
@@ -91,10 +139,7 @@ void with_rom(const std::filesystem::path& rom) {
   HOIL_CHECK_THROWS(invalid_argument, (void)console.act(-1), rom.string());
   HOIL_CHECK_THROWS(invalid_argument, hoil::ale::Console<Actions + 1>{rom}, "has a minimal action set of");
 
-  std::mt19937_64 rng(7);
-  std::uniform_int_distribution<int> pick(0, int(Actions) - 1);
-  std::vector<int> actions(600);
-  for (int& a : actions) a = pick(rng);
+  const std::vector<int> actions = random_actions(600, Actions, 7);
 
   const hoil::ale::Console<Actions> fresh(rom);  // copy of a newly loaded console: also newly loaded
   hoil::ale::Console<Actions> copy(fresh);
@@ -129,6 +174,13 @@ void with_rom(const std::filesystem::path& rom) {
   HOIL_CHECK(!console.game_over());
   std::printf("test_env_ale: %d random frames of %s, %d lives at the start\n", frames, rom.string().c_str(),
               start_lives);
+
+  save_and_restore<hoil::ale::Console<Actions>>(rom);
+  hoil::ale::FullActionConsole full(rom);
+  full.reset(0);
+  for (int a = 0; a < 18; ++a) (void)full.act(a);
+  HOIL_CHECK_THROWS(invalid_argument, (void)full.act(18), "outside [0, 18)");
+  save_and_restore<hoil::ale::FullActionConsole>(rom);
 }
 
 void rom_part() {
@@ -141,10 +193,11 @@ void rom_part() {
   const std::string count = actions != nullptr ? actions : "6";
   if (count == "3") with_rom<3>(rom);
   else if (count == "4") with_rom<4>(rom);
+  else if (count == "5") with_rom<5>(rom);
   else if (count == "6") with_rom<6>(rom);
   else if (count == "9") with_rom<9>(rom);
   else if (count == "18") with_rom<18>(rom);
-  else HOIL_CHECK_MSG(false, "HOIL_ALE_ACTIONS must be 3, 4, 6, 9 or 18, not " + count);
+  else HOIL_CHECK_MSG(false, "HOIL_ALE_ACTIONS must be 3, 4, 5, 6, 9 or 18, not " + count);
 }
 
 }  // namespace
@@ -155,5 +208,6 @@ int main() {
     missing_rom();
     foreign_files();
     rom_part();
+    std::filesystem::remove_all(scratch_dir());
   });
 }

@@ -9,7 +9,8 @@
 // Emulation is deterministic in the style of the v4 environments: no sticky actions
 // (repeat_action_probability 0), one emulated frame per act (frame_skip 1; the preprocessing
 // skips frames itself) and a fixed ALE seed. Episodes differ through the preprocessing's no-op
-// starts, not through the emulator.
+// starts, not through the emulator. A console saves and restores the emulator's whole state
+// (ALE's cloneState with its generator), so runs on a ROM resume from checkpoints.
 #pragma once
 
 #if !__has_include(<ale/ale_interface.hpp>)
@@ -18,6 +19,7 @@
 
 #include <ale/ale_interface.hpp>
 #include <ale/emucore/MD5.hxx>
+#include <ale/environment/ale_state.hpp>
 
 #include <algorithm>
 #include <array>
@@ -27,11 +29,14 @@
 #include <fstream>
 #include <iterator>
 #include <memory>
+#include <span>
 #include <string>
+#include <string_view>
 #include <system_error>
 #include <utility>
 #include <vector>
 
+#include "hoil/core/archive.hpp"
 #include "hoil/core/error.hpp"
 #include "hoil/env/arcade/console.hpp"
 #include "hoil/env/arcade/screen.hpp"
@@ -54,7 +59,8 @@ inline constexpr std::uintmax_t max_rom_bytes = 512 * 1024;
 // ALE's supported games (ale::buildRomRLWrapper). A supported name with a foreign MD5 passes, as
 // in ALE, which then only warns. (An image ALE's emulator cannot make a cartridge of still ends
 // the process inside loadROM; nothing short of ALE's own cartridge detection can rule that out.)
-inline void require_supported_rom(const std::filesystem::path& rom) {
+// Returns the image's MD5.
+inline std::string require_supported_rom(const std::filesystem::path& rom) {
   std::error_code code;
   const std::filesystem::file_status status = std::filesystem::status(rom, code);
   if (code && code != std::errc::no_such_file_or_directory) {
@@ -80,23 +86,36 @@ inline void require_supported_rom(const std::filesystem::path& rom) {
                                               ") nor its file name '", rom.stem().string(),
                                               "' is one of ALE's games"));
   }
+  return md5;
 }
 
 }  // namespace detail
 
-// Action index a in [0, Actions) is the a-th action of the ROM's minimal action set, the order of
-// ALE's getMinimalActionSet (and of Gymnasium's ALE environments).
-template <std::size_t Actions>
+// Which of ALE's action sets the indices select: the ROM's minimal set (its own order, as
+// getMinimalActionSet and Gymnasium's ALE environments give it), or the 18 actions every ROM
+// accepts (getLegalActionSet; Gymnasium's full_action_space), so that one instantiation plays
+// every ROM.
+enum class ActionSet { minimal, full };
+
+inline constexpr std::size_t full_action_count = 18;
+
+// Action index a in [0, Actions) is the a-th action of the chosen action set.
+template <std::size_t Actions, ActionSet Set = ActionSet::minimal>
 class Console {
+  static_assert(Set == ActionSet::minimal || Actions == full_action_count,
+                "hoil::ale::Console: the full action set has 18 actions");
+
 public:
   static constexpr std::size_t action_count = Actions;
 
   // Throws file_error naming the path when it is not a ROM ALE accepts, invalid_argument when the
-  // ROM's minimal action set does not have Actions actions or its screen is not 160 x 210.
+  // ROM's minimal action set does not have Actions actions (minimal set only) or its screen is
+  // not 160 x 210.
   explicit Console(std::filesystem::path rom) : rom_(std::move(rom)) { load(); }
 
   // A copy is a new emulator on the same ROM, which starts a new game: the emulator state of
-  // `other` (the game in progress, the frame counter) is not copied.
+  // `other` (the game in progress, the frame counter) is not copied; save_state and load_state
+  // carry it over.
   Console(const Console& other) : rom_(other.rom_) { load(); }
   Console& operator=(const Console& other) {
     if (this != &other) *this = Console(other);
@@ -116,15 +135,15 @@ public:
     copy_ram();
   }
 
-  // One emulated frame under minimal action `action`; its reward. After the game is over the
-  // console stands still and pays nothing, as the built-in consoles do, until reset.
+  // One emulated frame under action `action`; its reward. After the game is over the console
+  // stands still and pays nothing, as the built-in consoles do, until reset.
   int act(int action) {
     if (action < 0 || std::size_t(action) >= action_count) [[unlikely]] {
       throw invalid_argument(hoil::detail::concat("ROM '", rom_.string(), "': action ", action, " outside [0, ",
                                                   action_count, ")"));
     }
     if (ale_->game_over()) return 0;
-    const int reward = ale_->act(minimal_actions_[std::size_t(action)]);
+    const int reward = ale_->act(actions_[std::size_t(action)]);
     copy_ram();
     return reward;
   }
@@ -146,10 +165,32 @@ public:
 
   [[nodiscard]] const arcade::RamBytes& ram() const noexcept { return ram_; }
   [[nodiscard]] const std::filesystem::path& rom() const noexcept { return rom_; }
+  [[nodiscard]] const std::string& rom_md5() const noexcept { return md5_; }
+
+  // The emulator's whole state (ALE's cloneState with its generator), and the ROM's MD5 so that a
+  // state is never restored into another game's emulator.
+  void save_state(ArchiveWriter& writer, std::string_view prefix) const {
+    const std::string p(prefix);
+    std::string state = ale_->cloneState(true).serialize();
+    writer.add_text(p + "rom_md5", md5_);
+    writer.add<std::uint8_t>(p + "ale_state", std::span(reinterpret_cast<const std::uint8_t*>(state.data()), state.size()));
+  }
+  // Throws file_error, naming the field, for a state saved from another ROM; the console is then
+  // unchanged.
+  void load_state(const ArchiveReader& reader, std::string_view prefix) {
+    const std::string p(prefix);
+    if (const std::string saved = reader.text(p + "rom_md5"); saved != md5_) {
+      reader.fail_field(p + "rom_md5", hoil::detail::concat("is ", saved, ", a state of another ROM than '",
+                                                             rom_.string(), "' (MD5 ", md5_, ")"));
+    }
+    const std::vector<std::uint8_t> bytes = reader.values<std::uint8_t>(p + "ale_state");
+    ale_->restoreState(::ale::ALEState(std::string(bytes.begin(), bytes.end())));
+    copy_ram();
+  }
 
 private:
   void load() {
-    detail::require_supported_rom(rom_);
+    md5_ = detail::require_supported_rom(rom_);
     auto ale = std::make_unique<::ale::ALEInterface>();
     // Settings take effect at loadROM.
     ale->setFloat("repeat_action_probability", 0.0f);
@@ -157,13 +198,14 @@ private:
     ale->setInt("random_seed", 0);  // ALE's default, -1, seeds from the clock
     ale->loadROM(rom_);
 
-    const ::ale::ActionVect actions = ale->getMinimalActionSet();
+    const ::ale::ActionVect actions = Set == ActionSet::full ? ale->getLegalActionSet() : ale->getMinimalActionSet();
     if (actions.size() != Actions) {
-      throw invalid_argument(hoil::detail::concat("ROM ", rom_.string(), " has a minimal action set of ",
+      throw invalid_argument(hoil::detail::concat("ROM ", rom_.string(), " has a ",
+                                                  Set == ActionSet::full ? "full" : "minimal", " action set of ",
                                                   actions.size(), " actions; the environment was instantiated for ",
                                                   Actions));
     }
-    std::copy(actions.begin(), actions.end(), minimal_actions_.begin());
+    std::copy(actions.begin(), actions.end(), actions_.begin());
     const ::ale::ALEScreen& screen = ale->getScreen();
     if (screen.width() != std::size_t(arcade::screen_width) || screen.height() != std::size_t(arcade::screen_height)) {
       throw invalid_argument(hoil::detail::concat("ROM ", rom_.string(), " has a ", screen.width(), " x ",
@@ -180,10 +222,14 @@ private:
   void copy_ram() noexcept { std::copy_n(ale_->getRAM().array(), arcade::ram_size, ram_.begin()); }
 
   std::filesystem::path rom_;
+  std::string md5_;
   std::unique_ptr<::ale::ALEInterface> ale_;  // ALE's lives() is non-const: reached through the pointer
-  std::array<::ale::Action, Actions> minimal_actions_{};
+  std::array<::ale::Action, Actions> actions_{};
   arcade::RamBytes ram_{};
   mutable std::vector<unsigned char> grayscale_;
 };
+
+// Every ROM with ALE's 18 actions.
+using FullActionConsole = Console<full_action_count, ActionSet::full>;
 
 }  // namespace hoil::ale
