@@ -6,8 +6,8 @@
 // the expert (a built-in game's scripted player, or a ROM's RAM policy) taking a uniformly random
 // action with probability --pi1-epsilon, so that its occupancy is the paper's mixture of an expert
 // part and a non-expert part. It reads the game's RAM, not the screen, so the algorithms use it
-// through its data. LBC needs pi_1 on O_E
-// as its teacher: a Nature CNN cloned from pi_1's play on the screen (clone_teacher).
+// through its data. LBC needs pi_1 on O_E as its teacher: a Nature CNN cloned from pi_1's play on
+// the screen (clone_teacher).
 // The data stay in memory (a frame stack is 28,224 values; 20 episodes of each kind come to a few
 // GB as floats) and are made afresh from --data-seed by every run, in seconds.
 #pragma once
@@ -352,10 +352,10 @@ int run_hoil(const Task& task, const AtariOptions& o) {
     }
     std::ofstream(o.out / "summary.json") << summary.dump(2) << '\n';
     std::filesystem::remove(o.out / "checkpoint");  // the run is complete: nothing left to resume
-    std::printf("done: %s on %s, final eval score %.1f +- %.1f (expert %.1f, pi_1 %.1f, ratio %.2f), best %.1f at %llu "
+    std::printf("done: %s on %s, final eval score %.1f +- %.1f (expert %.1f, pi_1 %.1f, ratio %s), best %.1f at %llu "
                 "steps, %llu queries, %.0f s;\nwrote %s/{policy (best),policy_final,metrics.csv,summary.json}\n",
                 std::string(Algorithm::name).c_str(), task.name().c_str(), r.last.mean, r.last.std,
-                expert_score.mean, pi1_score.mean, r.last.mean / expert_score.mean, r.best.mean,
+                expert_score.mean, pi1_score.mean, score_ratio(r.last.mean, expert_score.mean).c_str(), r.best.mean,
                 static_cast<unsigned long long>(r.best_env_steps), static_cast<unsigned long long>(learner.queries()),
                 seconds(), o.out.c_str());
     return 0;

@@ -142,7 +142,7 @@ int run_ppo(const Task& task, const AtariOptions& o) {
   std::ofstream(o.out / "summary.json") << summary.dump(2) << '\n';
   char against[64] = " (no expert given)";
   if (task.has_expert()) {
-    std::snprintf(against, sizeof against, " (expert %.1f, ratio %.2f)", expert.mean, r.last.mean / expert.mean);
+    std::snprintf(against, sizeof against, " (expert %.1f, ratio %s)", expert.mean, score_ratio(r.last.mean, expert.mean).c_str());
   }
   std::printf("done: ppo on %s, final eval score %.1f +- %.1f%s, best %.1f at %llu steps, "
               "%.0f steps/s;\nwrote %s/{policy (best),policy_final,metrics.csv,summary.json}\n",

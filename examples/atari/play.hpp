@@ -7,6 +7,8 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <cstdio>
+#include <string>
 #include <vector>
 
 #include <hoil/core/random.hpp>
@@ -54,6 +56,14 @@ template <typename Task>
 Played play_pi1(const Task& task, std::uint64_t data_seed, double epsilon, std::size_t games, std::uint64_t seed) {
   auto pi1 = task.expert(Rng::derive(data_seed, 5).next(), epsilon);
   return play(task, [&](const auto& state) { return pi1.act(state.ram); }, games, seed);
+}
+
+// score / expert's score for the progress line, "n/a" where the expert scores nothing.
+inline std::string score_ratio(double score, double expert) {
+  if (!(expert > 0)) return "n/a";
+  char text[32];
+  std::snprintf(text, sizeof text, "%.2f", score / expert);
+  return text;
 }
 
 inline nlohmann::json environment_settings(const arcade::AtariSettings& s) {

@@ -13,6 +13,8 @@
 #include <cstddef>
 #include <cstdint>
 #include <filesystem>
+#include <fstream>
+#include <iterator>
 #include <memory>
 #include <string>
 #include <utility>
@@ -50,7 +52,8 @@ public:
   };
 
   // Loads the ROM (refused with a file_error naming it unless ALE accepts it) and, when given,
-  // the expert's policy file (refused unless it is a RAM policy of 18 actions).
+  // the expert's policy file (refused unless it is a RAM policy of 18 actions). That the policy
+  // was trained on this ROM is not checked: the file does not say.
   RomTask(std::filesystem::path rom, const std::filesystem::path& expert_policy)
       : rom_(std::move(rom)), console_(rom_), expert_file_(expert_policy) {
     if (expert_policy.empty()) return;
@@ -59,6 +62,9 @@ public:
     settings.minibatch_size = 1;
     policy_ = std::make_shared<Policy>(std::vector<LearnerView<Env>>(1, LearnerView<Env>(environment())), settings, 0, 1);
     policy_->load_policy(expert_policy);
+    std::ifstream in(expert_policy, std::ios::binary);
+    const std::vector<unsigned char> bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    expert_md5_ = ::ale::stella::MD5(bytes.data(), static_cast<std::uint32_t>(bytes.size()));
   }
 
   [[nodiscard]] std::string name() const { return rom_.stem().string(); }
@@ -79,7 +85,10 @@ public:
                           {"rom", std::filesystem::absolute(rom_).string()},
                           {"rom_md5", console_.rom_md5()},
                           {"action_set", "full (18 actions)"}};
-    if (policy_) out["expert_policy"] = std::filesystem::absolute(expert_file_).string();
+    if (policy_) {  // the MD5 too, so that a resume with a retrained expert is refused
+      out["expert_policy"] = std::filesystem::absolute(expert_file_).string();
+      out["expert_policy_md5"] = expert_md5_;
+    }
     return out;
   }
 
@@ -87,6 +96,7 @@ private:
   std::filesystem::path rom_;
   hoil::ale::FullActionConsole console_;  // loaded once; every environment's console is a copy of it
   std::filesystem::path expert_file_;
+  std::string expert_md5_;
   std::shared_ptr<Policy> policy_;
 };
 

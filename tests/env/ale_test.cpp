@@ -4,8 +4,9 @@
 // as pong.bin has; breakout.bin has 4, tetris.bin 5), a few hundred random frames check the
 // screen, the RAM, lives and game_over, and that the same actions from a newly loaded console
 // give the same RAM sequence; a console's saved state, restored into a newly loaded one,
-// continues the game frame for frame, and a state of another ROM is refused; the full action set
-// has 18 actions. No ROM ships with hoil; without one that part is skipped (and says so).
+// continues the game frame for frame, and a state of another ROM or of bytes ALE cannot restore
+// is refused; the full action set has 18 actions. No ROM ships with hoil; without one that part
+// is skipped (and says so).
 #include <cstddef>
 #include <cstdint>
 #include <cstdio>
@@ -76,13 +77,16 @@ void foreign_files() {
   HOIL_CHECK_THROWS(file_error, hoil::ale::Console<6>{huge}, "more than the 524288");
 }
 
-// The RAM after each of `actions` (and before the first), continuing the game in progress.
+// The RAM after each of `actions` (and before the first), continuing the game in progress; with
+// `screens`, also each frame's screen.
 template <typename C>
-std::vector<arcade::RamBytes> continue_playing(C& console, const std::vector<int>& actions) {
+std::vector<arcade::RamBytes> continue_playing(C& console, const std::vector<int>& actions,
+                                               std::vector<arcade::Screen>* screens = nullptr) {
   std::vector<arcade::RamBytes> rams{console.ram()};
   for (const int a : actions) {
     (void)console.act(a);
     rams.push_back(console.ram());
+    if (screens != nullptr) console.screen(screens->emplace_back());
   }
   return rams;
 }
@@ -102,8 +106,8 @@ std::vector<int> random_actions(std::size_t count, std::size_t actions, std::uin
 }
 
 // A game played halfway, saved, and continued both by the console itself and by a newly loaded
-// console that restored the state: the same RAM at every frame. A state whose ROM is another is
-// refused before the console changes.
+// console that restored the state: the same RAM and the same screen at every frame. A state
+// whose ROM is another, or whose bytes ALE cannot restore, is refused before the console changes.
 template <typename C>
 void save_and_restore(const std::filesystem::path& rom) {
   C console(rom);
@@ -114,22 +118,29 @@ void save_and_restore(const std::filesystem::path& rom) {
   const auto file = scratch_dir() / "console_state";
   writer.write(file);
   const std::vector<int> rest = random_actions(400, C::action_count, 12);
-  const auto continued = continue_playing(console, rest);
+  std::vector<arcade::Screen> screens, restored_screens;
+  const auto continued = continue_playing(console, rest, &screens);
 
   C restored(rom);
   restored.reset(0);
   restored.load_state(ArchiveReader(file), "console/");
   HOIL_CHECK_MSG(restored.ram() == continued.front(), "the restored console's RAM is not the saved console's");
-  HOIL_CHECK_MSG(continue_playing(restored, rest) == continued,
+  HOIL_CHECK_MSG(continue_playing(restored, rest, &restored_screens) == continued,
                  "a restored console did not continue the game as the saved one did");
+  HOIL_CHECK_MSG(restored_screens == screens, "a restored console drew other screens than the saved one");
 
-  ArchiveWriter foreign;
-  foreign.add_text("console/rom_md5", "00000000000000000000000000000000");
-  foreign.add<std::uint8_t>("console/ale_state", std::vector<std::uint8_t>{1, 2, 3});
-  foreign.write(file);
   const arcade::RamBytes before = restored.ram();
-  HOIL_CHECK_THROWS(file_error, restored.load_state(ArchiveReader(file), "console/"), "a state of another ROM");
-  HOIL_CHECK_MSG(restored.ram() == before, "a refused state changed the console");
+  const auto refuse = [&](const std::string& md5, const std::vector<std::uint8_t>& state, const std::string& why) {
+    ArchiveWriter bad;
+    bad.add_text("console/rom_md5", md5);
+    bad.add<std::uint8_t>("console/ale_state", state);
+    bad.write(file);
+    HOIL_CHECK_THROWS(file_error, restored.load_state(ArchiveReader(file), "console/"), why);
+    HOIL_CHECK_MSG(restored.ram() == before, "a refused state changed the console");
+  };
+  refuse("00000000000000000000000000000000", {1, 2, 3}, "a state of another ROM");
+  refuse(restored.rom_md5(), {1, 2, 3}, "is not a state this ALE restores exactly (3 bytes");
+  refuse(restored.rom_md5(), std::vector<std::uint8_t>(5000, 7), "is not a state this ALE restores exactly");
 }
 
 template <std::size_t Actions>

@@ -175,8 +175,9 @@ public:
     writer.add_text(p + "rom_md5", md5_);
     writer.add<std::uint8_t>(p + "ale_state", std::span(reinterpret_cast<const std::uint8_t*>(state.data()), state.size()));
   }
-  // Throws file_error, naming the field, for a state saved from another ROM; the console is then
-  // unchanged.
+  // Throws file_error, naming the field, for a state saved from another ROM or one this ALE
+  // cannot restore exactly (say, saved by another ALE version); the console is then unchanged.
+  // The state is restored into a newly loaded emulator, which must then save the very same bytes.
   void load_state(const ArchiveReader& reader, std::string_view prefix) {
     const std::string p(prefix);
     if (const std::string saved = reader.text(p + "rom_md5"); saved != md5_) {
@@ -184,8 +185,20 @@ public:
                                                              rom_.string(), "' (MD5 ", md5_, ")"));
     }
     const std::vector<std::uint8_t> bytes = reader.values<std::uint8_t>(p + "ale_state");
-    ale_->restoreState(::ale::ALEState(std::string(bytes.begin(), bytes.end())));
-    copy_ram();
+    const std::string state(bytes.begin(), bytes.end());
+    Console restored(*this);
+    bool exact = false;
+    try {  // ALE throws const char* and std:: exceptions for states it cannot read
+      restored.ale_->restoreState(::ale::ALEState(state));
+      exact = restored.ale_->cloneState(true).serialize() == state;
+    } catch (...) {
+    }
+    if (!exact) {
+      reader.fail_field(p + "ale_state", hoil::detail::concat("is not a state this ALE restores exactly (",
+                                                               bytes.size(), " bytes; saved by another ALE version?)"));
+    }
+    restored.copy_ram();
+    *this = std::move(restored);
   }
 
 private:
