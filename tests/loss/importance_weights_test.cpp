@@ -18,6 +18,8 @@ int main() {
     for (std::size_t i = 0; i < z1.size(); ++i) total += expected[i] = std::min(std::exp(z1[i]), 20.0);
     for (auto& w : expected) w *= static_cast<double>(z1.size()) / total;
 
+    // The default bound's clip point is its logarithm, kept as a constant.
+    HOIL_CHECK(hl::default_log_weight_bound == std::log(hl::default_weight_bound));
     // The weights alone: mean(w * 1) through a constant batch of ones is 1.
     std::vector<double> z2{0.3, -0.8, 1.5, -2.0, 0.7}, dz2(5);
     const auto weights = hl::importance_weights(z1);

@@ -31,6 +31,9 @@ namespace hoil::loss {
 // bound of 20 still lets a clearly expert-like sample count twenty times a doubtful one. Clipping
 // in log space (min(z1, log bound)) before the exponential also keeps exp finite for any z1.
 inline constexpr double default_weight_bound = 20.0;
+// Its logarithm, the clip point of z1, as a constant: a loss is built afresh for every minibatch,
+// and a logarithm per build was about 1% of a 256-sample IWRE loss (hoil_bench_losses).
+inline constexpr double default_log_weight_bound = 2.99573227355399099344;  // log(20)
 
 // Normalisations computed during one evaluation, keyed by the batch they came from, so that a
 // weight node copied into several terms (eq. 9's mean and eq. 17's covered risk) costs one pass.
@@ -120,7 +123,8 @@ auto importance_weights(const In& d1_logits, double bound = default_weight_bound
   }
   auto z = constant(d1_logits, name);
   using T = typename decltype(z)::scalar;
-  return importance_weights_node<T>{{}, z, static_cast<T>(std::log(bound))};
+  const double log_bound = bound == default_weight_bound ? default_log_weight_bound : std::log(bound);
+  return importance_weights_node<T>{{}, z, static_cast<T>(log_bound)};
 }
 
 }  // namespace hoil::loss
