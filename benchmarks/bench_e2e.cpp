@@ -5,6 +5,7 @@
 // (bench_env.cpp), so both run beside BM_RawMjStep/Hopper, the bare simulator loop, and their
 // ratios are measured in one run:
 //   hoil_bench_e2e --benchmark_filter='BM_PpoHopper|BM_IwreHopper|BM_RawMjStep/Hopper'
+// BM_IwreOverRawHopper times IWRE and the raw loop in turn and reports their ratio directly.
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
@@ -14,6 +15,8 @@
 #include "hoil/env/mujoco/hopper.hpp"
 #include "hoil/iwre.hpp"
 #include "../tests/process/random_hoil_data.hpp"
+#include "alternating_timer.hpp"
+#include "raw_mujoco.hpp"
 
 namespace {
 
@@ -28,16 +31,26 @@ void BM_PpoHopper(benchmark::State& state) {
   state.SetItemsProcessed(state.iterations() * std::int64_t(agent.settings().rollout_steps));
 }
 
-void BM_IwreHopper(benchmark::State& state) {
-  using Task = hoil::mujoco::HopperTask;
-  using Env = hoil::mujoco::Environment<Task>;
-  // Stand-in data: what they hold does not change the work an iteration does (queries are
-  // capped by the budget).
-  const hoil::process::HoilData data = hoil::test::random_hoil_data<Env>(1);
+using IwreOnHopper = hoil::Learner<hoil::algo::IWRE, hoil::mujoco::Environment<hoil::mujoco::HopperTask>>;
+
+// hoil-mujoco's settings for pi_2 on Hopper, with H/O/N diagnostics every that many iterations.
+hoil::process::LearnerSettings iwre_settings(std::size_t diagnostics_every) {
   hoil::process::LearnerSettings settings;
-  settings.ppo = hoil::examples::learner_ppo_defaults(Task::name);
-  settings.diagnostics_every = std::size_t(state.range(0));
-  hoil::Learner<hoil::algo::IWRE, Env> learner(std::vector<Env>(1), data, settings, 1, 1'000'000);
+  settings.ppo = hoil::examples::learner_ppo_defaults(hoil::mujoco::HopperTask::name);
+  settings.diagnostics_every = diagnostics_every;
+  return settings;
+}
+
+// Stand-in data: what they hold does not change the work an iteration does (queries are capped
+// by the budget).
+IwreOnHopper iwre_on_hopper(const hoil::process::LearnerSettings& settings) {
+  using Env = hoil::mujoco::Environment<hoil::mujoco::HopperTask>;
+  return IwreOnHopper(std::vector<Env>(1), hoil::test::random_hoil_data<Env>(1), settings, 1, 1'000'000);
+}
+
+void BM_IwreHopper(benchmark::State& state) {
+  const hoil::process::LearnerSettings settings = iwre_settings(std::size_t(state.range(0)));
+  IwreOnHopper learner = iwre_on_hopper(settings);
   for (auto _ : state) {
     const hoil::process::LearnerIteration it = learner.iterate();
     benchmark::DoNotOptimize(it.queries);
@@ -46,8 +59,32 @@ void BM_IwreHopper(benchmark::State& state) {
   state.counters["queries"] = double(learner.queries());
 }
 
+// IWRE's training (diagnostics every iteration, hoil-mujoco's default) and the bare simulator
+// loop of BM_RawMjStep/Hopper, timed in turn within each benchmark iteration: one IWRE iteration
+// (rollout_steps env steps), then as many raw steps, the order swapped each time, so that a
+// neighbour's load on a shared machine slows both alike. `ratio` is IWRE's env steps per second
+// over the raw loop's.
+void BM_IwreOverRawHopper(benchmark::State& state) {
+  const hoil::process::LearnerSettings settings = iwre_settings(1);
+  IwreOnHopper learner = iwre_on_hopper(settings);
+  hoil::bench::RawMujocoLoop<hoil::mujoco::HopperTask> raw;
+  const std::size_t steps = settings.ppo.rollout_steps;
+  const auto iwre = [&] { benchmark::DoNotOptimize(learner.iterate().queries); };
+  const auto bare = [&] {
+    for (std::size_t k = 0; k < steps; ++k) raw.step();
+    benchmark::DoNotOptimize(raw.data().qpos[0]);
+  };
+  hoil::bench::AlternatingTimer timer;
+  for (auto _ : state) timer.round(iwre, bare);
+  const double total_steps = double(state.iterations()) * double(steps);
+  state.counters["ratio"] = timer.second_seconds() / timer.first_seconds();
+  state.counters["iwre_steps_per_second"] = total_steps / timer.first_seconds();
+  state.counters["raw_steps_per_second"] = total_steps / timer.second_seconds();
+}
+
 }  // namespace
 
 BENCHMARK(BM_PpoHopper)->Unit(benchmark::kMillisecond)->MinTime(3.0);
 // Argument: H/O/N diagnostics every that many iterations (1: hoil-mujoco's default; 0: never).
 BENCHMARK(BM_IwreHopper)->Arg(1)->Arg(0)->Unit(benchmark::kMillisecond)->MinTime(3.0);
+BENCHMARK(BM_IwreOverRawHopper)->Unit(benchmark::kMillisecond)->MinTime(6.0);

@@ -15,22 +15,15 @@
 #include <benchmark/benchmark.h>
 
 #include "hoil/env/mujoco.hpp"
+#include "raw_mujoco.hpp"
 
 namespace {
 
 using namespace hoil;
 using namespace hoil::mujoco;
 
-constexpr std::size_t action_pool = 4096;
-
-// Random actions drawn before timing, so that no benchmark pays for the generator.
-template <typename Task>
-std::vector<float> random_actions(std::size_t count) {
-  Rng rng(17);
-  std::vector<float> actions(count * Task::action_size);
-  for (auto& a : actions) a = static_cast<float>(rng.uniform(-1.0, 1.0));
-  return actions;
-}
+using bench::action_pool;
+using bench::random_actions;
 
 template <typename Task>
 void env_step(benchmark::State& state) {
@@ -50,28 +43,10 @@ void env_step(benchmark::State& state) {
 
 template <typename Task>
 void raw_mj_step(benchmark::State& state) {
-  const SharedModel& model = Environment<Task>::shared_model();
-  Data owned(*model);
-  mjData* data = owned.get();
-  Rng rng(1);
-  const auto restart = [&] {
-    mj_resetData(model.get(), data);
-    Task::reset(*model, *data, rng);
-    mj_forward(model.get(), data);
-  };
-  restart();
-  const std::vector<float> actions = random_actions<Task>(action_pool);
-  std::size_t k = 0;
-  int elapsed = 0;
+  bench::RawMujocoLoop<Task> loop;
   for (auto _ : state) {
-    for (std::size_t i = 0; i < Task::action_size; ++i) data->ctrl[i] = actions[k * Task::action_size + i];
-    for (int f = 0; f < Task::frame_skip; ++f) mj_step(model.get(), data);
-    benchmark::DoNotOptimize(data->qpos[0]);
-    if (++elapsed == Task::time_limit || !Task::healthy(*data)) {
-      restart();
-      elapsed = 0;
-    }
-    k = (k + 1) % action_pool;
+    loop.step();
+    benchmark::DoNotOptimize(loop.data().qpos[0]);
   }
   state.SetItemsProcessed(state.iterations());
 }

@@ -13,7 +13,6 @@
 
 #include <Eigen/Core>
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
@@ -22,6 +21,7 @@
 
 #include "hoil/core/random.hpp"
 #include "hoil/loss.hpp"
+#include "alternating_timer.hpp"
 
 namespace {
 
@@ -287,32 +287,22 @@ std::size_t evaluations_per_run(std::size_t n) { return std::max<std::size_t>(1,
 // ratio of their total times.
 template <typename Expr, typename Fused>
 void paired(benchmark::State& state, Batch& b, Expr expr, Fused fused) {
-  using clock = std::chrono::steady_clock;
   const std::size_t runs = evaluations_per_run(b.np + b.nn);
-  const auto timed = [&](auto& f) {
-    const auto start = clock::now();
-    for (std::size_t r = 0; r < runs; ++r) {
-      float value = f(b);
-      benchmark::DoNotOptimize(value);
-      clobber(b);
-    }
-    return std::chrono::duration<double>(clock::now() - start).count();
+  const auto runs_of = [&](auto& f) {
+    return [&] {
+      for (std::size_t r = 0; r < runs; ++r) {
+        float value = f(b);
+        benchmark::DoNotOptimize(value);
+        clobber(b);
+      }
+    };
   };
-  double expr_seconds = 0, fused_seconds = 0;
-  bool expr_first = true;
-  for (auto _ : state) {
-    if (expr_first) {
-      expr_seconds += timed(expr);
-      fused_seconds += timed(fused);
-    } else {
-      fused_seconds += timed(fused);
-      expr_seconds += timed(expr);
-    }
-    expr_first = !expr_first;
-  }
-  state.counters["ratio"] = expr_seconds / fused_seconds;
-  state.counters["expr_ns"] = 1e9 * expr_seconds / static_cast<double>(state.iterations() * runs);
-  state.counters["fused_ns"] = 1e9 * fused_seconds / static_cast<double>(state.iterations() * runs);
+  hoil::bench::AlternatingTimer timer;
+  for (auto _ : state) timer.round(runs_of(expr), runs_of(fused));
+  const double evaluations = static_cast<double>(state.iterations() * runs);
+  state.counters["ratio"] = timer.first_seconds() / timer.second_seconds();
+  state.counters["expr_ns"] = 1e9 * timer.first_seconds() / evaluations;
+  state.counters["fused_ns"] = 1e9 * timer.second_seconds() / evaluations;
 }
 
 void BM_IwreLoss_ExprOverFused(benchmark::State& state) {
