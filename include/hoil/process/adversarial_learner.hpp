@@ -115,10 +115,9 @@ public:
   LearnerIteration iterate() {
     const auto learn = [this](LearnerIteration& report) {
       decay_learner_side();
-      bool learner_side_learned = false;  // whether D2 and g2 stepped after the rewards' pass
-      if constexpr (querying) learner_side_learned = query_and_label();
+      if constexpr (querying) query_and_label();
       if (settings_.diagnostics_every != 0 && (iterations_ % settings_.diagnostics_every) == 0) {
-        report.regions = diagnose(learner_side_learned);
+        report.regions = diagnose();
       }
       if (++iterations_ % settings_.discriminator.discriminator_every == 0) update_discriminator();
     };
@@ -280,19 +279,18 @@ private:
   }
 
   // The rollout's instances (O_L; executed action) become D2's negatives, and their rewards
-  // softplus(z2). sigmoid(z2) is kept for the queries and the H/O/N figures: D2 does not change
-  // between this pass and theirs unless a full query buffer trains it (query_and_label's result).
+  // softplus(z2). d2_probability_ = sigmoid(z2) and g2_probability_ are kept for the queries and
+  // the H/O/N figures; a full query buffer that trains D2 and g2 refreshes them.
   template <typename Rollout>
   void reward(Rollout& rollout) {
     rollout_instances(rollout, executed_action_clip<typename Networks::head>(agent_.settings()), instances_);
     const Matrix<T>& z2 = d2_.forward(instances_);
     softplus_rewards(z2, rollout.rewards, reward_normalizer_, settings_.ppo.communicator);
     sigmoid_probabilities(z2, d2_probability_);
+    coverage(instances_, g2_probability_);
   }
 
-  // Queries and labels this rollout's samples; true when a full query buffer trained D2 and g2.
-  bool query_and_label() {
-    coverage(instances_, g2_probability_);
+  void query_and_label() {
     const QueryScores scores{.discriminator = d2_probability_,
                              .coverage = rejecting ? std::span<const float>(g2_probability_) : std::span<const float>()};
     auto& channel = rollouts_.channel();
@@ -304,8 +302,7 @@ private:
       if constexpr (std::is_same_v<Labels, ExpertLikePositives>) adopt_expert_like(answered);
       else label_regions(answered);
     }
-    if constexpr (std::is_same_v<Labels, ExpertLikePositives>) return false;
-    else return learn_when_buffer_full();
+    if constexpr (!std::is_same_v<Labels, ExpertLikePositives>) learn_when_buffer_full();
   }
 
   // GAIL-Rand, IW-Rand (appendix, query efficiency): D1 > 0.5 on the O_E view makes the sample a
@@ -351,16 +348,17 @@ private:
     adopt(z1);
   }
 
-  // A full query buffer (of all ranks together) trains D2 and g2, then empties; true if it did.
-  bool learn_when_buffer_full() {
+  // A full query buffer (of all ranks together) trains D2 and g2, then empties; the rollout's
+  // learner-side probabilities are then recomputed with the new D2 and g2.
+  void learn_when_buffer_full() {
     const parallel::Communicator& group = settings_.ppo.communicator;
     if (group.alone()) {
-      if (buffer_labels_.size() < settings_.query_buffer) return false;
+      if (buffer_labels_.size() < settings_.query_buffer) return;
       learn_from_labels(buffer_, buffer_labels_, rng_, LearnerClassifier::Batch::own);
     } else {
       const std::uint64_t held = buffer_labels_.size();
       const std::vector<std::uint64_t> all_held = group.gather(std::span<const std::uint64_t>(&held, 1));
-      if (std::accumulate(all_held.begin(), all_held.end(), std::uint64_t(0)) < settings_.query_buffer) return false;
+      if (std::accumulate(all_held.begin(), all_held.end(), std::uint64_t(0)) < settings_.query_buffer) return;
       Matrix<T> buffer;
       std::vector<Region> labels;
       gather_buffers(all_held, buffer, labels);
@@ -370,7 +368,7 @@ private:
     }
     buffer_.resize(instances_.rows(), 0);
     buffer_labels_.clear();
-    return true;
+    learner_side(instances_, d2_probability_, g2_probability_);
   }
 
   // The ranks' query buffers end to end, in rank order (each sent padded to the largest).
@@ -493,15 +491,12 @@ private:
 
   // The H/O/N figures of this rollout: the learner's side I[D2] g2 on O_L against the expert's
   // side I[D1] g1 on the hidden O_E view (evaluation only; nothing here reaches pi_2, D2 or g2).
-  // The learner's side is that of D2 and g2 as they are now: the probabilities of the rewards'
-  // pass and of query_and_label, unless D2 and g2 have learned since.
-  RegionFigures diagnose(bool learner_side_learned) {
+  // The learner's side is that of D2 and g2 as they are now (reward(), learn_when_buffer_full()).
+  RegionFigures diagnose() {
     const std::vector<ExpertViewHandle>& handles = rollouts_.handles();
     hidden_expert_instances(rollouts_.channel(), std::span<const ExpertViewHandle>(handles),
                             MatrixRef<T>(instances_.bottomRows(Eigen::Index(action_rows))), hidden_);
     expert_side(hidden_, d1_probability_, g1_probability_);
-    if (learner_side_learned) learner_side(instances_, d2_probability_, g2_probability_);
-    else if constexpr (!querying) coverage(instances_, g2_probability_);
     expert_regions_.resize(handles.size());
     learner_regions_.resize(handles.size());
     for (std::size_t i = 0; i < handles.size(); ++i) {
