@@ -1,9 +1,9 @@
 // End to end, in environment steps per second: PPO training on Hopper's full observation
 // (rollout collection and updates, the settings hoil-expert uses), and IWRE's training of pi_2
-// on Hopper's O_L (PPO, D2 and g2 updates, queries through the channel, H/O/N diagnostics: the
-// settings hoil-mujoco uses). This binary also holds the environment benchmarks
-// (bench_env.cpp), so both run beside BM_RawMjStep/Hopper, the bare simulator loop, and their
-// ratios are measured in one run:
+// on Hopper's O_L (PPO, D2 and g2 updates, queries through the channel, the H/O/N figures of
+// each metrics row's rollout: the settings hoil-mujoco uses). This binary also holds the
+// environment benchmarks (bench_env.cpp), so both run beside BM_RawMjStep/Hopper, the bare
+// simulator loop, and their ratios are measured in one run:
 //   hoil_bench_e2e --benchmark_filter='BM_PpoHopper|BM_IwreHopper|BM_RawMjStep/Hopper'
 // BM_IwreOverRawHopper times IWRE and the raw loop in turn and reports their ratio directly.
 #include <benchmark/benchmark.h>
@@ -11,6 +11,7 @@
 #include <algorithm>
 #include <vector>
 
+#include "../examples/mujoco/options.hpp"
 #include "../examples/ppo_defaults.hpp"
 #include "hoil/env/mujoco/hopper.hpp"
 #include "hoil/iwre.hpp"
@@ -59,17 +60,26 @@ void BM_IwreHopper(benchmark::State& state) {
   state.counters["queries"] = double(learner.queries());
 }
 
-// IWRE's training (diagnostics every iteration, hoil-mujoco's default) and the bare simulator
-// loop of BM_RawMjStep/Hopper, timed in turn within each benchmark iteration: one IWRE iteration
-// (rollout_steps env steps), then as many raw steps, the order swapped each time, so that a
-// neighbour's load on a shared machine slows both alike. `ratio` is IWRE's env steps per second
-// over the raw loop's.
+// IWRE's training as hoil-mujoco runs it (the H/O/N figures of the rollout before each metrics
+// row, one every --eval-every steps; the evaluations themselves are not timed) and the bare
+// simulator loop of BM_RawMjStep/Hopper, timed in turn within each benchmark iteration: one
+// IWRE iteration (rollout_steps env steps), then as many raw steps, the order swapped each time,
+// so that a neighbour's load on a shared machine slows both alike. `ratio` is IWRE's env steps
+// per second over the raw loop's.
 void BM_IwreOverRawHopper(benchmark::State& state) {
-  const hoil::process::LearnerSettings settings = iwre_settings(1);
+  const hoil::process::LearnerSettings settings = iwre_settings(0);
   IwreOnHopper learner = iwre_on_hopper(settings);
   hoil::bench::RawMujocoLoop<hoil::mujoco::HopperTask> raw;
   const std::size_t steps = settings.ppo.rollout_steps;
-  const auto iwre = [&] { benchmark::DoNotOptimize(learner.iterate().queries); };
+  const std::uint64_t eval_every = hoil::examples::MujocoOptions{}.eval_every;
+  std::uint64_t next_row = eval_every;  // as TrainingLoop schedules its evaluations
+  const auto iwre = [&] {
+    benchmark::DoNotOptimize(learner.iterate().queries);
+    if (learner.env_steps() >= next_row) {
+      benchmark::DoNotOptimize(learner.last_rollout_regions());
+      next_row = learner.env_steps() + eval_every;
+    }
+  };
   const auto bare = [&] {
     for (std::size_t k = 0; k < steps; ++k) raw.step();
     benchmark::DoNotOptimize(raw.data().qpos[0]);
@@ -85,6 +95,7 @@ void BM_IwreOverRawHopper(benchmark::State& state) {
 }  // namespace
 
 BENCHMARK(BM_PpoHopper)->Unit(benchmark::kMillisecond)->MinTime(3.0);
-// Argument: H/O/N diagnostics every that many iterations (1: hoil-mujoco's default; 0: never).
+// Argument: H/O/N figures every that many iterations (0: never; hoil-mujoco computes them only
+// for its metrics rows, about one iteration in 25, as BM_IwreOverRawHopper does).
 BENCHMARK(BM_IwreHopper)->Arg(1)->Arg(0)->Unit(benchmark::kMillisecond)->MinTime(3.0);
 BENCHMARK(BM_IwreOverRawHopper)->Unit(benchmark::kMillisecond)->MinTime(6.0);

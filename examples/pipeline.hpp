@@ -147,48 +147,35 @@ inline nlohmann::json comparison_summary(std::string_view task, std::string_view
 }
 
 // The metrics.csv of a HOIL learner: the TrainingLoop's columns, then the queries so far and
-// the last H/O/N figures (accuracy and ratio of each region; empty until diagnostics ran).
+// the H/O/N figures of the rollout before the row (accuracy and ratio of each region; empty
+// before the first rollout, and for learners without D1 and g1). The figures are computed for
+// the row (LearnerSettings::diagnostics_every 0), not every iteration; TrainingLoop writes a
+// resumed run's rows after an iteration, so a checkpoint need not keep them.
 inline constexpr const char* learner_metrics_header =
     "env_steps,wall_seconds,eval_return_mean,eval_return_std,queries,accuracy_H,accuracy_O,accuracy_N,ratio_H,"
     "ratio_O,ratio_N\n";
 
-inline std::string learner_metrics_columns(std::uint64_t queries, const std::optional<process::RegionFigures>& regions) {
-  std::string row = std::to_string(queries);
+template <typename L>
+std::string learner_metrics_columns(L& learner) {
+  std::optional<process::RegionFigures> regions;
+  if constexpr (requires { learner.last_rollout_regions(); }) regions = learner.last_rollout_regions();
+  std::string row = std::to_string(learner.queries());
   for (std::size_t k = 0; k < 3; ++k) row += ',' + csv_number(regions ? regions->accuracy[k] : std::nan(""));
   for (std::size_t k = 0; k < 3; ++k) row += ',' + csv_number(regions ? regions->ratio[k] : std::nan(""));
   return row;
 }
 
-// The checkpoints of a HOIL learner's run: the learner's state and the last H/O/N figures (the
-// metrics' last columns).
+// The checkpoints of a HOIL learner's run: the learner's state.
 template <typename L>
-Checkpoints learner_checkpoints(L& learner, std::optional<process::RegionFigures>& regions,
-                                const std::filesystem::path& out, const CheckpointOptions& options,
+Checkpoints learner_checkpoints(L& learner, const std::filesystem::path& out, const CheckpointOptions& options,
                                 const nlohmann::json& settings) {
   static_assert(Checkpointable<L>, "learner_checkpoints: the learner needs save_state and load_state");
   return {.file = out / "checkpoint",
           .every = options.every,
           .resume = options.resume,
           .settings = settings,
-          .save =
-              [&learner, &regions](ArchiveWriter& writer) {
-                learner.save_state(writer, "learner/");
-                std::vector<double> figures{regions ? 1.0 : 0.0};
-                for (std::size_t k = 0; k < 3; ++k) figures.push_back(regions ? regions->accuracy[k] : 0.0);
-                for (std::size_t k = 0; k < 3; ++k) figures.push_back(regions ? regions->ratio[k] : 0.0);
-                writer.add<double>("regions", figures);
-              },
-          .load =
-              [&learner, &regions](const ArchiveReader& reader) {
-                const auto figures = reader.values<double>("regions", 7);
-                learner.load_state(reader, "learner/");
-                regions.reset();
-                if (figures[0] == 1.0) {
-                  regions.emplace();
-                  for (std::size_t k = 0; k < 3; ++k) regions->accuracy[k] = figures[1 + k];
-                  for (std::size_t k = 0; k < 3; ++k) regions->ratio[k] = figures[4 + k];
-                }
-              }};
+          .save = [&learner](ArchiveWriter& writer) { learner.save_state(writer, "learner/"); },
+          .load = [&learner](const ArchiveReader& reader) { learner.load_state(reader, "learner/"); }};
 }
 
 // What a summary.json records of PPO's settings and of a HOIL learner's.

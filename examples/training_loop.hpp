@@ -2,8 +2,9 @@
 // stdout, a row of metrics.csv each), the best policy kept, and whole-run checkpoints.
 //
 // Checkpoints are written atomically (archive.hpp) every `every` environment steps and when
-// SIGINT or SIGTERM asks the run to stop (the caller removes the last one when the run has
-// written its results); a run resumed from one continues bit for bit: the
+// SIGINT or SIGTERM asks the run to stop, between iterations and after any evaluation due (the
+// caller removes the last one when the run has written its results). A run resumed from one
+// iterates before its next row, and continues bit for bit: the
 // caller's state (the agent's networks, optimizers, generators, environments), the loop's own
 // (next evaluation, best so far, elapsed time) and metrics.csv, cut back to the rows it had when
 // the checkpoint was written, so a run killed at any moment and resumed writes the same rows and
@@ -202,7 +203,8 @@ struct TrainingLoop {
         state.next_evaluation = env_steps() + evaluations.every;
       }
       if (last) break;
-      iterate();
+      // After the evaluation its steps were due for, so that a resumed run's next row comes
+      // after an iteration, as the uninterrupted run's does.
       const bool stop = checkpointing && any_rank_asked_to_stop();
       if (checkpointing && (stop || (every > 0 && env_steps() >= next_checkpoint))) {
         write_checkpoint(state, seconds(), std::filesystem::file_size(metrics));
@@ -213,6 +215,7 @@ struct TrainingLoop {
                                                  "; continue with the same command and --resume"));
         }
       }
+      iterate();
     }
     result.wall_seconds = seconds();
     return result;

@@ -266,8 +266,9 @@ int run_hoil(const Task& task, const AtariOptions& o) {
   settings.ppo.communicator = o.group->communicator();
   settings.budget = process::QueryBudget::ratio(o.budget);
   settings.expert_pretraining.epochs = o.pretrain_epochs;
-  // The H/O/N figures cost two CNN passes over a rollout's screens: every 50th iteration.
-  settings.diagnostics_every = 50;
+  // The H/O/N figures cost two CNN passes over a rollout's screens: only for each metrics
+  // row's rollout (learner_metrics_columns).
+  settings.diagnostics_every = 0;
   {
     using Learner = hoil::Learner<Algorithm, Env, Networks>;
     // A look at what D1 learned: its mean probability on the first samples of each set.
@@ -288,7 +289,6 @@ int run_hoil(const Task& task, const AtariOptions& o) {
                 task.name().c_str(), static_cast<unsigned long long>(o.steps),
                 static_cast<unsigned long long>(o.seed), o.budget);
     std::fflush(stdout);
-    std::optional<process::RegionFigures> regions;
     nlohmann::json run_settings = task.describe();
     run_settings.update({{"algo", Algorithm::name},
                          {"seed", o.seed},
@@ -306,15 +306,11 @@ int run_hoil(const Task& task, const AtariOptions& o) {
     const int ranks = settings.ppo.communicator.size();
     if (ranks > 1) run_settings["ranks"] = ranks;  // absent: one process
     const TrainingLoop loop{.env_steps = [&] { return learner.env_steps(); },
-                            .iterate =
-                                [&] {
-                                  const process::LearnerIteration it = learner.iterate();
-                                  if (it.regions) regions = it.regions;
-                                },
+                            .iterate = [&] { learner.iterate(); },
                             .evaluate = [&] { return learner.evaluate(task.whole_games(), evaluations.episodes, evaluations.seed); },
                             .save_best = [&] { learner.save_policy(o.out / "policy"); },
-                            .extra = [&] { return learner_metrics_columns(learner.queries(), regions); },
-                            .checkpoints = learner_checkpoints(learner, regions, o.out, o.checkpoint, run_settings),
+                            .extra = [&] { return learner_metrics_columns(learner); },
+                            .checkpoints = learner_checkpoints(learner, o.out, o.checkpoint, run_settings),
                             .ranks = settings.ppo.communicator};
     const TrainingResult r = loop.run(o.steps, evaluations, o.out / "metrics.csv", learner_metrics_header, [&] { return learner.finished(); });
     learner.save_policy(o.out / "policy_final");

@@ -34,6 +34,7 @@ inline process::LearnerSettings learner_settings(const MujocoOptions& o) {
   s.expert_pretraining.epochs = o.expert_pretraining_epochs;
   s.discriminator.decay_learning_rate = o.discriminator_decay;
   s.discriminator.discriminator_every = o.discriminator_every;
+  s.diagnostics_every = 0;  // the H/O/N figures of each metrics row's rollout only (learner_metrics_columns)
   return s;
 }
 
@@ -69,7 +70,6 @@ int run_learner(const MujocoOptions& o, const Prepared& prepared) {
   Learner<Algorithm, Env> learner(std::vector<Env>(1), prepared.data, settings, o.seed, o.steps);
 
   std::filesystem::create_directories(o.out);
-  std::optional<process::RegionFigures> regions;
   const Evaluations evaluations{.every = o.eval_every, .episodes = o.eval_episodes, .seed = 2'000'000};
   nlohmann::json run_settings = {{"task", Task::name},
                                  {"algo", Algorithm::name},
@@ -87,15 +87,11 @@ int run_learner(const MujocoOptions& o, const Prepared& prepared) {
   if (ranks > 1) run_settings["ranks"] = ranks;     // absent: one process
   const TrainingLoop loop{
       .env_steps = [&] { return learner.env_steps(); },
-      .iterate =
-          [&] {
-            const process::LearnerIteration it = learner.iterate();
-            if (it.regions) regions = it.regions;
-          },
+      .iterate = [&] { learner.iterate(); },
       .evaluate = [&] { return learner.evaluate(Env{}, evaluations.episodes, evaluations.seed); },
       .save_best = {},
-      .extra = [&] { return learner_metrics_columns(learner.queries(), regions); },
-      .checkpoints = learner_checkpoints(learner, regions, o.out, o.checkpoint, run_settings),
+      .extra = [&] { return learner_metrics_columns(learner); },
+      .checkpoints = learner_checkpoints(learner, o.out, o.checkpoint, run_settings),
       .ranks = settings.ppo.communicator};
   const TrainingResult r = loop.run(o.steps, evaluations, o.out / "metrics.csv", learner_metrics_header, [&] { return learner.finished(); });
   learner.save_policy(o.out / "policy");

@@ -3,10 +3,12 @@
 // evaluation return or H/O/N figure, and within its query budget; act() on O_L plays as evaluate().
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <string>
 
 #include "check.hpp"
 #include "hoil/algorithms.hpp"
+#include "hoil/core/archive.hpp"
 #include "hoil/env/mujoco.hpp"
 #include "hoil/rl/evaluate.hpp"
 #include "process/random_hoil_data.hpp"
@@ -50,6 +52,18 @@ void runs(const process::HoilData& data) {
       rl::episode_returns(env, 2, 5, [&](const Env& e) { return learner.act(e.learner_view(e.state())); });
   HOIL_CHECK_MSG(acted == returns, what + ": act() on O_L returned " + std::to_string(acted.front()) +
                                        " where evaluate() returned " + std::to_string(returns.front()));
+  if constexpr (requires { learner.last_rollout_regions(); }) {
+    // The last rollout is not part of a checkpoint: once its state is loaded, even into itself,
+    // the learner has no figures to give until its next rollout.
+    HOIL_CHECK_MSG(learner.last_rollout_regions(), what + ": no H/O/N figures of the last rollout");
+    ArchiveWriter writer;
+    learner.save_state(writer, "learner/");
+    const auto file = std::filesystem::temp_directory_path() / ("hoil_algorithms_test_" + what);
+    writer.write(file);
+    learner.load_state(ArchiveReader(file), "learner/");
+    std::filesystem::remove(file);
+    HOIL_CHECK_MSG(!learner.last_rollout_regions(), what + ": H/O/N figures after load_state, before any rollout");
+  }
   std::printf("  %-10s %zu queries, return %.1f\n", std::string(Algorithm::name).c_str(), std::size_t(learner.queries()),
               returns.front());
 }

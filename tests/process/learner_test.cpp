@@ -1,10 +1,13 @@
 // The HOIL learner on a two-view toy task (two_view_reach.hpp): from demonstrations in O_E and
 // pi_1's half-good initial data, IWRE, which weights the initial data by D1 and queries through
 // the channel, ends clearly above GAIL, which imitates all of pi_1; same seed, same result; the
-// channel's count stays within the budget; bad data are refused before training.
+// channel's count stays within the budget; bad data are refused before training; the H/O/N
+// figures asked after an iteration are those it would have reported.
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 #include "check.hpp"
@@ -104,6 +107,39 @@ void fill_budget_spends_the_budget() {
                                                 std::to_string(allowed) + ": this toy cannot tell the two rules apart");
 }
 
+// last_rollout_regions(), asked after an iteration, gives the figures iterate() reported for that
+// iteration with diagnostics_every 1 (D2 and g2 have learned since), full query buffers included;
+// asking changes nothing in training; a learner with no rollout yet has none (after load_state:
+// algorithms_test.cpp, whose environments have checkpoints).
+template <typename Algorithm>
+void regions_on_demand_match_every_iteration() {
+  const std::string name(Algorithm::name);
+  const auto toy = test::two_view_reach_data(9);
+  constexpr int rounds = 12;
+  const auto learner_with = [&](std::size_t diagnostics_every) {
+    process::LearnerSettings s = toy_settings();
+    s.query_fill_budget = true;  // about 100 queries an iteration: the 500-sample buffer fills twice
+    s.diagnostics_every = diagnostics_every;
+    return ToyLearner<Algorithm>(std::vector<Env>(copies), toy.data, s, 5, rounds * test::toy_iteration_steps);
+  };
+  auto every = learner_with(1), on_demand = learner_with(0);
+  HOIL_CHECK_MSG(!on_demand.last_rollout_regions(), name + ": H/O/N figures before any rollout");
+  for (int i = 0; i < rounds; ++i) {
+    const process::LearnerIteration reported = every.iterate();
+    HOIL_CHECK_MSG(!on_demand.iterate().regions, name + ": figures reported with diagnostics_every 0");
+    const auto asked = on_demand.last_rollout_regions();
+    HOIL_CHECK_MSG(reported.regions && asked, name + ": no H/O/N figures at iteration " + std::to_string(i));
+    HOIL_CHECK_MSG(asked->accuracy == reported.regions->accuracy && asked->ratio == reported.regions->ratio,
+                   name + ": the figures asked after iteration " + std::to_string(i) + " differ from those it reported");
+  }
+  if constexpr (std::is_same_v<Algorithm, algo::IWRE>) {
+    HOIL_CHECK_MSG(on_demand.queries() >= 1000, "IWRE made " + std::to_string(on_demand.queries()) +
+                                                    " queries: its buffer did not fill twice");
+  }
+  const auto pe = every.agent().policy().parameters(), po = on_demand.agent().policy().parameters();
+  HOIL_CHECK_MSG(std::equal(pe.begin(), pe.end(), po.begin(), po.end()), name + ": asking for the figures changed pi_2");
+}
+
 void refuses_bad_data() {
   auto toy = test::two_view_reach_data(7, 2);
   process::HoilData wrong = toy.data;
@@ -132,6 +168,8 @@ void refuses_bad_data() {
 int main() {
   return test::run("process_learner", [] {
     refuses_bad_data();
+    regions_on_demand_match_every_iteration<algo::IWRE>();
+    regions_on_demand_match_every_iteration<algo::GAIL>();
     same_seed_same_result();
     decay_changes_d2();
     fill_budget_spends_the_budget();

@@ -29,6 +29,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <numeric>
+#include <optional>
 #include <span>
 #include <string>
 #include <string_view>
@@ -138,6 +139,16 @@ public:
   auto act(const typename Env::learner_space::value_type& observation) { return deterministic_action(agent_, observation); }
   void save_policy(const std::filesystem::path& path) const { agent_.save_policy(path); }
 
+  // The H/O/N figures of the last rollout, computed now: the same as iterate() reports for it
+  // with diagnostics_every 1, since D1 and g1 are fixed and D2's and g2's probabilities are
+  // those the queries used. Empty before the first iteration, and after load_state until the
+  // next (the last rollout is not part of the state). A run that shows the figures only now and
+  // then (a metrics row per evaluation) asks here instead of paying for them every iteration.
+  [[nodiscard]] std::optional<RegionFigures> last_rollout_regions() {
+    if (instances_.cols() == 0) return std::nullopt;
+    return diagnose();
+  }
+
   // For checkpoints, between iterations: pi_2 (rl::Ppo's whole state), the four classifiers,
   // D2's positives with their D1 logits, the query buffer, the reward bounds, the generator,
   // and the channel's counts. The data and the settings are the constructor's. Every field is
@@ -209,6 +220,7 @@ public:
     buffer_ = Eigen::Map<const Matrix<T>>(buffer.data(), Eigen::Index(rows), Eigen::Index(labels.size()));
     buffer_labels_ = std::move(buffer_labels);
     rollouts_.channel().load_state(reader, p + "channel/");
+    instances_.resize(instances_.rows(), 0);  // no last rollout (last_rollout_regions)
   }
 
   // sigmoid(D1), sigmoid(g1) of O_E instances and sigmoid(D2), sigmoid(g2) of O_L instances.

@@ -74,8 +74,9 @@ struct LearnerSettings {
   // Hopper, 2M steps, 5 seeds: 772 +- 222 against the default's 752 +- 502; with
   // adopt_latent_demonstrations as well, 1026 +- 21, IW-Rand's level.
   bool query_fill_budget = false;
-  // H/O/N figures every this many iterations (0: never). They read the hidden O_E view through
-  // the evaluation-only path and cost four discriminator passes over the rollout.
+  // H/O/N figures in the report of every this many iterations (0: never; the learner's
+  // last_rollout_regions() gives the last rollout's when asked). They read the hidden O_E view
+  // through the evaluation-only path and cost D1's and g1's passes over the rollout.
   std::size_t diagnostics_every = 1;
 };
 
