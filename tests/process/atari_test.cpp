@@ -39,14 +39,14 @@ void discrete_actions_are_indices() {
 }
 
 void chunked_inference() {
-  // 70,000 inputs: 239 columns a pass (at least 256), so 600 columns take three.
+  // 70,000 inputs (a screen's size): 64 columns a pass, so 600 columns take ten, the last of 24.
   using Net = nn::Mlp<float, nn::Tanh, 70'000, 1>;
   Rng rng(3);
   Matrix<float> reference(70'000, 8), batch(70'000, 600);
   for (Eigen::Index i = 0; i < reference.size(); ++i) reference.data()[i] = float(rng.normal());
   for (Eigen::Index i = 0; i < batch.size(); ++i) batch.data()[i] = float(rng.normal());
   Classifier<Net> classifier(1, 3e-4, reference);
-  static_assert(Classifier<Net>::inference_chunk == 256);
+  static_assert(Classifier<Net>::inference_chunk == 64);
   const Matrix<float> chunked = classifier.logits(batch);
   const Matrix<float> whole = classifier.forward(batch);
   HOIL_CHECK(chunked.cols() == 600);

@@ -42,8 +42,14 @@ public:
   static_assert(std::is_same_v<typename Net::input_scalar, T>,
                 "hoil::process::Classifier: the network takes real-valued instances");
   static constexpr std::size_t input_size = Net::input_size;
-  // Columns per inference pass: about 16M input values (64 MB), and at least 256.
-  static constexpr Eigen::Index inference_chunk = std::max<Eigen::Index>(256, (Eigen::Index(1) << 24) / Eigen::Index(input_size));
+  // Columns per inference pass. On screens (4096 inputs or more), 64: a convolutional network's
+  // workspace is hundreds of bytes per pixel, and passes of 64 keep each buffer under 32 MB,
+  // which the allocator reuses whatever the batch's size; larger passes take fresh pages (a
+  // page fault each) whenever the size changes. 1024 screens through D1 took 4.3 s in passes of
+  // 594 (the rule below) and 0.33 s in passes of 64, with the same logits to the bit. Otherwise
+  // about 16M input values (64 MB) a pass.
+  static constexpr Eigen::Index inference_chunk =
+      input_size >= 4096 ? 64 : std::max<Eigen::Index>(256, (Eigen::Index(1) << 24) / Eigen::Index(input_size));
 
   // The inputs are standardised with the statistics of `reference` (features x samples), fixed
   // from then on, so that the classifier's view of an instance never drifts.
