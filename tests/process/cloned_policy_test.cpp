@@ -1,10 +1,12 @@
 // ClonedPolicy (hoil/process/cloned_policy.hpp), the policy LBC's teacher on the arcade games is:
 // it clones a known rule from labels that are random half the time (as pi_1's are) and then
 // follows the rule on samples it never saw, far above chance, also from data in chunks; act() is the head's mode of the
-// network on the scaled inputs, the same in chunks as column by column; bad instances are refused.
+// network on the scaled inputs, the same in passes (one, or several on a screen-sized input) as column by
+// column; bad instances are refused.
 #include <cstdint>
 #include <cstdio>
 #include <limits>
+#include <string>
 
 #include "check.hpp"
 #include "hoil/core/random.hpp"
@@ -65,13 +67,20 @@ void clones_chunk_by_chunk() {
   HOIL_CHECK_MSG(trained > 0.85, "the policy cloned chunk by chunk does not follow the rule on unseen samples");
 }
 
-void acts_on_scaled_inputs_in_chunks() {
-  const Matrix<float> observations = instances(600, 0.0, 5).topRows(Eigen::Index(features));
-  Policy policy(7, 0.5f);
+// On F features, n columns: act() on all at once (in passes of inference_chunk) and column by
+// column both give the network's argmax on the scaled inputs.
+template <std::size_t F>
+void acts_on_scaled_inputs_in_passes(Eigen::Index n) {
+  using WideNet = nn::Mlp<float, nn::Tanh, F, 32, action_count>;
+  using WidePolicy = process::ClonedPolicy<WideNet, rl::CategoricalHead<float, action_count>>;
+  Rng rng(5);
+  Matrix<float> observations(static_cast<Eigen::Index>(F), n);
+  for (Eigen::Index i = 0; i < observations.size(); ++i) observations.data()[i] = float(rng.below(255));
+  WidePolicy policy(7, 0.5f);
   Matrix<float> all, one;
   policy.act(observations, all);
-  HOIL_CHECK(all.rows() == 1 && all.cols() == 600);
-  Net net = policy.network();  // untrained
+  HOIL_CHECK(all.rows() == 1 && all.cols() == n);
+  WideNet net = policy.network();  // untrained
   bool same = true;
   for (Eigen::Index c = 0; c < observations.cols(); ++c) {
     const Matrix<float> scaled = observations.col(c) * 0.5f;
@@ -80,7 +89,8 @@ void acts_on_scaled_inputs_in_chunks() {
     policy.act(observations.col(c), one);
     same = same && one(0, 0) == float(best) && all(0, c) == float(best);
   }
-  HOIL_CHECK_MSG(same, "act() is not the argmax of the network on the scaled inputs, or chunks change it");
+  HOIL_CHECK_MSG(same, "act() on " + std::to_string(F) + " features is not the argmax of the network on the scaled "
+                       "inputs, or its passes change it");
 }
 
 void bad_instances_are_refused() {
@@ -101,7 +111,11 @@ int main() {
   return hoil::test::run("cloned policy", [] {
     clones_the_rule_from_noisy_labels();
     clones_chunk_by_chunk();
-    acts_on_scaled_inputs_in_chunks();
+    acts_on_scaled_inputs_in_passes<features>(600);  // one pass
+    // A screen-sized input: passes of 64 (inference_passes.hpp), so 150 columns take three.
+    static_assert(process::ClonedPolicy<nn::Mlp<float, nn::Tanh, 4096, 32, action_count>,
+                                        rl::CategoricalHead<float, action_count>>::inference_chunk == 64);
+    acts_on_scaled_inputs_in_passes<4096>(150);
     bad_instances_are_refused();
   });
 }

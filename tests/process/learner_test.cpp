@@ -129,6 +129,7 @@ void regions_on_demand_match_every_iteration() {
     HOIL_CHECK_MSG(!on_demand.iterate().regions, name + ": figures reported with diagnostics_every 0");
     const auto asked = on_demand.last_rollout_regions();
     HOIL_CHECK_MSG(reported.regions && asked, name + ": no H/O/N figures at iteration " + std::to_string(i));
+    if (!reported.regions || !asked) continue;  // a failed check goes on: nothing to compare
     HOIL_CHECK_MSG(asked->accuracy == reported.regions->accuracy && asked->ratio == reported.regions->ratio,
                    name + ": the figures asked after iteration " + std::to_string(i) + " differ from those it reported");
   }

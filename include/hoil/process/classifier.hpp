@@ -12,7 +12,6 @@
 // before the step, so a classifier that starts the same on every rank stays the same.
 #pragma once
 
-#include <algorithm>
 #include <cstdint>
 #include <span>
 #include <string>
@@ -27,6 +26,7 @@
 #include "hoil/nn/one_hot.hpp"
 #include "hoil/nn/serialize.hpp"
 #include "hoil/parallel/communicator.hpp"
+#include "hoil/process/inference_passes.hpp"
 #include "hoil/process/probabilities.hpp"
 #include "hoil/rl/running_normalizer.hpp"
 
@@ -42,14 +42,8 @@ public:
   static_assert(std::is_same_v<typename Net::input_scalar, T>,
                 "hoil::process::Classifier: the network takes real-valued instances");
   static constexpr std::size_t input_size = Net::input_size;
-  // Columns per inference pass. On screens (4096 inputs or more), 64: a convolutional network's
-  // workspace is hundreds of bytes per pixel, and passes of 64 keep each buffer under 32 MB,
-  // which the allocator reuses whatever the batch's size; larger passes take fresh pages (a
-  // page fault each) whenever the size changes. 1024 screens through D1 took 4.3 s in passes of
-  // 594 (the rule below) and 0.33 s in passes of 64, with the same logits to the bit. Otherwise
-  // about 16M input values (64 MB) a pass.
-  static constexpr Eigen::Index inference_chunk =
-      input_size >= 4096 ? 64 : std::max<Eigen::Index>(256, (Eigen::Index(1) << 24) / Eigen::Index(input_size));
+  // Columns per inference pass (inference_passes.hpp).
+  static constexpr Eigen::Index inference_chunk = inference_columns(input_size);
 
   // The inputs are standardised with the statistics of `reference` (features x samples), fixed
   // from then on, so that the classifier's view of an instance never drifts.
@@ -90,10 +84,9 @@ public:
     const Eigen::Index n = instances.cols();
     if (n <= inference_chunk) return logits_ = forward(instances);
     logits_.resize(1, n);
-    for (Eigen::Index first = 0; first < n; first += inference_chunk) {
-      const Eigen::Index count = std::min(inference_chunk, n - first);
+    for_each_inference_pass(n, inference_chunk, [&](Eigen::Index first, Eigen::Index count) {
       logits_.middleCols(first, count) = forward(instances.middleCols(first, count));
-    }
+    });
     return logits_;
   }
 

@@ -14,7 +14,6 @@
 // inference_chunk columns.
 #pragma once
 
-#include <algorithm>
 #include <cstddef>
 #include <cstdint>
 
@@ -23,6 +22,7 @@
 #include "hoil/core/network.hpp"
 #include "hoil/core/random.hpp"
 #include "hoil/process/behaviour_cloning.hpp"
+#include "hoil/process/inference_passes.hpp"
 
 namespace hoil::process {
 
@@ -48,7 +48,7 @@ public:
   using T = typename Net::scalar_type;
   static constexpr std::size_t features = Net::input_size;
   static constexpr std::size_t action_rows = Head::action_rows;
-  static constexpr Eigen::Index inference_chunk = 256;
+  static constexpr Eigen::Index inference_chunk = inference_columns(features);  // inference_passes.hpp
 
   // The network's initial weights and the cloning's shuffling come from `seed`.
   ClonedPolicy(std::uint64_t seed, T input_scale, const SupervisedSettings& settings = {})
@@ -69,11 +69,10 @@ public:
     require_size("ClonedPolicy::act: observation rows", std::size_t(observations.rows()), features);
     const Eigen::Index n = observations.cols();
     actions.resize(Eigen::Index(action_rows), n);
-    for (Eigen::Index first = 0; first < n; first += inference_chunk) {
-      const Eigen::Index count = std::min(inference_chunk, n - first);
+    for_each_inference_pass(n, inference_chunk, [&](Eigen::Index first, Eigen::Index count) {
       trainee_.output_head.mode(trainee_.net.forward(trainee_.policy_input(observations.middleCols(first, count))), chunk_actions_);
       actions.middleCols(first, count) = chunk_actions_;
-    }
+    });
   }
 
   // The share of `instances` (as clone() takes them) whose action is the one act() gives.
