@@ -37,6 +37,7 @@
 #include <vector>
 
 #include <hoil/algorithms.hpp>
+#include <hoil/core/keep_freed_memory.hpp>
 #include <hoil/env/arcade.hpp>
 
 #include "../pipeline.hpp"
@@ -254,4 +255,8 @@ int run(int argc, char** argv, const ProcessGroup& group) {
 
 }  // namespace
 
-int main(int argc, char** argv) { return hoil::examples::run_in_process_group("hoil-atari", argc, argv, run); }
+int main(int argc, char** argv) {
+  // Batches of screens change size between training and inference; keep their memory for reuse.
+  hoil::keep_freed_memory();
+  return hoil::examples::run_in_process_group("hoil-atari", argc, argv, run);
+}

@@ -7,6 +7,7 @@
 #include "hoil/core/environment.hpp"
 #include "hoil/core/error.hpp"
 #include "hoil/core/expert_view_store.hpp"
+#include "hoil/core/keep_freed_memory.hpp"
 #include "hoil/core/matrix.hpp"
 #include "hoil/core/network.hpp"
 #include "hoil/core/observation_space.hpp"
@@ -20,3 +21,4 @@
 #include "hoil/core/spaces/pixels.hpp"
 #include "hoil/core/spaces/ram.hpp"
 #include "hoil/core/thread_pool.hpp"
+#include "hoil/core/workspace.hpp"

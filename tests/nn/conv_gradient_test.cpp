@@ -1,5 +1,6 @@
 // Conv2d against a direct convolution loop (an independent reference for the im2col layout),
 // finite-difference checks of small conv stacks, and the Nature CNN's shapes and gradients.
+#include <algorithm>
 #include <vector>
 
 #include "check.hpp"
@@ -49,11 +50,35 @@ void conv_stack_gradients() {
                          Dense<double, 3 * 2 * 5, 2, Identity>>;
   Net net(21);
   Rng rng(22);
-  for (const Eigen::Index batch : {Eigen::Index(2), Eigen::Index(3)}) {
+  // 3 then 1: a batch smaller than the last runs in the first part of the kept workspaces.
+  for (const Eigen::Index batch : {Eigen::Index(2), Eigen::Index(3), Eigen::Index(1)}) {
     const Matrix<double> x = test::random_matrix(Net::input_size, batch, rng);
     test::check_parameter_gradients("conv stack parameters", net, x, rng);
     test::check_input_gradients("conv stack inputs", net, x, rng);
   }
+}
+
+// A network that has seen a larger batch computes a smaller one's outputs and gradients to the
+// bit as a fresh copy does (the convolutions keep their workspaces' memory, workspace.hpp).
+void smaller_batch_after_larger() {
+  using Net = Sequential<RealInput, Conv2d<double, 9, 8, 3, 4, 3, 2, Relu>, Conv2d<double, 4, 3, 4, 5, 2, 1, Tanh>,
+                         Dense<double, 3 * 2 * 5, 2, Identity>>;
+  Net used(25);
+  Net fresh = used;
+  Rng rng(26);
+  const Matrix<double> large = test::random_matrix(Net::input_size, 5, rng);
+  const Matrix<double> small = test::random_matrix(Net::input_size, 2, rng);
+  const Matrix<double> projection = test::random_matrix(2, 2, rng);
+  used.forward(large);
+  used.backward(test::random_matrix(2, 5, rng));
+  used.zero_gradients();
+  const Matrix<double> used_output = used.forward(small);
+  const Matrix<double> used_input_gradient = used.backward_to_input(projection);
+  const Matrix<double> fresh_output = fresh.forward(small);
+  const Matrix<double> fresh_input_gradient = fresh.backward_to_input(projection);
+  HOIL_CHECK(used_output == fresh_output);
+  HOIL_CHECK(used_input_gradient == fresh_input_gradient);
+  HOIL_CHECK(std::ranges::equal(used.gradients(), fresh.gradients()));
 }
 
 void convolution_beside_extra_rows() {
@@ -120,6 +145,7 @@ int main() {
     conv_matches_direct_loop<9, 9, 3, 2, 4, 2>();
     conv_matches_direct_loop<12, 10, 1, 4, 5, 3>();
     conv_stack_gradients();
+    smaller_batch_after_larger();
     convolution_beside_extra_rows();
     nature_cnn();
   });

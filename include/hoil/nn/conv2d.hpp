@@ -15,6 +15,7 @@
 #include "hoil/core/error.hpp"
 #include "hoil/core/matrix.hpp"
 #include "hoil/core/random.hpp"
+#include "hoil/core/workspace.hpp"
 #include "hoil/nn/activation.hpp"
 #include "hoil/nn/layer.hpp"
 
@@ -52,7 +53,7 @@ public:
     im2col(input);
     output.resize(output_size, batch);
     auto maps = Eigen::Map<Matrix<T>>(output.data(), F, positions * batch);
-    maps.noalias() = weights(parameters) * columns_;
+    maps.noalias() = weights(parameters) * columns_.matrix();
     maps.colwise() += bias(parameters);
     maps.array() = Activation::of(maps.array());
   }
@@ -64,12 +65,11 @@ public:
     auto maps_gradient = Eigen::Map<Matrix<T>>(output_gradient.data(), F, positions * batch);
     const auto maps = Eigen::Map<const Matrix<T>>(output.data(), F, positions * batch);
     Activation::backward(maps_gradient, maps);
-    Eigen::Map<Matrix<T>>(gradients, F, patch_size).noalias() += maps_gradient * columns_.transpose();
+    Eigen::Map<Matrix<T>>(gradients, F, patch_size).noalias() += maps_gradient * columns_.matrix().transpose();
     Eigen::Map<Eigen::Vector<T, Eigen::Dynamic>>(gradients + F * patch_size, F) +=
         maps_gradient.rowwise().sum();
     if (input_gradient != nullptr) {
-      column_gradient_.resize(patch_size, positions * batch);
-      column_gradient_.noalias() = weights(parameters).transpose() * maps_gradient;
+      column_gradient_.resize(patch_size, positions * batch).noalias() = weights(parameters).transpose() * maps_gradient;
       col2im(batch, *input_gradient);
     }
   }
@@ -84,12 +84,12 @@ private:
   // position; a kernel row of a patch is K*C contiguous input values.
   void im2col(const Matrix<T>& input) {
     const Eigen::Index batch = input.cols();
-    columns_.resize(patch_size, positions * batch);
+    auto columns = columns_.resize(patch_size, positions * batch);
     for (Eigen::Index b = 0; b < batch; ++b) {
       const T* sample = input.col(b).data();
       for (std::size_t oy = 0; oy < output_height; ++oy) {
         for (std::size_t ox = 0; ox < output_width; ++ox) {
-          T* column = columns_.col(b * Eigen::Index(positions) + Eigen::Index(oy * output_width + ox)).data();
+          T* column = columns.col(b * Eigen::Index(positions) + Eigen::Index(oy * output_width + ox)).data();
           for (std::size_t ky = 0; ky < K; ++ky) {
             const T* row = sample + ((oy * S + ky) * W + ox * S) * C;
             std::copy_n(row, K * C, column + ky * K * C);
@@ -107,7 +107,7 @@ private:
       for (std::size_t oy = 0; oy < output_height; ++oy) {
         for (std::size_t ox = 0; ox < output_width; ++ox) {
           const T* column =
-              column_gradient_.col(b * Eigen::Index(positions) + Eigen::Index(oy * output_width + ox)).data();
+              column_gradient_.matrix().col(b * Eigen::Index(positions) + Eigen::Index(oy * output_width + ox)).data();
           for (std::size_t ky = 0; ky < K; ++ky) {
             T* row = sample + ((oy * S + ky) * W + ox * S) * C;
             const T* source = column + ky * K * C;
@@ -118,8 +118,9 @@ private:
     }
   }
 
-  Matrix<T> columns_;
-  Matrix<T> column_gradient_;
+  // Sized by the batch; they keep their memory when it shrinks (workspace.hpp).
+  Workspace<T> columns_;
+  Workspace<T> column_gradient_;
 };
 
 }  // namespace hoil::nn

@@ -170,8 +170,8 @@ public:
     namespace hl = hoil::loss;
     require_size("TPIL: O_E views of the paired O_L instances", std::size_t(expert_instances.cols()),
                  std::size_t(learner_instances.cols()));
-    standardize<ExpertInput>(expert_normalizer_, expert_instances, normalized_);
-    target_ = trunk_.forward(expert_input_.forward(normalized_));  // f_E, held fixed
+    standardize<ExpertInput>(expert_normalizer_, expert_instances, normalized_expert_);
+    target_ = trunk_.forward(expert_input_.forward(normalized_expert_));  // f_E, held fixed
     const Matrix<T>& features = learner_features(learner_instances);
     alignment_gradient_.resize(features.rows(), features.cols());
     const T loss = hl::mean(hl::value_error(hl::logits<0>(features, alignment_gradient_, "TPIL O_L features of paired views"),
@@ -224,16 +224,16 @@ private:
   const Matrix<T>& encode(const MatrixRef<T>& expert_instances, const MatrixRef<T>& learner_instances) {
     const Eigen::Index ne = expert_instances.cols(), nl = learner_instances.cols();
     hidden_.resize(Eigen::Index(Trunk::input_size), ne + nl);
-    standardize<ExpertInput>(expert_normalizer_, expert_instances, normalized_);
-    hidden_.leftCols(ne) = expert_input_.forward(normalized_);
-    standardize<LearnerInput>(learner_normalizer_, learner_instances, normalized_);
-    hidden_.rightCols(nl) = learner_input_.forward(normalized_);
+    standardize<ExpertInput>(expert_normalizer_, expert_instances, normalized_expert_);
+    hidden_.leftCols(ne) = expert_input_.forward(normalized_expert_);
+    standardize<LearnerInput>(learner_normalizer_, learner_instances, normalized_learner_);
+    hidden_.rightCols(nl) = learner_input_.forward(normalized_learner_);
     return trunk_.forward(hidden_);
   }
 
   const Matrix<T>& learner_features(const MatrixRef<T>& learner_instances) {
-    standardize<LearnerInput>(learner_normalizer_, learner_instances, normalized_);
-    return trunk_.forward(learner_input_.forward(normalized_));
+    standardize<LearnerInput>(learner_normalizer_, learner_instances, normalized_learner_);
+    return trunk_.forward(learner_input_.forward(normalized_learner_));
   }
 
   // Instances standardised for the input layer `Net`; a class index in their last row (an
@@ -260,7 +260,8 @@ private:
   nn::Adam<T> expert_input_optimizer_, learner_input_optimizer_, trunk_optimizer_, class_head_optimizer_,
       domain_head_optimizer_;
   rl::RunningNormalizer<T> expert_normalizer_, learner_normalizer_;
-  Matrix<T> normalized_, hidden_, feature_gradient_, target_, alignment_gradient_;
+  // One standardised batch per view: a shared one would change size (screens, then RAM) twice a step.
+  Matrix<T> normalized_expert_, normalized_learner_, hidden_, feature_gradient_, target_, alignment_gradient_;
   std::vector<T> class_gradient_, domain_gradient_;
 };
 
