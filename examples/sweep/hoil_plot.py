@@ -188,11 +188,11 @@ def plot_hon(plt, np, curves, out):
             continue
         fig, axes = plt.subplots(1, 2, figsize=(10, 4))
         for ax, kind in zip(axes, ["accuracy", "ratio"]):
-            for region in HON:
+            for colour, region in enumerate(HON):  # one colour per region in both panels, drawn or not
                 per_seed = seed_curves(curves, task, budget, algo, f"{kind}_{region}")
                 if per_seed:
                     grid, mean, _ = band(np, per_seed)
-                    ax.plot(grid, mean, label=region)
+                    ax.plot(grid, mean, label=region, color=f"C{colour}")
             ax.set(title=f"{task}, {algo}, budget {budget:g}: {kind.capitalize()}_H/O/N", xlabel="π2's environment steps",
                    ylim=(0, 1))
             ax.legend(fontsize=8)

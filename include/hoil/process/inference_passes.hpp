@@ -5,8 +5,10 @@
 // is hundreds of bytes per pixel, and passes of 64 keep each buffer under 32 MB, which glibc's
 // allocator reuses whatever the batch's size; larger passes take fresh pages (a page fault each)
 // whenever the size changes. 1024 screens through D1 took 4.3 s in passes of 594 and 0.33 s in
-// passes of 64, with the same logits to the bit. Smaller inputs: about 16M input values (64 MB)
-// a pass, at least 256 columns.
+// passes of 64, with the same logits to the bit. That is not so for every batch: Eigen multiplies a
+// one-column pass by a matrix-vector product, and some remainders take other kernel paths, so a
+// logit's last bits can depend on the size of the pass it was in (README, "climb at five seeds").
+// Smaller inputs: about 16M input values (64 MB) a pass, at least 256 columns.
 #pragma once
 
 #include <algorithm>
