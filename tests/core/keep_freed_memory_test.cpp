@@ -1,7 +1,7 @@
 // keep_freed_memory() takes effect on glibc: before it, a 64 MB buffer is an mmap of its own
 // (mallinfo2's hblkhd grows by it); after it, the buffer comes from the heap, and freeing it
 // returns nothing to the system (the heap's arena keeps its size).
-#include <cstdio>
+#include <cstddef>
 #include <cstdlib>
 #include <cstring>
 
