@@ -6,6 +6,7 @@
 // within the budget, the same seed gives the same run, TPIL queries and ends clearly above its
 // pretrained pi_2, and GAMA (pi_1 through psi) ends clearly above random actions and above its
 // untrained self; GAMA refuses data without pi_1 and saves psi.
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -110,7 +111,8 @@ void gradient_reversal_layer() {
 void tpil_gradients() {
   Rng rng(11);
   const Matrix<double> expert_reference = test::random_matrix(3, 30, rng), learner_reference = test::random_matrix(4, 30, rng);
-  process::TpilModel<DoubleNetworks> model(5, 1e-3, expert_reference, learner_reference);
+  const std::array<MatrixRef<double>, 2> expert_parts{expert_reference.leftCols(10), expert_reference.rightCols(20)};
+  process::TpilModel<DoubleNetworks> model(5, 1e-3, expert_parts, learner_reference);
   const Matrix<double> expert = test::random_matrix(3, 6, rng), learner = test::random_matrix(4, 5, rng);
   const auto losses = model.gradients(expert, 2, learner);
   HOIL_CHECK(std::isfinite(losses.class_loss) && std::isfinite(losses.domain_loss));
@@ -169,7 +171,7 @@ void tpil_passes_an_action_index() {
   Rng rng(13);
   const Matrix<double> expert_reference = with_indices(test::random_matrix(3, 40, rng), 0);
   const Matrix<double> learner_reference = with_indices(test::random_matrix(4, 40, rng), 1);
-  process::TpilModel<OneHotNetworks> model(6, 1e-3, expert_reference, learner_reference);
+  process::TpilModel<OneHotNetworks> model(6, 1e-3, std::array{MatrixRef<double>(expert_reference)}, learner_reference);
   const Matrix<double> learner = with_indices(test::random_matrix(4, 6, rng), 2), expert = with_indices(test::random_matrix(3, 6, rng), 3);
   auto learner_input = model.learner_input();
   auto expert_input = model.expert_input();

@@ -1,5 +1,8 @@
 // The running normaliser merges batches exactly as one batch of all the data would give, and
 // standardises and clips.
+#include <array>
+#include <string>
+
 #include "check.hpp"
 #include "gradient_check.hpp"
 #include "hoil/rl/running_normalizer.hpp"
@@ -28,5 +31,21 @@ int main() {
     normalizer.normalize(far, out);
     HOIL_CHECK(out.maxCoeff() == 10.0);  // clipped
     HOIL_CHECK_THROWS(hoil::invalid_argument, normalizer.update(hoil::Matrix<double>::Zero(2, 1)), "feature count");
+
+    // Parts are one batch of their columns in order: the statistics of the concatenation, to the bit.
+    hoil::rl::RunningNormalizer<double> in_parts(3), whole(3);
+    const hoil::Matrix<double> none(3, 0);
+    const std::array<hoil::MatrixRef<double>, 4> parts{all.leftCols(7), none, all.middleCols(7, 30), all.rightCols(13)};
+    in_parts.update(parts);
+    whole.update(all);
+    HOIL_CHECK(in_parts.count() == 50);
+    for (std::size_t i = 0; i < 3; ++i) {
+      HOIL_CHECK_MSG(in_parts.mean(i) == whole.mean(i) && in_parts.variance(i) == whole.variance(i),
+                     "feature " + std::to_string(i) + ": parts differ from their concatenation");
+    }
+    const hoil::Matrix<double> narrow = hoil::Matrix<double>::Zero(2, 4);
+    const std::array<hoil::MatrixRef<double>, 2> mismatched{all, narrow};
+    HOIL_CHECK_THROWS(hoil::invalid_argument, in_parts.update(mismatched), "feature count");
+    HOIL_CHECK_MSG(in_parts.count() == 50, "a refused update changed the statistics");
   });
 }

@@ -12,6 +12,7 @@
 // before the step, so a classifier that starts the same on every rank stays the same.
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <span>
 #include <string>
@@ -48,8 +49,15 @@ public:
   // The inputs are standardised with the statistics of `reference` (features x samples), fixed
   // from then on, so that the classifier's view of an instance never drifts.
   Classifier(std::uint64_t seed, double learning_rate, const Matrix<T>& reference)
+      : Classifier(seed, learning_rate, std::span<const MatrixRef<T>>(std::array{MatrixRef<T>(reference)})) {}
+
+  // The same with the reference in parts (features x samples each), as one batch of all their
+  // columns in order.
+  Classifier(std::uint64_t seed, double learning_rate, std::span<const MatrixRef<T>> reference)
       : net_(seed), optimizer_(Net::parameter_count, {.learning_rate = learning_rate}), normalizer_(input_size) {
-    require_size("hoil::process::Classifier: reference instance size", std::size_t(reference.rows()), input_size);
+    for (const auto& part : reference) {
+      require_size("hoil::process::Classifier: reference instance size", std::size_t(part.rows()), input_size);
+    }
     normalizer_.update(reference);
   }
 

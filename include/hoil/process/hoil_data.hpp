@@ -83,12 +83,11 @@ inline void validate(const HoilData& data, std::size_t expert_size, std::size_t 
   return data;
 }
 
-// Every O_E instance of `data`, the demonstrations then the initial data: the reference whose
-// statistics D1, g1 and TPIL's O_E input layer standardise their inputs with.
-[[nodiscard]] inline Matrix<float> expert_reference(const HoilData& data) {
-  Matrix<float> both(data.demonstrations.rows(), data.demonstrations.cols() + data.initial_expert.cols());
-  both << data.demonstrations, data.initial_expert;
-  return both;
+// Every O_E instance of `data`, the demonstrations then the initial data, as two parts that refer
+// to `data` (a copy of both is gigabytes of screens): the reference whose statistics D1, g1 and
+// TPIL's O_E input layer standardise their inputs with.
+[[nodiscard]] inline std::array<MatrixRef<float>, 2> expert_reference(const HoilData& data) {
+  return {data.demonstrations, data.initial_expert};
 }
 
 }  // namespace hoil::process

@@ -89,8 +89,10 @@ public:
     T domain_loss;
   };
 
-  // `expert_reference` and `learner_reference` (instances, one column each) fix the views' standardisation.
-  TpilModel(std::uint64_t seed, double learning_rate, const Matrix<T>& expert_reference, const Matrix<T>& learner_reference)
+  // `expert_reference` (instances, one column each, in parts taken as one batch) and
+  // `learner_reference` fix the views' standardisation.
+  TpilModel(std::uint64_t seed, double learning_rate, std::span<const MatrixRef<T>> expert_reference,
+            const Matrix<T>& learner_reference)
       : expert_input_(Rng::derive(seed, 0).next()),
         learner_input_(Rng::derive(seed, 1).next()),
         trunk_(Rng::derive(seed, 2).next()),

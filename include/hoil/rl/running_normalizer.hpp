@@ -28,7 +28,8 @@ public:
   };
 
   explicit RunningNormalizer(std::size_t features, Settings settings = {})
-      : settings_(settings), mean_(features, 0.0), m2_(features, 0.0) {}
+      : settings_(settings), mean_(features, 0.0), m2_(features, 0.0), batch_means_(features), batch_squares_(features),
+        batch_deviations_(features) {}
 
   [[nodiscard]] std::size_t features() const noexcept { return mean_.size(); }
   [[nodiscard]] double count() const noexcept { return count_; }
@@ -36,16 +37,38 @@ public:
   [[nodiscard]] double variance(std::size_t i) const { return count_ > 0 ? m2_.at(i) / count_ : 1.0; }
 
   // Adds the columns of `batch` (features x B) to the statistics.
-  void update(const MatrixRef<T>& batch) {
-    require_size("RunningNormalizer::update feature count", static_cast<std::size_t>(batch.rows()), features());
-    const auto n = static_cast<double>(batch.cols());
-    if (n == 0) return;
-    for (std::size_t i = 0; i < features(); ++i) {
-      const auto row = batch.row(Eigen::Index(i)).template cast<double>();
-      const double batch_mean = row.mean();
-      const double batch_m2 = (row.array() - batch_mean).square().sum();
-      merge(i, n, batch_mean, batch_m2);
+  void update(const MatrixRef<T>& batch) { update(std::span<const MatrixRef<T>>(&batch, 1)); }
+
+  // Adds the columns of every part, in order, as one batch: the statistics of the parts'
+  // concatenation, without building it. Two sweeps over the columns, which are contiguous (a row
+  // of a batch of frame stacks is 28,224 floats apart): each feature's sum and sum of squared
+  // deviations add its samples in column order.
+  void update(std::span<const MatrixRef<T>> parts) {
+    Eigen::Index columns = 0;
+    for (const auto& part : parts) {
+      require_size("RunningNormalizer::update feature count", static_cast<std::size_t>(part.rows()), features());
+      columns += part.cols();
     }
+    if (columns == 0) return;
+    const auto n = static_cast<double>(columns);
+    auto means = Eigen::Map<Eigen::ArrayXd>(batch_means_.data(), Eigen::Index(features()));
+    auto squares = Eigen::Map<Eigen::ArrayXd>(batch_squares_.data(), Eigen::Index(features()));
+    means.setZero();
+    for (const auto& part : parts) {
+      for (Eigen::Index j = 0; j < part.cols(); ++j) means += part.col(j).template cast<double>().array();
+    }
+    means /= n;
+    squares.setZero();
+    auto deviations = Eigen::Map<Eigen::ArrayXd>(batch_deviations_.data(), Eigen::Index(features()));
+    for (const auto& part : parts) {
+      for (Eigen::Index j = 0; j < part.cols(); ++j) {
+        // Two statements, two loops: each square is rounded before it is added (the compiler may
+        // not fuse them into a multiply-add, which would round once and change the statistics).
+        deviations = (part.col(j).template cast<double>().array() - means).square();
+        squares += deviations;
+      }
+    }
+    for (std::size_t i = 0; i < features(); ++i) merge(i, n, means(Eigen::Index(i)), squares(Eigen::Index(i)));
     count_ += n;
   }
 
@@ -120,6 +143,11 @@ private:
   std::vector<double> mean_;
   std::vector<double> m2_;
   double count_ = 0.0;
+  // update()'s per-feature batch means, sums of squared deviations and one column's squared
+  // deviations, kept to allocate once.
+  std::vector<double> batch_means_;
+  std::vector<double> batch_squares_;
+  std::vector<double> batch_deviations_;
 };
 
 }  // namespace hoil::rl
