@@ -203,7 +203,7 @@ int run(int argc, char** argv, const ProcessGroup& group) {
       ->check(CLI::NonNegativeNumber);
   app.add_option("--eval-every", o.eval_every, "environment steps between evaluations")->check(CLI::PositiveNumber);
   app.add_option("--eval-episodes", o.eval_episodes, "whole games per evaluation")->check(CLI::PositiveNumber);
-  app.add_option("--threads", o.threads, "threads stepping the 8 copies (results do not depend on it)")
+  app.add_option("--threads", o.threads, "threads stepping the 8 copies; with two or more, D1 and g1 also learn and infer at once (results do not depend on it)")
       ->check(CLI::PositiveNumber);
   app.add_option("--out", o.out, "output folder");
   std::filesystem::path resume;

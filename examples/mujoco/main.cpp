@@ -64,7 +64,7 @@ int run(int argc, char** argv, const hoil::examples::ProcessGroup& group) {
   app.add_option("--occupancy-episodes", o.occupancy_episodes,
                  "episodes of the final pi_2 recorded with every view into DIR/occupancy.h5 (0: none)")
       ->check(CLI::NonNegativeNumber);
-  app.add_option("--threads", o.threads, "threads stepping environment copies")->check(CLI::PositiveNumber);
+  app.add_option("--threads", o.threads, "threads stepping environment copies; with two or more, D1 and g1 also learn and infer at once (results do not depend on it)")->check(CLI::PositiveNumber);
   add_switch(app, "--adopt-latent", o.adopt_latent_demonstrations,
              "IWRE: queried samples labelled H also join D2's positives (1) or teach D2 only through the query buffer (0, default)");
   add_switch(app, "--query-fill-budget", o.query_fill_budget,

@@ -1,8 +1,10 @@
 // The HOIL process on the Atari setting: discrete actions enter the discriminators' instances as
 // their index (never clipped like Gaussian actions), inference in chunks gives the logits a single
 // pass gives, and IWRE runs on a built-in game with D1/g1 on the screens and pi_2 on the RAM:
-// it queries, its rewards are finite, and the same seed gives the same policy; so do TPIL and LBC.
+// it queries, its rewards are finite, and the same seed gives the same policy with one thread
+// and with two (D1 and g1 then run at once); TPIL and LBC give the same policy run after run.
 #include <cmath>
+#include <cstddef>
 #include <cstdint>
 #include <limits>
 #include <memory>
@@ -97,8 +99,10 @@ LearnerSettings small_settings() {
 
 void iwre_on_a_game() {
   using Learner = hoil::Learner<algo::IWRE, Env, Networks>;
-  const auto train = [] {
-    Learner learner(std::vector<Env>(2), small_data(), small_settings(), 5, 256);
+  const auto train = [](std::size_t threads) {
+    LearnerSettings settings = small_settings();
+    settings.ppo.threads = threads;  // two: D1 and g1 learn and infer at once
+    Learner learner(std::vector<Env>(2), small_data(), settings, 5, 256);
     std::uint64_t queries = 0;
     for (int i = 0; i < 3; ++i) {
       const LearnerIteration report = learner.iterate();
@@ -111,7 +115,7 @@ void iwre_on_a_game() {
     HOIL_CHECK(scores.size() == 1 && std::isfinite(scores[0]));
     return std::vector<float>(learner.agent().policy().parameters().begin(), learner.agent().policy().parameters().end());
   };
-  HOIL_CHECK(train() == train());
+  HOIL_CHECK_MSG(train(1) == train(2), "IWRE on Dodge: two threads gave another policy than one");
 }
 
 // TPIL (its encoder's O_E input layer on the screens) and LBC (its teacher pi_1 cloned on the

@@ -225,8 +225,7 @@ public:
 
   // sigmoid(D1), sigmoid(g1) of O_E instances and sigmoid(D2), sigmoid(g2) of O_L instances.
   void expert_side(const Matrix<T>& instances, std::vector<float>& d1, std::vector<float>& g1) {
-    d1_.probabilities(instances, d1);
-    g1_.probabilities(instances, g1);
+    on_expert_side([&] { d1_.probabilities(instances, d1); }, [&] { g1_.probabilities(instances, g1); });
   }
   void learner_side(const Matrix<T>& instances, std::vector<float>& d2, std::vector<float>& g2) {
     d2_.probabilities(instances, d2);
@@ -257,6 +256,14 @@ private:
     g2_.set_learning_rate_fraction(fraction);
   }
 
+  // D1 and g1 are separate networks that share no state: first() and second() run at once on
+  // pi_2's pool when it has two threads or more (settings.ppo.threads), else one after the
+  // other. Each network computes what it would alone, so the results do not depend on it.
+  template <typename First, typename Second>
+  void on_expert_side(First&& first, Second&& second) {
+    agent_.thread_pool().for_each_index(2, [&](std::size_t task) { task == 0 ? first() : second(); });
+  }
+
   // Algorithm 1: D1 by eq. 5 and g1 by eq. 17, demonstrations (positives) against initial data.
   void pretrain_expert_side(Rng rng) {
     namespace hl = hoil::loss;
@@ -271,16 +278,16 @@ private:
         batch.col(Eigen::Index(k)) = data_.demonstrations.col(Eigen::Index(rng.below(demos)));
         batch.col(Eigen::Index(m + k)) = data_.initial_expert.col(Eigen::Index(rng.below(initial)));
       }
-      const Matrix<T>& z = d1_.forward(batch);
-      const Matrix<T>& s1 = g1_.forward(batch);
-      hl::iwre_d1_g1_objective(hl::logits<0>(std::span(z.data(), m), std::span(d_gradient).first(m), "D1 on demonstrations"),
-                               hl::logits<1>(std::span(z.data() + m, m), std::span(d_gradient).last(m), "D1 on initial data"),
-                               hl::logits<2>(std::span(s1.data(), m), std::span(g_gradient).first(m), "g1 on demonstrations"),
-                               hl::logits<3>(std::span(s1.data() + m, m), std::span(g_gradient).last(m), "g1 on initial data"),
+      const Matrix<T>* z = nullptr;
+      const Matrix<T>* s1 = nullptr;
+      on_expert_side([&] { z = &d1_.forward(batch); }, [&] { s1 = &g1_.forward(batch); });
+      hl::iwre_d1_g1_objective(hl::logits<0>(std::span(z->data(), m), std::span(d_gradient).first(m), "D1 on demonstrations"),
+                               hl::logits<1>(std::span(z->data() + m, m), std::span(d_gradient).last(m), "D1 on initial data"),
+                               hl::logits<2>(std::span(s1->data(), m), std::span(g_gradient).first(m), "g1 on demonstrations"),
+                               hl::logits<3>(std::span(s1->data() + m, m), std::span(g_gradient).last(m), "g1 on initial data"),
                                settings_.rejection)
           .evaluate();
-      d1_.learn(d_gradient);
-      g1_.learn(g_gradient);
+      on_expert_side([&] { d1_.learn(d_gradient); }, [&] { g1_.learn(g_gradient); });
     }
   }
 
@@ -345,8 +352,9 @@ private:
   // weighted by its D1 logit, so that the next updates, which see it among pi_2's samples
   // (negatives), do not undo what its label taught D2.
   void label_regions(std::size_t answered) {
-    const Matrix<T>& z1 = d1_.logits(queried_);
-    g1_.probabilities(queried_, g1_probability_);
+    const Matrix<T>* d1_logits = nullptr;
+    on_expert_side([&] { d1_logits = &d1_.logits(queried_); }, [&] { g1_.probabilities(queried_, g1_probability_); });
+    const Matrix<T>& z1 = *d1_logits;
     const Eigen::Index first = buffer_.cols();
     buffer_.conservativeResize(instances_.rows(), first + Eigen::Index(answered));
     adopted_.clear();

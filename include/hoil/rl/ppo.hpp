@@ -74,7 +74,9 @@ struct PpoSettings {
   bool normalize_rewards = false;
   double action_clip = 1.0;            // Gaussian actions are clipped to [-clip, clip] when stepping
   double initial_log_std = 0.0;
-  std::size_t threads = 1;  // environment copies are stepped in parallel; results do not depend on it
+  // Environment copies are stepped in parallel (the HOIL learners also run D1 and g1 at once on
+  // these threads); results do not depend on it.
+  std::size_t threads = 1;
   // The processes that train this model together (hoil/parallel/mpi.hpp); every rank must use
   // the same settings and seed. Default: this process alone.
   parallel::Communicator communicator{};
@@ -319,6 +321,10 @@ public:
     wall_seconds_ = wall_seconds;
     for (std::size_t n = 0; n < copies; ++n) environments_[n].load_state(reader, p + "env/" + std::to_string(n) + "/");
   }
+
+  // The threads that step the copies (settings.threads), idle between iterate() calls: a caller
+  // may run its own work on them, where the results do not depend on how many there are.
+  [[nodiscard]] ThreadPool& thread_pool() noexcept { return *pool_; }
 
   // Adds raw observations (columns) to the running normaliser's statistics, as collecting does:
   // for training the policy on data before any rollout (behaviour cloning).
