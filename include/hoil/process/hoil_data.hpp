@@ -3,6 +3,7 @@
 // instances x = (observation; action), one column each, as the discriminators take them.
 #pragma once
 
+#include <array>
 #include <cstddef>
 #include <functional>
 
