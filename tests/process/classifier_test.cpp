@@ -2,7 +2,9 @@
 // fraction of the base rate set by the learner. Adam's first step moves every parameter by
 // about the rate (m / sqrt(v) = g / |g|), so the moves at fractions 1, 0.5 and 0 of the same
 // gradient are in the ratio 1 : 0.5 : 0; a fraction outside [0, 1] is refused by name. And the
-// standardisation of the inputs leaves an action index that the network one-hot codes alone.
+// standardisation of the inputs leaves an action index that the network one-hot codes alone. A
+// classifier built from another's input statistics (as g1 from D1's) standardises as one built
+// from the reference, and statistics of another feature count are refused.
 #include <cmath>
 #include <limits>
 #include <vector>
@@ -90,6 +92,17 @@ void an_action_index_is_not_standardised() {
                  "the classifier did not pass the index raw and standardise the features");
 }
 
+void shared_input_statistics() {
+  const Matrix<float> reference = random_matrix(3, 40, 4), batch = random_matrix(3, 6, 5);
+  process::Classifier<Net> from_reference(11, 1e-3, reference);
+  process::Classifier<Net> from_statistics(11, 1e-3, from_reference.input_statistics());
+  const Matrix<float> expected = from_reference.forward(batch);
+  HOIL_CHECK_MSG(from_statistics.forward(batch) == expected,
+                 "a classifier from another's input statistics gave other logits than one from the reference");
+  const rl::RunningNormalizer<float> four_features(4);
+  HOIL_CHECK_THROWS(invalid_argument, process::Classifier<Net>(11, 1e-3, four_features), "feature count");
+}
+
 }  // namespace
 
 int main() {
@@ -97,5 +110,6 @@ int main() {
     moves_scale_with_the_fraction();
     fractions_outside_the_range_are_refused();
     an_action_index_is_not_standardised();
+    shared_input_statistics();
   });
 }

@@ -54,12 +54,16 @@ public:
   // The same with the reference in parts (features x samples each), as one batch of all their
   // columns in order.
   Classifier(std::uint64_t seed, double learning_rate, std::span<const MatrixRef<T>> reference)
-      : net_(seed), optimizer_(Net::parameter_count, {.learning_rate = learning_rate}), normalizer_(input_size) {
-    for (const auto& part : reference) {
-      require_size("hoil::process::Classifier: reference instance size", std::size_t(part.rows()), input_size);
-    }
-    normalizer_.update(reference);
+      : Classifier(seed, learning_rate, statistics_of(reference)) {}
+
+  // The same with the statistics another classifier took of the same reference
+  // (input_statistics()), for classifiers of the same instances without a second pass over them.
+  Classifier(std::uint64_t seed, double learning_rate, const rl::RunningNormalizer<T>& input_statistics)
+      : net_(seed), optimizer_(Net::parameter_count, {.learning_rate = learning_rate}), normalizer_(input_statistics) {
+    require_size("hoil::process::Classifier: input statistics' feature count", normalizer_.features(), input_size);
   }
+
+  [[nodiscard]] const rl::RunningNormalizer<T>& input_statistics() const noexcept { return normalizer_; }
 
   // Logits, one column per instance (kept until the next forward). A class index in the last
   // row (an action the network one-hot codes, nn/one_hot.hpp) is passed as it is.
@@ -130,6 +134,15 @@ public:
   }
 
 private:
+  static rl::RunningNormalizer<T> statistics_of(std::span<const MatrixRef<T>> reference) {
+    for (const auto& part : reference) {
+      require_size("hoil::process::Classifier: reference instance size", std::size_t(part.rows()), input_size);
+    }
+    rl::RunningNormalizer<T> statistics(input_size);
+    statistics.update(reference);
+    return statistics;
+  }
+
   Net net_;
   nn::Adam<T, nn::ProgressDecay> optimizer_;
   parallel::Communicator communicator_;

@@ -62,8 +62,8 @@ public:
     auto deviations = Eigen::Map<Eigen::ArrayXd>(batch_deviations_.data(), Eigen::Index(features()));
     for (const auto& part : parts) {
       for (Eigen::Index j = 0; j < part.cols(); ++j) {
-        // Two statements, two loops: each square is rounded before it is added (the compiler may
-        // not fuse them into a multiply-add, which would round once and change the statistics).
+        // Each square is stored, rounded, before it is added: in one expression GCC fused them into
+        // a multiply-add, which rounds once and changed the statistics' last bits.
         deviations = (part.col(j).template cast<double>().array() - means).square();
         squares += deviations;
       }
