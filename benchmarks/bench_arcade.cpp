@@ -1,9 +1,12 @@
 // Speed of the built-in arcade games. BM_ArcadeFrame is one emulated frame of a game (its RAM
 // update under a random action), BM_ArcadeRender one 210 x 160 screen drawn from a mid-game RAM,
 // BM_MaxAndResize the preprocessing of a pair of screens, and BM_ArcadeStep a whole environment
-// step (4 frames, 2 screens, the maximum, the resize to 84 x 84, the frame stack). Items per
-// second are frames for the first two and environment steps for the last; BM_ArcadeStep also
-// counts emulated frames per second. Games restart where they end, inside the timing.
+// step with its observation read (4 frames, 2 screens, the maximum, the resize to 84 x 84, the
+// frame stack), as pi_1 and the demonstrations read it. BM_ArcadeRamStep is the step alone, as
+// pi_2's environment copies take it: a built-in game's frames are drawn only when read
+// (drawn_frames.hpp). Items per second are frames for the first two and environment steps for
+// the rest, which also count emulated frames per second. Games restart where they end, inside
+// the timing.
 // BM_RomStep, built where ALE was found and run when HOIL_BENCH_ROM names a ROM, is the same step
 // on that ROM through ALE (hoil/env/ale.hpp) with its 18 actions, for the ratio in one run.
 #include <cstddef>
@@ -87,7 +90,7 @@ void BM_MaxAndResize(benchmark::State& state) {
 }
 
 template <typename C>
-void time_steps(benchmark::State& state, Environment<C> env) {
+void time_steps(benchmark::State& state, Environment<C> env, bool read_frames = true) {
   std::uint64_t episodes = 0;
   env.reset(episodes);
   const std::vector<int> actions = random_actions(C::action_count);
@@ -95,6 +98,7 @@ void time_steps(benchmark::State& state, Environment<C> env) {
   for (auto _ : state) {
     const StepResult r = env.step(actions[k]);
     benchmark::DoNotOptimize(r);
+    if (read_frames) benchmark::DoNotOptimize(env.expert_view(env.state()).data());
     if (r.terminated || r.truncated) env.reset(++episodes);
     k = (k + 1) % action_pool;
   }
@@ -106,6 +110,11 @@ void time_steps(benchmark::State& state, Environment<C> env) {
 template <typename Game>
 void BM_ArcadeStep(benchmark::State& state) {
   time_steps(state, Environment<BuiltinConsole<Game>>{});
+}
+
+template <typename Game>
+void BM_ArcadeRamStep(benchmark::State& state) {
+  time_steps(state, Environment<BuiltinConsole<Game>>{}, false);
 }
 
 #ifdef HOIL_BENCH_WITH_ALE
@@ -131,5 +140,8 @@ BENCHMARK(BM_MaxAndResize);
 BENCHMARK(BM_ArcadeStep<Bricks>);
 BENCHMARK(BM_ArcadeStep<Dodge>);
 BENCHMARK(BM_ArcadeStep<Climb>);
+BENCHMARK(BM_ArcadeRamStep<Bricks>);
+BENCHMARK(BM_ArcadeRamStep<Dodge>);
+BENCHMARK(BM_ArcadeRamStep<Climb>);
 
 }  // namespace

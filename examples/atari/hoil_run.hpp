@@ -88,7 +88,10 @@ std::vector<double> record_instances(const Task& task, Act&& act, std::size_t ep
             " GB of memory (reached in life ", e + 1, ", after ", actions.size(), " steps); ask for fewer lives or "
             "set --data-memory (GB) higher"));
       }
-      if (expert) frames.insert(frames.end(), state.frames.begin(), state.frames.end());
+      if (expert) {
+        const auto stack = env.expert_view(state);
+        frames.insert(frames.end(), stack.begin(), stack.end());
+      }
       if (learner) memories.insert(memories.end(), state.ram.begin(), state.ram.end());
       const int action = act(state.ram);
       actions.push_back(float(action));
@@ -168,7 +171,8 @@ Matrix<float> teacher_chunk(const Task& task, Player& pi1, std::uint64_t lives_s
     env.reset(Rng::derive(lives_seed, life++).next());
     for (;;) {
       const auto& state = env.state();
-      frames.insert(frames.end(), state.frames.begin(), state.frames.end());
+      const auto stack = env.expert_view(state);
+      frames.insert(frames.end(), stack.begin(), stack.end());
       labels.push_back(float(deterministic.act(state.ram)));
       const StepResult r = env.step(pi1.act(state.ram));
       if (r.terminated || r.truncated) break;
@@ -209,8 +213,8 @@ TeacherFigures clone_teacher(const Task& task, process::HoilData& data, const At
   figures.expert_most_frequent_action = most_frequent_action_share(data.demonstrations, Task::action_count);
   Matrix<float> screen(Eigen::Index(arcade::FrameStack::size), 1), action;
   figures.score = statistics(play(task,
-                                 [&](const auto& state) {
-                                   std::ranges::copy(state.frames, screen.data());
+                                 [&](const auto& env) {
+                                   std::ranges::copy(env.expert_view(env.state()), screen.data());
                                    teacher->act(screen, action);
                                    return int(action(0, 0));
                                  },

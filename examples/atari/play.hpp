@@ -1,5 +1,5 @@
-// Whole games of a task (tasks.hpp) played by a function of the game's state (its RAM and its
-// frame stack) to an action: how hoil-atari scores the expert, pi_1, a random player and LBC's
+// Whole games of a task (tasks.hpp) played by a function of the game's environment (its state's
+// RAM, or its frame stack) to an action: how hoil-atari scores the expert, pi_1, a random player and LBC's
 // teacher on the same games as its learners.
 #pragma once
 
@@ -9,6 +9,7 @@
 #include <cstdint>
 #include <cstdio>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <hoil/core/random.hpp>
@@ -32,7 +33,7 @@ Played play(const Task& task, Act&& act, std::size_t games, std::uint64_t seed) 
     double score = 0;
     std::size_t steps = 0;
     for (;;) {
-      const StepResult r = env.step(act(env.state()));
+      const StepResult r = env.step(act(std::as_const(env)));
       score += r.reward;
       ++steps;
       if (r.terminated || r.truncated) break;
@@ -47,7 +48,7 @@ Played play(const Task& task, Act&& act, std::size_t games, std::uint64_t seed) 
 template <typename Task>
 Played play_expert(const Task& task, std::size_t games, std::uint64_t seed) {
   auto expert = task.expert(Rng::derive(seed, 7'000).next());
-  return play(task, [&](const auto& state) { return expert.act(state.ram); }, games, seed);
+  return play(task, [&](const auto& env) { return expert.act(env.state().ram); }, games, seed);
 }
 
 // pi_1 (the expert acting at random with probability epsilon), its noise drawn from the data
@@ -55,7 +56,7 @@ Played play_expert(const Task& task, std::size_t games, std::uint64_t seed) {
 template <typename Task>
 Played play_pi1(const Task& task, std::uint64_t data_seed, double epsilon, std::size_t games, std::uint64_t seed) {
   auto pi1 = task.expert(Rng::derive(data_seed, 5).next(), epsilon);
-  return play(task, [&](const auto& state) { return pi1.act(state.ram); }, games, seed);
+  return play(task, [&](const auto& env) { return pi1.act(env.state().ram); }, games, seed);
 }
 
 // score / expert's score for the progress line, "n/a" where the expert scores nothing.

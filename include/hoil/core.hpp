@@ -6,6 +6,7 @@
 #include "hoil/core/crc32.hpp"
 #include "hoil/core/environment.hpp"
 #include "hoil/core/error.hpp"
+#include "hoil/core/expert_view_source.hpp"
 #include "hoil/core/expert_view_store.hpp"
 #include "hoil/core/keep_freed_memory.hpp"
 #include "hoil/core/matrix.hpp"

@@ -1,7 +1,7 @@
 // Where the expert's views (O_E) of the learner's samples wait for the coexistence channel.
-// Rollout code puts a sample's O_E view here and keeps only the returned handle next to the
-// sample's O_L view; reading a view back needs an ExpertViewKey, which only
-// hoil::CoexistenceAccess can make. The coexistence channel (process layer, a later issue)
+// Rollout code puts a sample's O_E view here (as its Source's record: expert_view_source.hpp)
+// and keeps only the returned handle next to the sample's O_L view; reading a view back needs an
+// ExpertViewKey, which only hoil::CoexistenceAccess can make. The coexistence channel (process layer, a later issue)
 // defines CoexistenceAccess and is then the one place that turns a handle into an O_E
 // observation, counting each query against the budget.
 //
@@ -16,12 +16,16 @@
 #include <vector>
 
 #include "hoil/core/error.hpp"
+#include "hoil/core/expert_view_source.hpp"
 #include "hoil/core/observation_space.hpp"
 
 namespace hoil {
 
 // Defined by the coexistence channel and nowhere else.
 struct CoexistenceAccess;
+
+template <ObservationSpace Space, typename Source = StoredView<Space>>
+class ExpertViewStore;
 
 // Permission to read an ExpertViewStore. Only CoexistenceAccess can construct one.
 class ExpertViewKey {
@@ -40,7 +44,7 @@ public:
 private:
   constexpr ExpertViewHandle(std::uint64_t store, std::uint64_t generation, std::size_t slot) noexcept
       : store_(store), generation_(generation), slot_(slot) {}
-  template <ObservationSpace>
+  template <ObservationSpace, typename>
   friend class ExpertViewStore;
 
   std::uint64_t store_ = 0;
@@ -48,10 +52,15 @@ private:
   std::size_t slot_ = 0;
 };
 
-template <ObservationSpace Space>
+// Keeps Source's records of the views; get() makes a view from its record.
+template <ObservationSpace Space, typename Source>
 class ExpertViewStore {
+  static_assert(ExpertViewSource<Source, Space>,
+                "hoil::ExpertViewStore: Source needs `record_type` and a static `view(record)` making a view of Space");
+
 public:
   using value_type = typename Space::value_type;
+  using record_type = typename Source::record_type;
 
   ExpertViewStore() : id_(next_id()) {}
   // A copy would answer for handles that the original gave out; a store moves instead.
@@ -61,31 +70,32 @@ public:
   ExpertViewStore& operator=(ExpertViewStore&&) noexcept = default;
   ~ExpertViewStore() = default;
 
-  [[nodiscard]] ExpertViewHandle put(const value_type& view) {
-    views_.push_back(view);
-    return ExpertViewHandle(id_, generation_, views_.size() - 1);
+  [[nodiscard]] ExpertViewHandle put(const record_type& record) {
+    records_.push_back(record);
+    return ExpertViewHandle(id_, generation_, records_.size() - 1);
   }
 
-  // Throws invalid_argument for an empty handle, one from another store, or one given out
-  // before the last clear().
-  [[nodiscard]] const value_type& get(const ExpertViewHandle& handle, ExpertViewKey) const {
+  // The view (a reference to it with StoredView, else made from its record). Throws
+  // invalid_argument for an empty handle, one from another store, or one given out before the
+  // last clear().
+  [[nodiscard]] decltype(auto) get(const ExpertViewHandle& handle, ExpertViewKey) const {
     if (handle.store_ != id_) {
       throw invalid_argument(handle.store_ == 0
                                  ? "ExpertViewStore: the handle is empty"
                                  : "ExpertViewStore: the handle belongs to another store");
     }
-    if (handle.generation_ != generation_ || handle.slot_ >= views_.size()) {
+    if (handle.generation_ != generation_ || handle.slot_ >= records_.size()) {
       throw invalid_argument("ExpertViewStore: the handle was given out before the store was cleared");
     }
-    return views_[handle.slot_];
+    return Source::view(records_[handle.slot_]);
   }
 
   // Forgets every view; handles given out so far stop working.
   void clear() noexcept {
-    views_.clear();
+    records_.clear();
     ++generation_;
   }
-  [[nodiscard]] std::size_t size() const noexcept { return views_.size(); }
+  [[nodiscard]] std::size_t size() const noexcept { return records_.size(); }
 
 private:
   // Ids start at 1, so an empty handle (id 0) matches no store.
@@ -96,33 +106,34 @@ private:
 
   std::uint64_t id_;
   std::uint64_t generation_ = 0;
-  std::vector<value_type> views_;
+  std::vector<record_type> records_;
 };
 
-// The O_E views of one environment copy's steps during a rollout, in step order, kept until they
-// move into an ExpertViewStore. Nothing reads a view out of a tape: put_into() copies one into a
-// store and gives back only its handle. One tape per copy lets copies record while they step in
-// parallel; moving them into the one store happens afterwards, in sample order.
-template <ObservationSpace Space>
+// The O_E views of one environment copy's steps during a rollout (Source's records of them), in
+// step order, kept until they move into an ExpertViewStore. Nothing reads a view out of a tape:
+// put_into() copies one into a store and gives back only its handle. One tape per copy lets
+// copies record while they step in parallel; moving them into the one store happens afterwards,
+// in sample order.
+template <ObservationSpace Space, typename Source = StoredView<Space>>
 class ExpertViewTape {
 public:
-  using value_type = typename Space::value_type;
+  using record_type = typename ExpertViewStore<Space, Source>::record_type;
 
-  void record(const value_type& view) { views_.push_back(view); }
-  [[nodiscard]] std::size_t size() const noexcept { return views_.size(); }
+  void record(const record_type& record) { records_.push_back(record); }
+  [[nodiscard]] std::size_t size() const noexcept { return records_.size(); }
 
   // Throws invalid_argument past the tape's end.
-  [[nodiscard]] ExpertViewHandle put_into(ExpertViewStore<Space>& store, std::size_t step) const {
-    if (step >= views_.size()) {
-      throw invalid_argument(hoil::detail::concat("ExpertViewTape: step ", step, " is past the ", views_.size(),
+  [[nodiscard]] ExpertViewHandle put_into(ExpertViewStore<Space, Source>& store, std::size_t step) const {
+    if (step >= records_.size()) {
+      throw invalid_argument(hoil::detail::concat("ExpertViewTape: step ", step, " is past the ", records_.size(),
                                                   " recorded views"));
     }
-    return store.put(views_[step]);
+    return store.put(records_[step]);
   }
-  void clear() noexcept { views_.clear(); }
+  void clear() noexcept { records_.clear(); }
 
 private:
-  std::vector<value_type> views_;
+  std::vector<record_type> records_;
 };
 
 }  // namespace hoil

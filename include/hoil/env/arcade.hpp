@@ -7,6 +7,7 @@
 #include "hoil/env/arcade/climb.hpp"
 #include "hoil/env/arcade/console.hpp"
 #include "hoil/env/arcade/dodge.hpp"
+#include "hoil/env/arcade/drawn_frames.hpp"
 #include "hoil/env/arcade/environment.hpp"
 #include "hoil/env/arcade/game.hpp"
 #include "hoil/env/arcade/games.hpp"

@@ -128,7 +128,9 @@ public:
   [[nodiscard]] bool finished() const noexcept { return agent_.env_steps() >= total_env_steps_; }
   [[nodiscard]] std::uint64_t env_steps() const noexcept { return agent_.env_steps(); }
   [[nodiscard]] std::uint64_t queries() const noexcept { return rollouts_.channel().queries(); }
-  [[nodiscard]] const CoexistenceChannel<ExpertSpace>& channel() const noexcept { return rollouts_.channel(); }
+  [[nodiscard]] const typename CoexistingRollouts<Env>::Channel& channel() const noexcept {
+    return rollouts_.channel();
+  }
   [[nodiscard]] Agent& agent() noexcept { return agent_; }
 
   // pi_2's deterministic policy on O_L: each episode's environment return.
@@ -204,7 +206,7 @@ public:
       if (labels[i] > 2) reader.fail_field(p + "buffer_labels", hoil::detail::concat("[", i, "] is ", int(labels[i]), "; expected 0, 1 or 2"));
       buffer_labels[i] = Region(int(labels[i]) - 1);
     }
-    CoexistenceChannel<ExpertSpace> channel(rollouts_.channel().budget());
+    typename CoexistingRollouts<Env>::Channel channel(rollouts_.channel().budget());
     channel.load_state(reader, p + "channel/");
     agent_.load_state(reader, p + "pi2/");  // checks all its fields before changing any
 

@@ -30,18 +30,18 @@
 namespace hoil {
 
 namespace process {
-template <ObservationSpace ExpertSpace>
+template <ObservationSpace ExpertSpace, typename Source = StoredView<ExpertSpace>>
 class CoexistenceChannel;
-template <ObservationSpace ExpertSpace>
+template <ObservationSpace ExpertSpace, typename Source = StoredView<ExpertSpace>>
 class EvaluationAccess;
 }  // namespace process
 
 struct CoexistenceAccess {
 private:
   [[nodiscard]] static constexpr ExpertViewKey key() noexcept { return {}; }
-  template <ObservationSpace ExpertSpace>
+  template <ObservationSpace, typename>
   friend class process::CoexistenceChannel;
-  template <ObservationSpace ExpertSpace>
+  template <ObservationSpace, typename>
   friend class process::EvaluationAccess;
 };
 
@@ -53,16 +53,18 @@ public:
   using error::error;
 };
 
-template <ObservationSpace ExpertSpace>
+// Source: how the store keeps the views until they are read (expert_view_source.hpp).
+template <ObservationSpace ExpertSpace, typename Source>
 class CoexistenceChannel {
 public:
   using value_type = typename ExpertSpace::value_type;
+  using store_type = ExpertViewStore<ExpertSpace, Source>;
 
   explicit CoexistenceChannel(QueryBudget budget) : budget_(budget) {}
 
   // Where the environment's side leaves O_E views; it hands the learner only handles.
-  [[nodiscard]] ExpertViewStore<ExpertSpace>& store() noexcept { return store_; }
-  [[nodiscard]] const ExpertViewStore<ExpertSpace>& store() const noexcept { return store_; }
+  [[nodiscard]] store_type& store() noexcept { return store_; }
+  [[nodiscard]] const store_type& store() const noexcept { return store_; }
 
   // The budget counts the samples and queries of every rank of `communicator`.
   void share_budget(const parallel::Communicator& communicator) noexcept { communicator_ = communicator; }
@@ -156,7 +158,7 @@ public:
 
 private:
   QueryBudget budget_;
-  ExpertViewStore<ExpertSpace> store_;
+  store_type store_;
   std::uint64_t queries_ = 0;
   std::uint64_t learner_samples_ = 0;
   std::uint64_t queries_made_here_ = 0;
@@ -165,11 +167,11 @@ private:
 
 // Reads stored O_E views without counting them, for the H/O/N diagnostics only: what it returns
 // must never reach pi_2, D2 or g2. The diagnostics are its one user; keep it that way.
-template <ObservationSpace ExpertSpace>
+template <ObservationSpace ExpertSpace, typename Source>
 class EvaluationAccess {
 public:
-  [[nodiscard]] static const typename ExpertSpace::value_type& view(const CoexistenceChannel<ExpertSpace>& channel,
-                                                                    const ExpertViewHandle& handle) {
+  [[nodiscard]] static decltype(auto) view(const CoexistenceChannel<ExpertSpace, Source>& channel,
+                                           const ExpertViewHandle& handle) {
     return channel.store().get(handle, CoexistenceAccess::key());
   }
 };

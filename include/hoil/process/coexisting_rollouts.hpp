@@ -25,6 +25,7 @@ class CoexistingRollouts {
 public:
   using View = CoexistingView<Env>;
   using ExpertSpace = typename Env::expert_space;
+  using Channel = CoexistenceChannel<ExpertSpace, expert_view_source_t<Env>>;
 
   CoexistingRollouts(std::size_t copies, QueryBudget budget) : tapes_(copies), channel_(budget) {}
 
@@ -56,14 +57,14 @@ public:
     channel_.add_learner_samples(samples);
   }
 
-  [[nodiscard]] CoexistenceChannel<ExpertSpace>& channel() noexcept { return channel_; }
-  [[nodiscard]] const CoexistenceChannel<ExpertSpace>& channel() const noexcept { return channel_; }
+  [[nodiscard]] Channel& channel() noexcept { return channel_; }
+  [[nodiscard]] const Channel& channel() const noexcept { return channel_; }
   // The last rollout's O_E views in the channel, by sample.
   [[nodiscard]] const std::vector<ExpertViewHandle>& handles() const noexcept { return handles_; }
 
 private:
-  std::vector<ExpertViewTape<ExpertSpace>> tapes_;  // one per copy; sized once, so the views' pointers stay valid
-  CoexistenceChannel<ExpertSpace> channel_;
+  std::vector<typename View::tape_type> tapes_;  // one per copy; sized once, so the views' pointers stay valid
+  Channel channel_;
   std::vector<ExpertViewHandle> handles_;
 };
 

@@ -1,6 +1,7 @@
 // pi_2's environment during HOIL training: the learner's view O_L of a HeterogeneousEnvironment
 // as a SingleViewEnvironment (what PPO steps), which also records the O_E view of every state it
-// acts in onto an ExpertViewTape that the learning process owns. The tape's views reach the
+// acts in (its record, expert_view_source.hpp) onto an ExpertViewTape that the learning process
+// owns. The tape's views reach the
 // coexistence channel's store after each rollout; pi_2 sees only O_L and the views stay
 // unreadable without the channel's key.
 //
@@ -16,6 +17,7 @@
 #include "hoil/core/archive.hpp"
 #include "hoil/core/checkpoint.hpp"
 #include "hoil/core/environment.hpp"
+#include "hoil/core/expert_view_source.hpp"
 #include "hoil/core/expert_view_store.hpp"
 
 namespace hoil::process {
@@ -28,7 +30,7 @@ public:
   using observation_space = typename E::learner_space;
   using action_space = typename E::action_space;
   using expert_space = typename E::expert_space;
-  using tape_type = ExpertViewTape<expert_space>;
+  using tape_type = ExpertViewTape<expert_space, expert_view_source_t<E>>;
 
   CoexistingView() = default;
   // Records nothing (for evaluation episodes).
@@ -55,7 +57,7 @@ public:
 
   // The sample is (O_L of the state before the step, action): its O_E view is the same state's.
   StepResult step(const typename action_space::value_type& action) {
-    if (tape_ != nullptr) tape_->record(environment_.expert_view(environment_.state()));
+    if (tape_ != nullptr) tape_->record(expert_view_record(environment_));
     return environment_.step(action);
   }
 

@@ -50,14 +50,15 @@ struct RegionFigures {
 
 // The hidden O_E instances (view; action) of a rollout's samples, for the expert side of the
 // figures: read without counting through EvaluationAccess. `actions` holds one column per handle.
-template <ObservationSpace ExpertSpace, typename T>
-void hidden_expert_instances(const CoexistenceChannel<ExpertSpace>& channel, std::span<const ExpertViewHandle> handles,
+template <ObservationSpace ExpertSpace, typename Source, typename T>
+void hidden_expert_instances(const CoexistenceChannel<ExpertSpace, Source>& channel,
+                             std::span<const ExpertViewHandle> handles,
                              const MatrixRef<T>& actions, Matrix<T>& out) {
   require_size(std::size_t(actions.cols()), handles.size(), "hidden_expert_instances: action columns");
   constexpr auto features = Eigen::Index(ExpertSpace::flat_size());
   out.resize(features + actions.rows(), actions.cols());
   for (std::size_t i = 0; i < handles.size(); ++i) {
-    const auto& view = EvaluationAccess<ExpertSpace>::view(channel, handles[i]);
+    const auto& view = EvaluationAccess<ExpertSpace, Source>::view(channel, handles[i]);
     std::ranges::copy(view, out.col(Eigen::Index(i)).data());
   }
   out.bottomRows(actions.rows()) = actions;

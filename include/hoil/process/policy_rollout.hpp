@@ -98,7 +98,9 @@ public:
   [[nodiscard]] const Matrix<Scalar>& observations() const noexcept { return observations_; }
   // The copies' O_E tapes and the channel their views went to.
   [[nodiscard]] CoexistingRollouts<Env>& rollouts() noexcept { return rollouts_; }
-  [[nodiscard]] const CoexistenceChannel<typename Env::expert_space>& channel() const noexcept { return rollouts_.channel(); }
+  [[nodiscard]] const typename CoexistingRollouts<Env>::Channel& channel() const noexcept {
+    return rollouts_.channel();
+  }
   [[nodiscard]] std::size_t copies() const noexcept { return views_.size(); }
   [[nodiscard]] std::uint64_t env_steps() const noexcept { return env_steps_; }
   // Iterations finished so far.
@@ -126,7 +128,7 @@ public:
     (void)reader.finite_values<double>(p + "episode_returns", views_.size());
     (void)reader.values<std::uint64_t>(p + "counters", 2);
     (void)reader.finite_values<double>(p + "wall_seconds", 1);
-    CoexistenceChannel<typename Env::expert_space> channel(rollouts_.channel().budget());
+    typename CoexistingRollouts<Env>::Channel channel(rollouts_.channel().budget());
     channel.load_state(reader, p + "channel/");
   }
   void load_state(const ArchiveReader& reader, std::string_view prefix) {

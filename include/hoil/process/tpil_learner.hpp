@@ -144,7 +144,7 @@ public:
     const auto filled = read_count(reader, p + "buffer_filled", settings_.query_buffer - 1);
     const auto learner = reader.finite_values<T>(p + "buffer_learner", filled * std::size_t(buffer_learner_.rows()));
     const auto expert = reader.finite_values<T>(p + "buffer_expert", filled * std::size_t(buffer_expert_.rows()));
-    CoexistenceChannel<typename Env::expert_space> channel(rollouts_.channel().budget());
+    typename Rollouts::Channel channel(rollouts_.channel().budget());
     channel.load_state(reader, p + "channel/");
     agent_.load_state(reader, p + "pi2/");  // checks all its fields before changing any
     model_ = std::move(model);

@@ -7,13 +7,21 @@
 // action 0, drawn from the seed. With terminal_on_life_loss (the baselines' EpisodicLifeEnv) an
 // episode ends when a life is lost, and the next reset continues that game where it stopped;
 // only a reset after the game ended (or truncated) starts a new one. Rewards are the game's own.
+//
+// With a console whose screen is a function of its RAM (RamRenderedConsole: the built-in games),
+// a step draws nothing: the state keeps the RAMs its frames would be drawn from, and
+// expert_view() draws them (drawn_frames.hpp), to the same bytes as drawing them at each step.
+// Other consoles (ALE) are read screen by screen as they run, into the state's frame stack.
 #pragma once
 
 #include <algorithm>
 #include <cstddef>
 #include <cstdint>
+#include <cstring>
+#include <span>
 #include <string>
 #include <string_view>
+#include <type_traits>
 #include <utility>
 #include <vector>
 
@@ -21,11 +29,13 @@
 #include "hoil/core/checkpoint.hpp"
 #include "hoil/core/environment.hpp"
 #include "hoil/core/error.hpp"
+#include "hoil/core/expert_view_source.hpp"
 #include "hoil/core/random.hpp"
 #include "hoil/core/spaces/discrete.hpp"
 #include "hoil/core/spaces/pixels.hpp"
 #include "hoil/core/spaces/ram.hpp"
 #include "hoil/env/arcade/console.hpp"
+#include "hoil/env/arcade/drawn_frames.hpp"
 #include "hoil/env/arcade/preprocessing.hpp"
 #include "hoil/env/arcade/screen.hpp"
 
@@ -49,15 +59,21 @@ inline void check_settings(const AtariSettings& settings) {
 
 template <Console C>
 class Environment {
+  static constexpr bool draws_when_read = RamRenderedConsole<C>;
+  using frames_type = std::conditional_t<draws_when_read, FrameStackSource, FrameStack::value_type>;
+
 public:
   using console_type = C;
   using expert_space = FrameStack;
   using learner_space = Ram<ram_size>;
   using action_space = Discrete<C::action_count>;
+  // `frames`: the frame stack, or with a RamRenderedConsole the RAMs it is drawn from.
   struct state_type {
     learner_space::value_type ram;
-    expert_space::value_type frames;
+    frames_type frames;
   };
+  // The coexistence channel keeps `frames` (expert_view_record) and draws the stack when read.
+  using expert_view_source = std::conditional_t<draws_when_read, DrawnFrameStack<C>, StoredView<FrameStack>>;
 
   Environment() : Environment(C{}) {}
   explicit Environment(C console, AtariSettings settings = {})
@@ -77,8 +93,7 @@ public:
     const int noops = settings_.noop_max > 0 ? 1 + int(rng.below(std::uint64_t(settings_.noop_max))) : 0;
     for (int i = 0; i < noops && !console_.game_over(); ++i) console_.act(0);
     if (console_.game_over()) [[unlikely]] console_.reset(rng.next());
-    console_.screen(last_);
-    previous_ = last_;
+    capture_last(false);
     observe(true);
   }
 
@@ -97,12 +112,11 @@ public:
     for (int frame = 0; frame < settings_.frame_skip && !console_.game_over(); ++frame) {
       result.reward += double(console_.act(action));
       if (frame == settings_.frame_skip - 2) {
-        console_.screen(previous_);
+        capture_previous();
         have_previous = true;
       }
     }
-    console_.screen(last_);
-    if (!have_previous) previous_ = last_;
+    capture_last(have_previous);
     observe(false);
     ++steps_;
     const bool life_lost = console_.lives() < lives_before;
@@ -114,18 +128,32 @@ public:
   }
 
   [[nodiscard]] const state_type& state() const noexcept { return state_; }
-  [[nodiscard]] const expert_space::value_type& expert_view(const state_type& s) const noexcept { return s.frames; }
+  // With a RamRenderedConsole, the stack is drawn here (from the frames this environment drew
+  // last, so a reader of every step's stack draws one frame a step): like step(), not from two
+  // threads at once.
+  [[nodiscard]] const expert_space::value_type& expert_view(const state_type& s) const noexcept
+    requires(!draws_when_read)
+  {
+    return s.frames;
+  }
+  [[nodiscard]] expert_space::value_type expert_view(const state_type& s) const noexcept
+    requires draws_when_read
+  {
+    return frame_cache_.template stack<C>(s.frames);
+  }
+  [[nodiscard]] const frames_type& expert_view_record(const state_type& s) const noexcept { return s.frames; }
   [[nodiscard]] const learner_space::value_type& learner_view(const state_type& s) const noexcept { return s.ram; }
 
-  // For checkpoints, where the console has one: the console, the observed RAM and frame stack,
-  // and the episode's bookkeeping (the screens are redrawn before they are read).
+  // For checkpoints, where the console has one: the console, the observed RAM and frame stack
+  // (or the RAMs it is drawn from: "frame_rams"), and the episode's bookkeeping (the screens are
+  // redrawn before they are read).
   void save_state(ArchiveWriter& writer, std::string_view prefix) const
     requires Checkpointable<C>
   {
     const std::string p(prefix);
     console_.save_state(writer, p + "console/");
     writer.add<std::uint8_t>(p + "ram", state_.ram);
-    writer.add<std::uint8_t>(p + "frames", state_.frames);
+    writer.add<std::uint8_t>(p + frames_field, frame_bytes(state_.frames));
     writer.add_scalar<std::uint64_t>(p + "steps", std::uint64_t(steps_));
     writer.add<std::uint8_t>(p + "flags", std::vector<std::uint8_t>{running_, continue_game_});
   }
@@ -136,13 +164,13 @@ public:
     C console = console_;
     console.load_state(reader, p + "console/");
     const auto ram = reader.values<std::uint8_t>(p + "ram", state_.ram.size());
-    const auto frames = reader.values<std::uint8_t>(p + "frames", state_.frames.size());
+    const auto frames = reader.values<std::uint8_t>(p + frames_field, sizeof(frames_type));
     const auto steps = read_count(reader, p + "steps", std::uint64_t(settings_.max_episode_steps));
     const auto flags = reader.values<std::uint8_t>(p + "flags", 2);
     if (flags[0] > 1 || flags[1] > 1) reader.fail_field(p + "flags", "holds a value other than 0 and 1");
     console_ = std::move(console);
     std::ranges::copy(ram, state_.ram.begin());
-    std::ranges::copy(frames, state_.frames.begin());
+    std::memcpy(&state_.frames, frames.data(), sizeof(frames_type));
     steps_ = int(steps);
     running_ = flags[0] == 1;
     continue_game_ = flags[1] == 1;
@@ -152,17 +180,50 @@ public:
   [[nodiscard]] const AtariSettings& settings() const noexcept { return settings_; }
 
 private:
+  static constexpr const char* frames_field = draws_when_read ? "frame_rams" : "frames";
+  static_assert(std::is_trivially_copyable_v<frames_type>);
+  [[nodiscard]] static std::span<const std::uint8_t> frame_bytes(const frames_type& frames) noexcept {
+    return {reinterpret_cast<const std::uint8_t*>(&frames), sizeof(frames_type)};
+  }
+
+  // The screens of a skip's last two frames: drawn now, or their RAMs kept to draw them later.
+  struct DrawnScreens {
+    Screen previous{}, last{};
+  };
+  using captured_type = std::conditional_t<draws_when_read, FrameSource, DrawnScreens>;
+
+  void capture_previous() {
+    if constexpr (draws_when_read) captured_.previous = console_.ram();
+    else console_.screen(captured_.previous);
+  }
+  // A skip cut short by the game's end (or a reset) has only its last frame.
+  void capture_last(bool have_previous) {
+    if constexpr (draws_when_read) captured_.last = console_.ram();
+    else console_.screen(captured_.last);
+    if (!have_previous) captured_.previous = captured_.last;
+  }
+
   void observe(bool new_episode) {
-    max_and_resize(previous_, last_, frame_);
-    push_frame(frame_, state_.frames, new_episode);
+    if constexpr (draws_when_read) {
+      if (new_episode) state_.frames.fill(captured_);
+      else {
+        std::shift_left(state_.frames.begin(), state_.frames.end(), 1);
+        state_.frames.back() = captured_;
+      }
+    } else {
+      Frame frame;
+      max_and_resize(captured_.previous, captured_.last, frame);
+      push_frame(frame, state_.frames, new_episode);
+    }
     state_.ram = console_.ram();
   }
 
   C console_;
   AtariSettings settings_;
   state_type state_{};
-  Screen previous_{}, last_{};
-  Frame frame_{};
+  captured_type captured_{};
+  struct NoCache {};
+  [[no_unique_address]] mutable std::conditional_t<draws_when_read, FrameCache, NoCache> frame_cache_;
   int steps_ = 0;
   bool running_ = false;
   bool continue_game_ = false;

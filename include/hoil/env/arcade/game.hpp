@@ -59,6 +59,8 @@ public:
   [[nodiscard]] bool game_over() const noexcept { return Game::game_over(ram_); }
   [[nodiscard]] int score() const noexcept { return Game::score(ram_); }
   void screen(Screen& out) const noexcept { Game::render(ram_, out); }
+  // The screen is a function of the RAM (RamRenderedConsole): drawn when the frame stack is read.
+  static void render(const RamBytes& ram, Screen& out) noexcept { Game::render(ram, out); }
   [[nodiscard]] const RamBytes& ram() const noexcept { return ram_; }
 
   // The RAM is the whole state. Its bytes are checked only by the archive's checksum.

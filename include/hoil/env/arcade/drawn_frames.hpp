@@ -1,0 +1,133 @@
+// Frame stacks drawn when they are read. The screen of a console whose screen is a function of
+// its RAM (every built-in game) need not be drawn as the game runs: a frame of the stack is kept
+// as the two RAMs its screens would be drawn from (the previous and the last frame of a skip;
+// preprocessing.hpp), 256 bytes instead of 84 x 84, and drawn only when something reads the
+// stack. pi_2 acts on the RAM, so during HOIL training only the queried samples' stacks and the
+// H/O/N figures' are ever drawn (environment.hpp, expert_view_source.hpp).
+#pragma once
+
+#include <array>
+#include <bit>
+#include <concepts>
+#include <cstddef>
+#include <cstdint>
+#include <cstring>
+
+#include "hoil/env/arcade/console.hpp"
+#include "hoil/env/arcade/preprocessing.hpp"
+#include "hoil/env/arcade/screen.hpp"
+
+namespace hoil::arcade {
+
+// A Console whose screen can be drawn from a RAM alone: `C::render(ram, screen)` draws what
+// `screen()` would with that RAM.
+template <typename C>
+concept RamRenderedConsole = Console<C> && requires(const RamBytes& ram, Screen& screen) {
+  { C::render(ram, screen) } -> std::same_as<void>;
+};
+
+// One frame of the stack: the pixel-wise maximum of the screens of these two RAMs, resized.
+struct FrameSource {
+  RamBytes previous{}, last{};
+  friend bool operator==(const FrameSource&, const FrameSource&) = default;
+};
+// The frames of a stack, the oldest (channel 0) first.
+using FrameStackSource = std::array<FrameSource, stack_depth>;
+
+template <RamRenderedConsole C>
+void draw_frame(const FrameSource& source, Frame& out) noexcept {
+  Screen last;
+  C::render(source.last, last);
+  if (source.previous == source.last) {
+    max_and_resize(last, last, out);
+    return;
+  }
+  Screen previous;
+  C::render(source.previous, previous);
+  max_and_resize(previous, last, out);
+}
+
+// The stack of four frames, frame k in channel k (push_frame's layout: a pixel's channels are one
+// 32-bit word, channel 0 in its lowest byte).
+inline void stack_frames(const std::array<const Frame*, stack_depth>& frames, FrameStack::value_type& out) noexcept {
+  static_assert(stack_depth == 4, "stack_frames builds a pixel's channels as one 32-bit word");
+  const Frame &f0 = *frames[0], &f1 = *frames[1], &f2 = *frames[2], &f3 = *frames[3];
+  for (std::size_t p = 0; p < frame_size * frame_size; ++p) {
+    const std::uint32_t low_to_high[] = {f0[p], f1[p], f2[p], f3[p]};
+    std::uint32_t word = 0;
+    if constexpr (std::endian::native == std::endian::little) {
+      word = low_to_high[0] | (low_to_high[1] << 8) | (low_to_high[2] << 16) | (low_to_high[3] << 24);
+    } else {
+      word = low_to_high[3] | (low_to_high[2] << 8) | (low_to_high[1] << 16) | (low_to_high[0] << 24);
+    }
+    std::memcpy(out.data() + p * stack_depth, &word, sizeof word);
+  }
+}
+
+// The ExpertViewSource of C's frame stacks: the coexistence channel keeps a FrameStackSource and
+// draws its four frames when the view is read.
+template <typename C>
+struct DrawnFrameStack {
+  using record_type = FrameStackSource;
+  [[nodiscard]] static FrameStack::value_type view(const record_type& sources) noexcept {
+    std::array<Frame, stack_depth> frames;
+    std::array<const Frame*, stack_depth> order{};
+    for (std::size_t k = 0; k < stack_depth; ++k) {
+      if (k > 0 && sources[k] == sources[k - 1]) {  // a new episode's stack repeats its first frame
+        order[k] = order[k - 1];
+      } else {
+        draw_frame<C>(sources[k], frames[k]);
+        order[k] = &frames[k];
+      }
+    }
+    FrameStack::value_type stack;
+    stack_frames(order, stack);
+    return stack;
+  }
+};
+
+// The last frames an environment drew, by their sources: a reader of every step's stack (pi_1,
+// the demonstrations) draws one new frame a step, as the eager environment did. Not safe to use
+// from two threads at once, like the environment that owns it.
+class FrameCache {
+public:
+  template <RamRenderedConsole C>
+  [[nodiscard]] FrameStack::value_type stack(const FrameStackSource& sources) {
+    std::array<const Frame*, stack_depth> frames{};
+    for (std::size_t k = 0; k < stack_depth; ++k) frames[k] = &frame<C>(sources[k]);
+    FrameStack::value_type out;
+    stack_frames(frames, out);
+    return out;
+  }
+
+private:
+  // Four entries hold a whole stack; a miss replaces the entry used longest ago, which is never
+  // one of the same stack's frames found before it.
+  struct Entry {
+    FrameSource source;
+    Frame frame;
+    std::uint64_t used = 0;  // 0: empty
+  };
+
+  template <RamRenderedConsole C>
+  const Frame& frame(const FrameSource& source) {
+    ++clock_;
+    Entry* oldest = &entries_[0];
+    for (Entry& entry : entries_) {
+      if (entry.used != 0 && entry.source == source) {
+        entry.used = clock_;
+        return entry.frame;
+      }
+      if (entry.used < oldest->used) oldest = &entry;
+    }
+    oldest->source = source;
+    draw_frame<C>(source, oldest->frame);
+    oldest->used = clock_;
+    return oldest->frame;
+  }
+
+  std::array<Entry, stack_depth> entries_{};
+  std::uint64_t clock_ = 0;
+};
+
+}  // namespace hoil::arcade
