@@ -3,7 +3,8 @@
 // every step as the same game through a console that hides its RAM renderer (so the environment
 // draws each step's screens, as it does for ALE), across resets, continued games, life losses,
 // games that end inside a skip and frame skips 1 to 4; read in order, out of order, from copies
-// and from the coexistence channel's records. Checkpoints keep the RAMs and reload them.
+// and from the coexistence channel's records, which draw a frame that several stacks share once.
+// Checkpoints keep the RAMs and reload them.
 #include <concepts>
 #include <cstddef>
 #include <cstdint>
@@ -66,11 +67,14 @@ void same_stacks(AtariSettings settings, std::size_t steps, std::uint64_t seed) 
   std::uint64_t episodes = 0;
   drawn.reset(episodes);
   eager.reset(episodes);
+  DrawnFrames store_frames;
   std::size_t differing = 0, from_records = 0, ends = 0;
   for (std::size_t t = 0; t < steps; ++t) {
     const auto expected = eager.expert_view(eager.state());
     differing += drawn.expert_view(drawn.state()) != expected;
-    from_records += DrawnFrameStack<BuiltinConsole<Game>>::view(drawn.expert_view_record(drawn.state())) != expected;
+    from_records +=
+        DrawnFrameStack<BuiltinConsole<Game>>::view(drawn.expert_view_record(drawn.state()), store_frames) != expected;
+    if (t % 500 == 499) store_frames.clear();  // as the store does after each rollout
     HOIL_CHECK(drawn.state().ram == eager.state().ram);
     const int action = int(rng.below(Game::action_count));
     const StepResult a = drawn.step(action), b = eager.step(action);
@@ -139,6 +143,49 @@ void one_frame_a_step() {
   HOIL_CHECK(CountingRenderer::drawn == read);
 }
 
+// The store's frames: stacks of neighbouring steps read from their records draw each frame once,
+// in any order; past its capacity the cache starts again, with the same stacks.
+void store_draws_each_frame_once() {
+  Environment<CountingRenderer> env(CountingRenderer{}, {.terminal_on_life_loss = false});
+  env.reset(4);
+  std::vector<FrameStackSource> records;
+  std::vector<FrameStack::value_type> expected;
+  for (int t = 0; t < 300; ++t) {
+    records.push_back(env.expert_view_record(env.state()));
+    expected.push_back(env.expert_view(env.state()));
+    const StepResult r = env.step(t % 4);
+    if (r.terminated || r.truncated) break;
+  }
+  HOIL_CHECK(records.size() >= 50);
+  DrawnFrames frames;
+  const std::size_t before = CountingRenderer::drawn;
+  std::size_t wrong = 0;
+  using Source = DrawnFrameStack<CountingRenderer>;
+  for (std::size_t i = 0; i < records.size(); i += 2) wrong += Source::view(records[i], frames) != expected[i];
+  for (std::size_t i = records.size(); i-- > 0;) wrong += Source::view(records[i], frames) != expected[i];
+  const std::size_t drawn = CountingRenderer::drawn - before;
+  HOIL_CHECK_MSG(wrong == 0, std::to_string(wrong) + " stacks drawn from records are wrong");
+  HOIL_CHECK_MSG(drawn <= 2 * (records.size() + stack_depth),
+                 std::to_string(drawn) + " screens drawn for the stacks of " + std::to_string(records.size()) +
+                     " steps, each read once or twice");
+  HOIL_CHECK(frames.size() <= records.size() + stack_depth);
+  frames.clear();
+  HOIL_CHECK(frames.size() == 0);
+
+  // Stacks of distinct RAMs fill it past its capacity: it starts again, and draws the right stacks.
+  FrameStackSource distinct = records.back();
+  for (std::size_t n = 0; n < DrawnFrames::capacity / stack_depth + 8; ++n) {
+    for (std::size_t k = 0; k < stack_depth; ++k) {
+      distinct[k].last[ram_size - 1 - k] = std::uint8_t(n);
+      distinct[k].last[ram_size - 5 - k] = std::uint8_t(n >> 8);
+    }
+    (void)Source::view(distinct, frames);
+    HOIL_CHECK(frames.size() <= DrawnFrames::capacity);
+  }
+  HOIL_CHECK(frames.size() < DrawnFrames::capacity);
+  HOIL_CHECK(Source::view(records.front(), frames) == expected.front());
+}
+
 // A checkpoint keeps the RAMs ("frame_rams"); the reloaded environment goes on with the same stacks.
 void checkpoint() {
   Drawn drawn;
@@ -172,6 +219,7 @@ int main() {
     same_stacks<Dodge>({.terminal_on_life_loss = false, .max_episode_steps = 2000}, 3000, 4);
     out_of_order();
     one_frame_a_step();
+    store_draws_each_frame_once();
     checkpoint();
   });
 }

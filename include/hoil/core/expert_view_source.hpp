@@ -13,12 +13,18 @@
 namespace hoil {
 
 // `S::view(record)` makes the O_E observation of `Space` that the record stands for, with no
-// environment at hand (the channel's store has none).
+// environment at hand (the channel's store has none). A source whose views share parts (the
+// frames of neighbouring stacks) may name a `cache_type` instead: the store keeps one, empties it
+// when it is cleared, and makes views with `S::view(record, cache)`.
 template <typename S, typename Space>
-concept ExpertViewSource = ObservationSpace<Space> && std::copyable<typename S::record_type> &&
-                           requires(const typename S::record_type& record) {
-                             { S::view(record) } -> std::convertible_to<typename Space::value_type>;
-                           };
+concept ExpertViewSource =
+    ObservationSpace<Space> && std::copyable<typename S::record_type> &&
+    (requires(const typename S::record_type& record) {
+      { S::view(record) } -> std::convertible_to<typename Space::value_type>;
+    } || requires(const typename S::record_type& record, typename S::cache_type& cache) {
+      { S::view(record, cache) } -> std::convertible_to<typename Space::value_type>;
+      { cache.clear() };
+    });
 
 template <ObservationSpace Space>
 struct StoredView {
@@ -27,6 +33,19 @@ struct StoredView {
 };
 
 namespace detail {
+struct NoViewCache {
+  void clear() noexcept {}
+};
+template <typename S>
+struct view_cache_of {
+  using type = NoViewCache;
+};
+template <typename S>
+  requires requires { typename S::cache_type; }
+struct view_cache_of<S> {
+  using type = typename S::cache_type;
+};
+
 template <typename E>
 struct expert_view_source_of {
   using type = StoredView<typename E::expert_space>;

@@ -75,7 +75,8 @@ public:
     return ExpertViewHandle(id_, generation_, records_.size() - 1);
   }
 
-  // The view (a reference to it with StoredView, else made from its record). Throws
+  // The view (a reference to it with StoredView, else made from its record, through the
+  // Source's cache where it has one: then, though const, not from two threads at once). Throws
   // invalid_argument for an empty handle, one from another store, or one given out before the
   // last clear().
   [[nodiscard]] decltype(auto) get(const ExpertViewHandle& handle, ExpertViewKey) const {
@@ -87,12 +88,17 @@ public:
     if (handle.generation_ != generation_ || handle.slot_ >= records_.size()) {
       throw invalid_argument("ExpertViewStore: the handle was given out before the store was cleared");
     }
-    return Source::view(records_[handle.slot_]);
+    if constexpr (has_cache) {
+      return Source::view(records_[handle.slot_], cache_);
+    } else {
+      return Source::view(records_[handle.slot_]);
+    }
   }
 
   // Forgets every view; handles given out so far stop working.
   void clear() noexcept {
     records_.clear();
+    cache_.clear();
     ++generation_;
   }
   [[nodiscard]] std::size_t size() const noexcept { return records_.size(); }
@@ -104,9 +110,12 @@ private:
     return counter.fetch_add(1, std::memory_order_relaxed) + 1;
   }
 
+  static constexpr bool has_cache = requires { typename Source::cache_type; };
+
   std::uint64_t id_;
   std::uint64_t generation_ = 0;
   std::vector<record_type> records_;
+  [[no_unique_address]] mutable typename detail::view_cache_of<Source>::type cache_;
 };
 
 // The O_E views of one environment copy's steps during a rollout (Source's records of them), in

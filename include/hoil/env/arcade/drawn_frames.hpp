@@ -12,6 +12,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <cstring>
+#include <unordered_map>
 
 #include "hoil/env/arcade/console.hpp"
 #include "hoil/env/arcade/preprocessing.hpp"
@@ -64,24 +65,57 @@ inline void stack_frames(const std::array<const Frame*, stack_depth>& frames, Fr
   }
 }
 
+// Frames drawn for the coexistence channel's store, by their sources, until the store is cleared
+// after each rollout: neighbouring steps of one copy share three of their four frames, so a frame
+// that several queried (or H/O/N) stacks hold is drawn once. At most `capacity` frames (7 KB
+// each): a stack that would not fit starts it again empty.
+class DrawnFrames {
+public:
+  static constexpr std::size_t capacity = 8192;
+
+  // Room for one more stack's frames, so that the references frame() gives stay valid for it.
+  void make_room() noexcept {
+    if (frames_.size() + stack_depth > capacity) frames_.clear();
+  }
+  // Valid until the next make_room() or clear().
+  template <RamRenderedConsole C>
+  const Frame& frame(const FrameSource& source) {
+    const auto [at, drawn] = frames_.try_emplace(source);
+    if (drawn) draw_frame<C>(source, at->second);
+    return at->second;
+  }
+  void clear() noexcept { frames_.clear(); }
+  [[nodiscard]] std::size_t size() const noexcept { return frames_.size(); }
+
+private:
+  struct Hash {
+    std::size_t operator()(const FrameSource& source) const noexcept {
+      std::uint64_t h = 0xcbf29ce484222325u;  // FNV-1a's constants, a 64-bit word at a time
+      for (std::size_t i = 0; i < ram_size; i += 8) {
+        std::uint64_t previous, last;
+        std::memcpy(&previous, source.previous.data() + i, 8);
+        std::memcpy(&last, source.last.data() + i, 8);
+        h = (h ^ previous) * 0x100000001b3u;
+        h = (h ^ last) * 0x100000001b3u;
+      }
+      return std::size_t(h ^ (h >> 29));
+    }
+  };
+  std::unordered_map<FrameSource, Frame, Hash> frames_;
+};
+
 // The ExpertViewSource of C's frame stacks: the coexistence channel keeps a FrameStackSource and
-// draws its four frames when the view is read.
+// draws its four frames when the view is read, through the store's DrawnFrames.
 template <typename C>
 struct DrawnFrameStack {
   using record_type = FrameStackSource;
-  [[nodiscard]] static FrameStack::value_type view(const record_type& sources) noexcept {
-    std::array<Frame, stack_depth> frames;
-    std::array<const Frame*, stack_depth> order{};
-    for (std::size_t k = 0; k < stack_depth; ++k) {
-      if (k > 0 && sources[k] == sources[k - 1]) {  // a new episode's stack repeats its first frame
-        order[k] = order[k - 1];
-      } else {
-        draw_frame<C>(sources[k], frames[k]);
-        order[k] = &frames[k];
-      }
-    }
+  using cache_type = DrawnFrames;
+  [[nodiscard]] static FrameStack::value_type view(const record_type& sources, cache_type& drawn) {
+    drawn.make_room();
+    std::array<const Frame*, stack_depth> frames{};
+    for (std::size_t k = 0; k < stack_depth; ++k) frames[k] = &drawn.template frame<C>(sources[k]);
     FrameStack::value_type stack;
-    stack_frames(order, stack);
+    stack_frames(frames, stack);
     return stack;
   }
 };
