@@ -3,8 +3,8 @@
 // BM_MaxAndResize the preprocessing of a pair of screens, and BM_ArcadeStep a whole environment
 // step with its observation read (4 frames, 2 screens, the maximum, the resize to 84 x 84, the
 // frame stack), as pi_1 and the demonstrations read it. BM_ArcadeRamStep is the step alone, as
-// pi_2's environment copies take it: a built-in game's frames are drawn only when read
-// (drawn_frames.hpp). Items per second are frames for the first two and environment steps for
+// pi_2's environment copies take it (less the copy of its 1 KB record onto the channel's tape): a
+// built-in game's frames are drawn only when read (drawn_frames.hpp). Items per second are frames for the first two and environment steps for
 // the rest, which also count emulated frames per second. Games restart where they end, inside
 // the timing.
 // BM_RomStep, built where ALE was found and run when HOIL_BENCH_ROM names a ROM, is the same step

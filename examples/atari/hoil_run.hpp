@@ -89,7 +89,7 @@ std::vector<double> record_instances(const Task& task, Act&& act, std::size_t ep
             "set --data-memory (GB) higher"));
       }
       if (expert) {
-        const auto stack = env.expert_view(state);
+        const auto& stack = env.expert_view(state);  // a reference where the state holds the stack
         frames.insert(frames.end(), stack.begin(), stack.end());
       }
       if (learner) memories.insert(memories.end(), state.ram.begin(), state.ram.end());
@@ -171,7 +171,7 @@ Matrix<float> teacher_chunk(const Task& task, Player& pi1, std::uint64_t lives_s
     env.reset(Rng::derive(lives_seed, life++).next());
     for (;;) {
       const auto& state = env.state();
-      const auto stack = env.expert_view(state);
+      const auto& stack = env.expert_view(state);  // a reference where the state holds the stack
       frames.insert(frames.end(), stack.begin(), stack.end());
       labels.push_back(float(deterministic.act(state.ram)));
       const StepResult r = env.step(pi1.act(state.ram));

@@ -1,6 +1,6 @@
 // Whole games of a task (tasks.hpp) played by a function of the game's environment (its state's
-// RAM, or its frame stack) to an action: how hoil-atari scores the expert, pi_1, a random player and LBC's
-// teacher on the same games as its learners.
+// RAM, or its frame stack) to an action: how hoil-atari scores the expert, pi_1, a random player
+// and LBC's teacher on the same games as its learners.
 #pragma once
 
 #include <nlohmann/json.hpp>

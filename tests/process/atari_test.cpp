@@ -67,7 +67,7 @@ void play(std::size_t steps, std::uint64_t seed, Matrix<float>* expert, Matrix<f
     const int action = int(rng.below(arcade::Dodge::action_count));
     const auto column = Eigen::Index(t);
     if (expert) {
-      const auto stack = env.expert_view(env.state());
+      const auto& stack = env.expert_view(env.state());
       for (std::size_t p = 0; p < arcade::FrameStack::size; ++p) (*expert)(Eigen::Index(p), column) = stack[p];
       (*expert)(Eigen::Index(arcade::FrameStack::size), column) = float(action);
     }

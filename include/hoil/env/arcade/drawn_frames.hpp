@@ -48,11 +48,15 @@ void draw_frame(const FrameSource& source, Frame& out) noexcept {
   max_and_resize(previous, last, out);
 }
 
-// The stack of four frames, frame k in channel k (push_frame's layout: a pixel's channels are one
-// 32-bit word, channel 0 in its lowest byte).
-inline void stack_frames(const std::array<const Frame*, stack_depth>& frames, FrameStack::value_type& out) noexcept {
-  static_assert(stack_depth == 4, "stack_frames builds a pixel's channels as one 32-bit word");
-  const Frame &f0 = *frames[0], &f1 = *frames[1], &f2 = *frames[2], &f3 = *frames[3];
+// The stack of `sources`, frame k in channel k (push_frame's layout: a pixel's channels are one
+// 32-bit word, channel 0 in its lowest byte), each frame from `frames.frame<C>(source)`, a cache
+// that draws the frames it lacks (FrameCache, DrawnFrames).
+template <RamRenderedConsole C, typename Frames>
+[[nodiscard]] FrameStack::value_type stack_of(const FrameStackSource& sources, Frames& frames) {
+  static_assert(stack_depth == 4, "stack_of builds a pixel's channels as one 32-bit word");
+  const Frame &f0 = frames.template frame<C>(sources[0]), &f1 = frames.template frame<C>(sources[1]),
+              &f2 = frames.template frame<C>(sources[2]), &f3 = frames.template frame<C>(sources[3]);
+  FrameStack::value_type stack;
   for (std::size_t p = 0; p < frame_size * frame_size; ++p) {
     const std::uint32_t low_to_high[] = {f0[p], f1[p], f2[p], f3[p]};
     std::uint32_t word = 0;
@@ -61,8 +65,9 @@ inline void stack_frames(const std::array<const Frame*, stack_depth>& frames, Fr
     } else {
       word = low_to_high[3] | (low_to_high[2] << 8) | (low_to_high[1] << 16) | (low_to_high[0] << 24);
     }
-    std::memcpy(out.data() + p * stack_depth, &word, sizeof word);
+    std::memcpy(stack.data() + p * stack_depth, &word, sizeof word);
   }
+  return stack;
 }
 
 // Frames drawn for the coexistence channel's store, by their sources, until the store is cleared
@@ -112,11 +117,7 @@ struct DrawnFrameStack {
   using cache_type = DrawnFrames;
   [[nodiscard]] static FrameStack::value_type view(const record_type& sources, cache_type& drawn) {
     drawn.make_room();
-    std::array<const Frame*, stack_depth> frames{};
-    for (std::size_t k = 0; k < stack_depth; ++k) frames[k] = &drawn.template frame<C>(sources[k]);
-    FrameStack::value_type stack;
-    stack_frames(frames, stack);
-    return stack;
+    return stack_of<C>(sources, drawn);
   }
 };
 
@@ -125,24 +126,8 @@ struct DrawnFrameStack {
 // from two threads at once, like the environment that owns it.
 class FrameCache {
 public:
-  template <RamRenderedConsole C>
-  [[nodiscard]] FrameStack::value_type stack(const FrameStackSource& sources) {
-    std::array<const Frame*, stack_depth> frames{};
-    for (std::size_t k = 0; k < stack_depth; ++k) frames[k] = &frame<C>(sources[k]);
-    FrameStack::value_type out;
-    stack_frames(frames, out);
-    return out;
-  }
-
-private:
   // Four entries hold a whole stack; a miss replaces the entry used longest ago, which is never
-  // one of the same stack's frames found before it.
-  struct Entry {
-    FrameSource source;
-    Frame frame;
-    std::uint64_t used = 0;  // 0: empty
-  };
-
+  // one of the same stack's frames found before it (so a stack's four references stay valid).
   template <RamRenderedConsole C>
   const Frame& frame(const FrameSource& source) {
     ++clock_;
@@ -160,6 +145,12 @@ private:
     return oldest->frame;
   }
 
+private:
+  struct Entry {
+    FrameSource source;
+    Frame frame;
+    std::uint64_t used = 0;  // 0: empty
+  };
   std::array<Entry, stack_depth> entries_{};
   std::uint64_t clock_ = 0;
 };

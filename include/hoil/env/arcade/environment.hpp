@@ -139,7 +139,7 @@ public:
   [[nodiscard]] expert_space::value_type expert_view(const state_type& s) const noexcept
     requires draws_when_read
   {
-    return frame_cache_.template stack<C>(s.frames);
+    return stack_of<C>(s.frames, frame_cache_);
   }
   [[nodiscard]] const frames_type& expert_view_record(const state_type& s) const noexcept { return s.frames; }
   [[nodiscard]] const learner_space::value_type& learner_view(const state_type& s) const noexcept { return s.ram; }
