@@ -127,6 +127,33 @@ if(HOIL_BUILD_TESTS)
            COMMAND /usr/bin/python3 -c "import json, sys; t = json.load(open(sys.argv[1]))['teacher']; print(t); sys.exit(0 if t['epochs'] == 2 and t['steps'] >= 300 and 0 <= t['agreement_with_expert'] <= 1 and 0 < t['expert_most_frequent_action'] <= 1 and t['score_mean'] >= 0 else 1)"
                    ${atari_dir}/lbc/summary.json)
   set_tests_properties(example_atari_lbc_summary PROPERTIES FIXTURES_REQUIRED atari_lbc)
+  # A trained policy played on the games its run was evaluated on scores what the run's final
+  # evaluation reported, for pi_2 of a HOIL run and for PPO-RAM; the trace has a row a step.
+  set_tests_properties(example_atari_ppo PROPERTIES FIXTURES_SETUP atari_ppo)
+  foreach(run iwre ppo)
+    add_test(NAME example_atari_play_${run}
+             COMMAND hoil-atari --game $<IF:$<STREQUAL:${run},iwre>,dodge,bricks> --algo play --policy ${atari_dir}/${run}/policy_final
+                     --eval-episodes 1 --out ${atari_dir}/play_${run})
+    set_tests_properties(example_atari_play_${run} PROPERTIES FIXTURES_REQUIRED atari_${run} FIXTURES_SETUP atari_play_${run}
+                         PASS_REGULAR_EXPRESSION "game 1/1: score .*, [0-9]+ steps, [0-3] lives lost.*scores .* over 1 games")
+    add_test(NAME example_atari_play_${run}_outputs
+             COMMAND /usr/bin/python3 -c "import csv, json, sys; d = sys.argv[1]; run = json.load(open(d + '/${run}/summary.json')); play = json.load(open(d + '/play_${run}/summary.json')); scores = list(csv.DictReader(open(d + '/play_${run}/scores.csv'))); trace = list(csv.reader(open(d + '/play_${run}/trace.csv'))); print('run', run['final_return_mean'], 'play', play['score_mean'], 'steps', scores[0]['steps'], 'trace rows', len(trace) - 1); sys.exit(0 if play['score_mean'] == run['final_return_mean'] and len(scores) == 1 and len(trace) - 1 == int(scores[0]['steps']) and all(len(row) == 4 + 128 for row in trace) and float(scores[0]['score']) == sum(float(row[2]) for row in trace[1:]) else 1)"
+                     ${atari_dir})
+    set_tests_properties(example_atari_play_${run}_outputs PROPERTIES FIXTURES_REQUIRED atari_play_${run})
+  endforeach()
+  add_test(NAME example_atari_play_needs_policy COMMAND hoil-atari --game dodge --algo play --out ${atari_dir}/unused)
+  set_tests_properties(example_atari_play_needs_policy PROPERTIES PASS_REGULAR_EXPRESSION "--algo play needs --policy")
+  add_test(NAME example_atari_policy_without_play
+           COMMAND hoil-atari --game dodge --algo ppo --policy ${atari_dir}/iwre/policy_final --out ${atari_dir}/unused)
+  set_tests_properties(example_atari_policy_without_play PROPERTIES PASS_REGULAR_EXPRESSION "--policy is for --algo play")
+  add_test(NAME example_atari_play_missing_policy
+           COMMAND hoil-atari --game dodge --algo play --policy ${atari_dir}/no-such-run/policy --out ${atari_dir}/unused)
+  set_tests_properties(example_atari_play_missing_policy PROPERTIES PASS_REGULAR_EXPRESSION "no-such-run/policy")
+  # dodge's pi_2 has 3 actions, climb's has 6: refused before any game is played.
+  add_test(NAME example_atari_play_other_game
+           COMMAND hoil-atari --game climb --algo play --policy ${atari_dir}/iwre/policy_final --out ${atari_dir}/play_other_game)
+  set_tests_properties(example_atari_play_other_game PROPERTIES FIXTURES_REQUIRED atari_iwre
+                       PASS_REGULAR_EXPRESSION "policy_final.: field .policy/signature. was saved from another architecture")
   add_test(NAME example_atari_bad_epsilon COMMAND hoil-atari --game climb --algo iwre --pi1-epsilon 1.5 --out ${atari_dir}/unused)
   set_tests_properties(example_atari_bad_epsilon PROPERTIES PASS_REGULAR_EXPRESSION "--pi1-epsilon 1.5 is outside \\[0, 1\\]")
   # Data that would not fit in --data-memory end the run with a message, not an out-of-memory kill.

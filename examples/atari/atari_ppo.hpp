@@ -9,6 +9,9 @@
 #pragma once
 
 #include <cstddef>
+#include <filesystem>
+#include <memory>
+#include <vector>
 
 #include <hoil/core/single_view.hpp>
 #include <hoil/env/arcade.hpp>
@@ -32,6 +35,19 @@ inline rl::PpoSettings atari_ppo_defaults() {
                     .normalize_observations = true};
   s.normalize_rewards = true;
   return s;
+}
+
+// A RAM policy read from a policy file (DIR/policy or DIR/policy_final of a ppo or HOIL run: pi_2
+// is a RamPpo's policy), to act with; a file of another architecture is refused.
+template <typename Task>
+std::unique_ptr<RamPpo<Task>> load_ram_policy(const Task& task, const std::filesystem::path& path) {
+  rl::PpoSettings settings = atari_ppo_defaults();
+  settings.rollout_steps = 1;
+  settings.minibatch_size = 1;
+  using View = LearnerView<typename Task::Env>;
+  auto policy = std::make_unique<RamPpo<Task>>(std::vector<View>(1, View(task.environment())), settings, 0, 1);
+  policy->load_policy(path);
+  return policy;
 }
 
 }  // namespace hoil::examples

@@ -251,7 +251,7 @@ int run_hoil(const Task& task, const AtariOptions& o) {
               initial.std, seconds());
   std::fflush(stdout);
 
-  const Evaluations evaluations{.every = o.eval_every, .episodes = o.eval_episodes, .seed = 1'000'000 + o.seed};
+  const Evaluations evaluations{.every = o.eval_every, .episodes = o.eval_episodes, .seed = evaluation_seed(o.seed)};
   std::optional<TeacherFigures> teacher;
   if constexpr (std::is_same_v<Algorithm, algo::LBC>) {
     teacher = clone_teacher<Networks>(task, data, o, evaluations.seed, seconds);

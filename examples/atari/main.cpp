@@ -7,6 +7,11 @@
 //   hoil-atari --rom qbert.bin --algo ppo --steps 10000000 --out runs/qbert-expert
 //   hoil-atari --rom qbert.bin --expert runs/qbert-expert/policy --algo iwre --out runs/qbert-iwre
 //
+// --algo play --policy FILE plays --eval-episodes whole games with a trained RAM policy (a ppo or
+// HOIL run's DIR/policy or DIR/policy_final), the games that a run with the same --seed is
+// evaluated on: DIR/scores.csv (episode, seed, score, steps, lives_lost), DIR/trace.csv (the first
+// game, a row a step: step, action, reward, lives, and the 128 RAM bytes after the step) and
+// DIR/summary.json.
 // --algo expert plays --eval-episodes whole games with the game's scripted expert and with a
 // random player: DIR/scores.csv (player, episode, seed, score, steps) and DIR/summary.json.
 // --algo ppo trains PPO on the RAM with the game's reward (the paper's PPO-RAM), evaluating the
@@ -94,6 +99,58 @@ int run_expert(const Task& task, const AtariOptions& o) {
 }
 
 template <typename Task>
+int run_play(const Task& task, const AtariOptions& o) {
+  const auto policy = load_ram_policy(task, o.policy);
+  std::filesystem::create_directories(o.out);
+  const std::uint64_t seed = evaluation_seed(o.seed);
+  std::ofstream trace(o.out / "trace.csv");
+  trace << "step,action,reward,lives";
+  for (std::size_t b = 0; b < arcade::ram_size; ++b) trace << ",ram_" << b;
+  trace << '\n';
+  std::vector<int> lives_lost(o.eval_episodes, 0);
+  int lives_before = 0;
+  std::size_t first_game_steps = 0;
+  Rng unused(0);  // the policy acts by its most probable action, as in the evaluations
+  const auto act = [&](const auto& env) {
+    lives_before = env.console().lives();
+    return int(policy->act(env.learner_view(env.state()), true, unused));
+  };
+  const auto watch = [&](std::size_t game, const auto& env, int action, const StepResult& r) {
+    const int lives = env.console().lives();
+    lives_lost[game] += std::max(0, lives_before - lives);
+    if (game != 0) return;
+    trace << ++first_game_steps << ',' << action << ',' << r.reward << ',' << lives;
+    for (const std::uint8_t byte : env.state().ram) trace << ',' << int(byte);
+    trace << '\n';
+  };
+  const Played played = play(task, act, o.eval_episodes, seed, watch);
+  std::ofstream csv(o.out / "scores.csv");
+  csv << "episode,seed,score,steps,lives_lost\n";
+  for (std::size_t e = 0; e < played.scores.size(); ++e) {
+    csv << e << ',' << Rng::derive(seed, e).next() << ',' << played.scores[e] << ',' << played.steps[e] << ','
+        << lives_lost[e] << '\n';
+    std::printf("game %zu/%zu: score %.1f, %zu steps, %d lives lost\n", e + 1, played.scores.size(), played.scores[e],
+                played.steps[e], lives_lost[e]);
+  }
+  const Statistics score = statistics(played.scores);
+  nlohmann::json summary = task.describe();
+  summary.update({{"algo", "play"},
+                  {"policy", std::filesystem::absolute(o.policy).string()},
+                  {"seed", o.seed},
+                  {"evaluation_seed", seed},
+                  {"episodes", o.eval_episodes},
+                  {"score_mean", score.mean},
+                  {"score_std", score.std},
+                  {"environment", environment_settings(task.whole_games().settings())},
+                  {"command_line", o.command_line}});
+  if (task.has_expert()) summary["expert_score_mean"] = statistics(play_expert(task, o.eval_episodes, seed).scores).mean;
+  std::ofstream(o.out / "summary.json") << summary.dump(2) << '\n';
+  std::printf("%s: the policy %s scores %.1f +- %.1f over %zu games; wrote %s/{scores.csv,trace.csv,summary.json}\n",
+              task.name().c_str(), o.policy.c_str(), score.mean, score.std, o.eval_episodes, o.out.c_str());
+  return 0;
+}
+
+template <typename Task>
 int run_ppo(const Task& task, const AtariOptions& o) {
   using Agent = RamPpo<Task>;
   using View = LearnerView<typename Task::Env>;
@@ -104,7 +161,7 @@ int run_ppo(const Task& task, const AtariOptions& o) {
   std::printf("ppo on %s's RAM (%zu bytes, %zu actions), %llu steps, seed %llu, %zu copies\n",
               task.name().c_str(), arcade::ram_size, Task::action_count,
               static_cast<unsigned long long>(o.steps), static_cast<unsigned long long>(o.seed), atari_copies);
-  const Evaluations evaluations{.every = o.eval_every, .episodes = o.eval_episodes, .seed = 1'000'000 + o.seed};
+  const Evaluations evaluations{.every = o.eval_every, .episodes = o.eval_episodes, .seed = evaluation_seed(o.seed)};
   nlohmann::json run_settings = task.describe();
   run_settings.update({{"algo", "ppo"},
                        {"steps", o.steps},
@@ -157,7 +214,7 @@ int run_ppo(const Task& task, const AtariOptions& o) {
 template <typename RunTask>
 int run_on_rom(const AtariOptions& o, const RunTask& run_task) {
 #ifdef HOIL_ATARI_WITH_ALE
-  if (o.expert_policy.empty() && o.algo != "ppo") {
+  if (o.expert_policy.empty() && o.algo != "ppo" && o.algo != "play") {
     throw invalid_argument(hoil::detail::concat("--algo ", o.algo, " on a ROM needs --expert: the policy file (DIR/policy) of "
                                                 "`hoil-atari --rom ", o.rom.string(), " --algo ppo --out DIR`"));
   }
@@ -184,7 +241,8 @@ int run(int argc, char** argv, const ProcessGroup& group) {
   app.add_option("--expert", o.expert_policy, "with --rom: the expert, the policy file of a --algo ppo run on the same ROM "
                  "(DIR/policy); every algorithm but ppo needs it");
   app.add_option("--algo", o.algo, "expert (the expert and a random player), ppo (PPO on RAM), iwre, gail, iw, gail-rand, iw-rand, "
-                 "tpil, bc or lbc");
+                 "tpil, bc or lbc; or play (a trained RAM policy, --policy, on the games its run was evaluated on)");
+  app.add_option("--policy", o.policy, "with --algo play: a RAM policy file, a run's DIR/policy or DIR/policy_final");
   app.add_option("--seed", o.seed, "random seed");
   app.add_option("--steps", o.steps, "the learner's environment steps")->check(CLI::PositiveNumber);
   app.add_option("--budget", o.budget, "query budget as a ratio of pi_2's samples, in (0, 1]");
@@ -223,22 +281,29 @@ int run(int argc, char** argv, const ProcessGroup& group) {
       throw invalid_argument("--expert is for ROMs (--rom); a built-in game's expert is its scripted player");
     }
     resolve_output_folder(o.out, resume, o.checkpoint);
-    if (o.checkpoint.resume && o.algo == "expert") throw invalid_argument("--resume: --algo expert trains nothing");
+    if (o.checkpoint.resume && (o.algo == "expert" || o.algo == "play")) {
+      throw invalid_argument(hoil::detail::concat("--resume: --algo ", o.algo, " trains nothing"));
+    }
+    if ((o.algo == "play") != !o.policy.empty()) {
+      throw invalid_argument(o.policy.empty() ? "--algo play needs --policy, the policy file to play"
+                                              : "--policy is for --algo play");
+    }
     o.out = group.own_folder(o.out);
     (void)process::QueryBudget::ratio(o.budget);
     if (!(o.pi1_epsilon >= 0 && o.pi1_epsilon <= 1)) {
       throw invalid_argument(hoil::detail::concat("--pi1-epsilon ", o.pi1_epsilon, " is outside [0, 1]"));
     }
-    if (o.algo != "expert" && o.algo != "ppo") {
+    if (o.algo != "expert" && o.algo != "ppo" && o.algo != "play") {
       with_algorithm(o.algo, [](auto) {});  // an unknown name gets the list of algorithms
       if (std::ranges::find(AtariAlgorithms::names, std::string_view(o.algo)) == AtariAlgorithms::names.end()) {
         throw invalid_argument(hoil::detail::concat("--algo ", o.algo, " is not available on the arcade games; "
-                                                    "hoil-atari runs expert, ppo, iwre, gail, iw, gail-rand, iw-rand, tpil, bc and lbc "
+                                                    "hoil-atari runs expert, ppo, iwre, gail, iw, gail-rand, iw-rand, tpil, bc and lbc, and plays a policy with play "
                                                     "(GAMA is omitted on Atari, as in the paper)"));
       }
     }
     const auto run_task = [&](const auto& task) {
       if (o.algo == "expert") return run_expert(task, o);
+      if (o.algo == "play") return run_play(task, o);
       if (o.algo == "ppo") return run_ppo(task, o);
       return AtariAlgorithms::dispatch(o.algo, [&](auto algorithm) { return run_hoil<typename decltype(algorithm)::type>(task, o); });
     };

@@ -23,9 +23,18 @@ struct Played {
   std::vector<std::size_t> steps;
 };
 
-// Game e is reset with a seed derived from (seed, e).
-template <typename Task, typename Act>
-Played play(const Task& task, Act&& act, std::size_t games, std::uint64_t seed) {
+// The games a learner's evaluations play (rl::episode_returns with this seed) in a run with `seed`.
+[[nodiscard]] inline std::uint64_t evaluation_seed(std::uint64_t seed) noexcept { return 1'000'000 + seed; }
+
+// What play() calls after each step unless told otherwise: nothing.
+struct IgnoreSteps {
+  void operator()(std::size_t, const auto&, int, const StepResult&) const noexcept {}
+};
+
+// Game e is reset with a seed derived from (seed, e), as rl::episode_returns resets a learner's
+// evaluation games. `watch(game, env, action, result)` sees each step after it is taken.
+template <typename Task, typename Act, typename Watch = IgnoreSteps>
+Played play(const Task& task, Act&& act, std::size_t games, std::uint64_t seed, Watch&& watch = {}) {
   typename Task::Env env = task.whole_games();
   Played played;
   for (std::size_t e = 0; e < games; ++e) {
@@ -33,7 +42,9 @@ Played play(const Task& task, Act&& act, std::size_t games, std::uint64_t seed) 
     double score = 0;
     std::size_t steps = 0;
     for (;;) {
-      const StepResult r = env.step(act(std::as_const(env)));
+      const int action = act(std::as_const(env));
+      const StepResult r = env.step(action);
+      watch(e, std::as_const(env), action, r);
       score += r.reward;
       ++steps;
       if (r.terminated || r.truncated) break;
