@@ -149,6 +149,10 @@ if(HOIL_BUILD_TESTS)
   add_test(NAME example_atari_play_missing_policy
            COMMAND hoil-atari --game dodge --algo play --policy ${atari_dir}/no-such-run/policy --out ${atari_dir}/unused)
   set_tests_properties(example_atari_play_missing_policy PROPERTIES PASS_REGULAR_EXPRESSION "no-such-run/policy")
+  add_test(NAME example_atari_play_not_a_policy
+           COMMAND hoil-atari --game dodge --algo play --policy ${atari_dir}/iwre/summary.json --out ${atari_dir}/unused)
+  set_tests_properties(example_atari_play_not_a_policy PROPERTIES FIXTURES_REQUIRED atari_iwre
+                       PASS_REGULAR_EXPRESSION "summary.json': not a hoil archive")
   # dodge's pi_2 has 3 actions, climb's has 6: refused before any game is played.
   add_test(NAME example_atari_play_other_game
            COMMAND hoil-atari --game climb --algo play --policy ${atari_dir}/iwre/policy_final --out ${atari_dir}/play_other_game)
