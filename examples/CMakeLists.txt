@@ -133,11 +133,11 @@ if(HOIL_BUILD_TESTS)
   foreach(run iwre ppo)
     add_test(NAME example_atari_play_${run}
              COMMAND hoil-atari --game $<IF:$<STREQUAL:${run},iwre>,dodge,bricks> --algo play --policy ${atari_dir}/${run}/policy_final
-                     --eval-episodes 1 --out ${atari_dir}/play_${run})
+                     --eval-episodes 1 --frames 5 --out ${atari_dir}/play_${run})
     set_tests_properties(example_atari_play_${run} PROPERTIES FIXTURES_REQUIRED atari_${run} FIXTURES_SETUP atari_play_${run}
                          PASS_REGULAR_EXPRESSION "game 1/1: score .*, [0-9]+ steps, [0-3] lives lost.*scores .* over 1 games")
     add_test(NAME example_atari_play_${run}_outputs
-             COMMAND /usr/bin/python3 -c "import csv, json, sys; d = sys.argv[1]; run = json.load(open(d + '/${run}/summary.json')); play = json.load(open(d + '/play_${run}/summary.json')); scores = list(csv.DictReader(open(d + '/play_${run}/scores.csv'))); trace = list(csv.reader(open(d + '/play_${run}/trace.csv'))); print('run', run['final_return_mean'], 'play', play['score_mean'], 'steps', scores[0]['steps'], 'trace rows', len(trace) - 1); sys.exit(0 if play['score_mean'] == run['final_return_mean'] and len(scores) == 1 and len(trace) - 1 == int(scores[0]['steps']) and all(len(row) == 4 + 128 for row in trace) and float(scores[0]['score']) == sum(float(row[2]) for row in trace[1:]) else 1)"
+             COMMAND /usr/bin/python3 -c "import csv, json, sys; d = sys.argv[1]; run = json.load(open(d + '/${run}/summary.json')); play = json.load(open(d + '/play_${run}/summary.json')); scores = list(csv.DictReader(open(d + '/play_${run}/scores.csv'))); trace = list(csv.reader(open(d + '/play_${run}/trace.csv'))); frames = [open(d + '/play_${run}/frames/%05d.pgm' % k, 'rb').read() for k in range(1, 6)]; print('run', run['final_return_mean'], 'play', play['score_mean'], 'steps', scores[0]['steps'], 'trace rows', len(trace) - 1, 'frames', len(frames)); sys.exit(0 if play['score_mean'] == run['final_return_mean'] and len(scores) == 1 and len(trace) - 1 == int(scores[0]['steps']) and all(len(row) == 4 + 128 for row in trace) and float(scores[0]['score']) == sum(float(row[2]) for row in trace[1:]) and all(f.startswith(b'P5\\n160 210\\n255\\n') and len(f) == 15 + 160 * 210 for f in frames) and len(set(frames)) > 1 and play['frames'] == 5 else 1)"
                      ${atari_dir})
     set_tests_properties(example_atari_play_${run}_outputs PROPERTIES FIXTURES_REQUIRED atari_play_${run})
   endforeach()
@@ -146,6 +146,8 @@ if(HOIL_BUILD_TESTS)
   add_test(NAME example_atari_policy_without_play
            COMMAND hoil-atari --game dodge --algo ppo --policy ${atari_dir}/iwre/policy_final --out ${atari_dir}/unused)
   set_tests_properties(example_atari_policy_without_play PROPERTIES PASS_REGULAR_EXPRESSION "--policy is for --algo play")
+  add_test(NAME example_atari_frames_without_play COMMAND hoil-atari --game dodge --algo expert --frames 3 --out ${atari_dir}/unused)
+  set_tests_properties(example_atari_frames_without_play PROPERTIES PASS_REGULAR_EXPRESSION "--frames is for --algo play")
   add_test(NAME example_atari_play_missing_policy
            COMMAND hoil-atari --game dodge --algo play --policy ${atari_dir}/no-such-run/policy --out ${atari_dir}/unused)
   set_tests_properties(example_atari_play_missing_policy PROPERTIES PASS_REGULAR_EXPRESSION "no-such-run/policy")

@@ -11,7 +11,8 @@
 // HOIL run's DIR/policy or DIR/policy_final), the games that a run with the same --seed is
 // evaluated on: DIR/scores.csv (episode, seed, score, steps, lives_lost), DIR/trace.csv (the first
 // game, a row a step: step, action, reward, lives, and the 128 RAM bytes after the step) and
-// DIR/summary.json.
+// DIR/summary.json; with --frames N also the screens after the first game's first N steps,
+// DIR/frames/00001.pgm on.
 // --algo expert plays --eval-episodes whole games with the game's scripted expert and with a
 // random player: DIR/scores.csv (player, episode, seed, score, steps) and DIR/summary.json.
 // --algo ppo trains PPO on the RAM with the game's reward (the paper's PPO-RAM), evaluating the
@@ -107,8 +108,10 @@ int run_play(const Task& task, const AtariOptions& o) {
   trace << "step,action,reward,lives";
   for (std::size_t b = 0; b < arcade::ram_size; ++b) trace << ",ram_" << b;
   trace << '\n';
+  if (o.frames > 0) std::filesystem::create_directories(o.out / "frames");
   std::vector<int> lives_lost(o.eval_episodes, 0);
   int lives_before = 0;
+  arcade::Screen screen;
   std::size_t first_game_steps = 0;
   Rng unused(0);  // the policy acts by its most probable action, as in the evaluations
   const auto act = [&](const auto& env) {
@@ -122,6 +125,11 @@ int run_play(const Task& task, const AtariOptions& o) {
     trace << ++first_game_steps << ',' << action << ',' << r.reward << ',' << lives;
     for (const std::uint8_t byte : env.state().ram) trace << ',' << int(byte);
     trace << '\n';
+    if (first_game_steps > o.frames) return;
+    env.console().screen(screen);
+    char name[16];
+    std::snprintf(name, sizeof name, "%05zu.pgm", first_game_steps);
+    write_pgm(o.out / "frames" / name, screen);
   };
   const Played played = play(task, act, o.eval_episodes, seed, watch);
   std::ofstream csv(o.out / "scores.csv");
@@ -136,6 +144,7 @@ int run_play(const Task& task, const AtariOptions& o) {
   nlohmann::json summary = task.describe();
   summary.update({{"algo", "play"},
                   {"policy", std::filesystem::absolute(o.policy).string()},
+                  {"frames", std::min<std::size_t>(o.frames, played.steps.empty() ? 0 : played.steps[0])},
                   {"seed", o.seed},
                   {"evaluation_seed", seed},
                   {"episodes", o.eval_episodes},
@@ -145,8 +154,9 @@ int run_play(const Task& task, const AtariOptions& o) {
                   {"command_line", o.command_line}});
   if (task.has_expert()) summary["expert_score_mean"] = statistics(play_expert(task, o.eval_episodes, seed).scores).mean;
   std::ofstream(o.out / "summary.json") << summary.dump(2) << '\n';
-  std::printf("%s: the policy %s scores %.1f +- %.1f over %zu games; wrote %s/{scores.csv,trace.csv,summary.json}\n",
-              task.name().c_str(), o.policy.c_str(), score.mean, score.std, o.eval_episodes, o.out.c_str());
+  std::printf("%s: the policy %s scores %.1f +- %.1f over %zu games; wrote %s/{scores.csv,trace.csv,summary.json%s}\n",
+              task.name().c_str(), o.policy.c_str(), score.mean, score.std, o.eval_episodes, o.out.c_str(),
+              o.frames > 0 ? ",frames/" : "");
   return 0;
 }
 
@@ -243,6 +253,8 @@ int run(int argc, char** argv, const ProcessGroup& group) {
   app.add_option("--algo", o.algo, "expert (the expert and a random player), ppo (PPO on RAM), iwre, gail, iw, gail-rand, iw-rand, "
                  "tpil, bc or lbc; or play (a trained RAM policy, --policy, on the games its run was evaluated on)");
   app.add_option("--policy", o.policy, "with --algo play: a RAM policy file, a run's DIR/policy or DIR/policy_final");
+  app.add_option("--frames", o.frames, "with --algo play: also write the screens after the first game's first N steps "
+                 "(DIR/frames/00001.pgm on)");
   app.add_option("--seed", o.seed, "random seed");
   app.add_option("--steps", o.steps, "the learner's environment steps")->check(CLI::PositiveNumber);
   app.add_option("--budget", o.budget, "query budget as a ratio of pi_2's samples, in (0, 1]");
@@ -288,6 +300,7 @@ int run(int argc, char** argv, const ProcessGroup& group) {
       throw invalid_argument(o.policy.empty() ? "--algo play needs --policy, the policy file to play"
                                               : "--policy is for --algo play");
     }
+    if (o.frames > 0 && o.algo != "play") throw invalid_argument("--frames is for --algo play");
     o.out = group.own_folder(o.out);
     (void)process::QueryBudget::ratio(o.budget);
     if (!(o.pi1_epsilon >= 0 && o.pi1_epsilon <= 1)) {

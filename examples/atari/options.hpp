@@ -16,7 +16,8 @@ struct AtariOptions {
   std::filesystem::path rom;          // an Atari ROM (built with ALE), with
   std::filesystem::path expert_policy;  // its expert: a --algo ppo run's policy file
   std::string algo;
-  std::filesystem::path policy;       // --algo play: a RAM policy file (a run's DIR/policy or DIR/policy_final)
+  std::filesystem::path policy;       // --algo play: a RAM policy file (a run's DIR/policy or DIR/policy_final),
+  std::size_t frames = 0;             // and the first game's first steps whose screens it writes
   std::uint64_t seed = 1;             // the learner's (PPO's) seed
   std::uint64_t steps = 2'000'000;    // the learner's environment steps
   double budget = 0.1;                // query budget, a ratio of pi_2's samples

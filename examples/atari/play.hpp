@@ -8,10 +8,13 @@
 #include <cstddef>
 #include <cstdint>
 #include <cstdio>
+#include <filesystem>
+#include <fstream>
 #include <string>
 #include <utility>
 #include <vector>
 
+#include <hoil/core/error.hpp>
 #include <hoil/core/random.hpp>
 #include <hoil/env/arcade.hpp>
 
@@ -68,6 +71,15 @@ template <typename Task>
 Played play_pi1(const Task& task, std::uint64_t data_seed, double epsilon, std::size_t games, std::uint64_t seed) {
   auto pi1 = task.expert(Rng::derive(data_seed, 5).next(), epsilon);
   return play(task, [&](const auto& env) { return pi1.act(env.state().ram); }, games, seed);
+}
+
+// A screen as a binary PGM (P5) image, 160 x 210, 8-bit grey: what most image viewers, ImageMagick
+// and ffmpeg read.
+inline void write_pgm(const std::filesystem::path& path, const arcade::Screen& screen) {
+  std::ofstream out(path, std::ios::binary);
+  out << "P5\n" << arcade::screen_width << ' ' << arcade::screen_height << "\n255\n";
+  out.write(reinterpret_cast<const char*>(screen.data()), std::streamsize(screen.size()));
+  if (!out) throw file_error(hoil::detail::concat("cannot write '", path.string(), "'"));
 }
 
 // score / expert's score for the progress line, "n/a" where the expert scores nothing.
