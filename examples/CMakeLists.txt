@@ -399,6 +399,17 @@ if(HOIL_BUILD_TESTS)
   add_test(NAME example_plot_arcade COMMAND ${HOIL_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/sweep/hoil_plot.py --results ${sweep_arcade_dir})
   set_tests_properties(example_plot_arcade PROPERTIES FIXTURES_REQUIRED sweep_arcade_done
                        PASS_REGULAR_EXPRESSION "\\| dodge \\| iwre \\| 0.1 \\| 1 \\|.*wrote .*table.md and 2 PNG files: curves-dodge-budget-0.1.png, hon-dodge-iwre-budget-0.1.png")
+  # The figure of a game that hoil-atari --algo play traced (example_atari_play_iwre's).
+  set(trace ${HOIL_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/sweep/hoil_trace.py)
+  add_test(NAME example_trace COMMAND ${trace} ${atari_dir}/play_iwre --bytes 0,1 --names runner_x,lives_left
+                                      --out ${CMAKE_CURRENT_BINARY_DIR}/example_trace/trace.png)
+  set_tests_properties(example_trace PROPERTIES FIXTURES_REQUIRED atari_play_iwre
+                       PASS_REGULAR_EXPRESSION "hoil-trace: wrote .*example_trace/trace.png")
+  hoil_refusal_test(example_trace_missing "hoil-trace: .*no_play/trace.csv: no such file \\(run hoil-atari --algo play first\\)"
+                    ${trace} ${CMAKE_CURRENT_BINARY_DIR}/no_play)
+  hoil_refusal_test(example_trace_bad_byte "hoil-trace: --bytes: 128 is outside the RAM's 0-127" ${trace} ${atari_dir}/play_iwre --bytes 2,128)
+  hoil_refusal_test(example_trace_foreign "hoil-trace: .*trace.csv: line 1: missing column\\(s\\) step, action, reward, lives"
+                    ${trace} ${PROJECT_SOURCE_DIR}/tests/sweep/foreign_trace)
   # A grid of one of those cells still gathers the other into the tree's CSVs.
   add_test(NAME example_sweep_gathers_earlier_grids
            COMMAND ${sweep_arcade} --tasks dodge --algos iwre --gather -- --episodes 2 --pretrain-epochs 1 --eval-every 4096 --eval-episodes 1)

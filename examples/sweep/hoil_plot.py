@@ -41,11 +41,11 @@ class InputError(Exception):
     pass
 
 
-def read_table(path, required, numeric, present):
+def read_table(path, required, numeric, present, made_by="hoil_sweep.py"):
     """Rows of a CSV file as dicts; numeric columns as floats (NaN for an empty cell, which the
     `present` columns may not have)."""
     if not path.is_file():
-        raise InputError(f"{path}: no such file (run hoil_sweep.py first)")
+        raise InputError(f"{path}: no such file (run {made_by} first)")
     with open(path, newline="") as f:
         reader = csv.reader(f)
         header = next(reader, None)
