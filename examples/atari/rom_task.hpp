@@ -57,11 +57,7 @@ public:
   RomTask(std::filesystem::path rom, const std::filesystem::path& expert_policy)
       : rom_(std::move(rom)), console_(rom_), expert_file_(expert_policy) {
     if (expert_policy.empty()) return;
-    rl::PpoSettings settings = atari_ppo_defaults();
-    settings.rollout_steps = 1;
-    settings.minibatch_size = 1;
-    policy_ = std::make_shared<Policy>(std::vector<LearnerView<Env>>(1, LearnerView<Env>(environment())), settings, 0, 1);
-    policy_->load_policy(expert_policy);
+    policy_ = load_ram_policy(*this, expert_policy);
     std::ifstream in(expert_policy, std::ios::binary);
     const std::vector<unsigned char> bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
     expert_md5_ = ::ale::stella::MD5(bytes.data(), static_cast<std::uint32_t>(bytes.size()));
