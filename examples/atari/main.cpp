@@ -144,7 +144,7 @@ int run_play(const Task& task, const AtariOptions& o) {
   nlohmann::json summary = task.describe();
   summary.update({{"algo", "play"},
                   {"policy", std::filesystem::absolute(o.policy).string()},
-                  {"frames", std::min<std::size_t>(o.frames, played.steps.empty() ? 0 : played.steps[0])},
+                  {"frames", std::min(o.frames, played.steps.front())},  // --eval-episodes is at least 1
                   {"seed", o.seed},
                   {"evaluation_seed", seed},
                   {"episodes", o.eval_episodes},

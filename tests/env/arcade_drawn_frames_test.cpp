@@ -56,6 +56,14 @@ using Eager = Environment<ScreenOnlyConsole<Climb>>;
 static_assert(std::same_as<expert_view_source_t<Drawn>, DrawnFrameStack<BuiltinConsole<Climb>>>);
 static_assert(std::same_as<expert_view_source_t<Eager>, StoredView<FrameStack>>);
 static_assert(sizeof(Drawn::state_type) < sizeof(Eager::state_type) / 20, "the drawn state keeps 1 KB of RAMs");
+static_assert(ExpertViewSource<DrawnFrameStack<BuiltinConsole<Climb>>, FrameStack>);
+// A source that names a cache must draw through it: the store would call view(record, cache).
+struct CacheUnused {
+  using record_type = FrameStackSource;
+  using cache_type = DrawnFrames;
+  static FrameStack::value_type view(const record_type&);
+};
+static_assert(!ExpertViewSource<CacheUnused, FrameStack>);
 
 // Both environments under the same random actions: the same stacks at every step, in order from
 // the environment, and from the records.

@@ -15,16 +15,17 @@ namespace hoil {
 // `S::view(record)` makes the O_E observation of `Space` that the record stands for, with no
 // environment at hand (the channel's store has none). A source whose views share parts (the
 // frames of neighbouring stacks) may name a `cache_type` instead: the store keeps one, empties it
-// when it is cleared, and makes views with `S::view(record, cache)`.
+// when it is cleared, and makes views with `S::view(record, cache)`, which such a source must have.
 template <typename S, typename Space>
 concept ExpertViewSource =
     ObservationSpace<Space> && std::copyable<typename S::record_type> &&
-    (requires(const typename S::record_type& record) {
-      { S::view(record) } -> std::convertible_to<typename Space::value_type>;
-    } || requires(const typename S::record_type& record, typename S::cache_type& cache) {
-      { S::view(record, cache) } -> std::convertible_to<typename Space::value_type>;
-      { cache.clear() };
-    });
+    ((!requires { typename S::cache_type; } && requires(const typename S::record_type& record) {
+       { S::view(record) } -> std::convertible_to<typename Space::value_type>;
+     }) ||
+     requires(const typename S::record_type& record, typename S::cache_type& cache) {
+       { S::view(record, cache) } -> std::convertible_to<typename Space::value_type>;
+       { cache.clear() };
+     });
 
 template <ObservationSpace Space>
 struct StoredView {
