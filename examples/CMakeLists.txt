@@ -20,6 +20,8 @@ hoil_example(hoil-expert expert.cpp)
 target_link_libraries(hoil-expert PRIVATE nlohmann_json::nlohmann_json)
 hoil_example_with_mpi(hoil-expert)
 hoil_example(hoil-collect collect.cpp)
+hoil_example(hoil-dagger dagger.cpp)
+target_link_libraries(hoil-dagger PRIVATE nlohmann_json::nlohmann_json)
 hoil_example(hoil-gail gail.cpp)
 target_link_libraries(hoil-gail PRIVATE nlohmann_json::nlohmann_json)
 hoil_example_with_mpi(hoil-gail)
@@ -410,6 +412,57 @@ if(HOIL_BUILD_TESTS)
   hoil_refusal_test(example_trace_bad_byte "hoil-trace: --bytes: 128 is outside the RAM's 0-127" ${trace} ${atari_dir}/play_iwre --bytes 2,128)
   hoil_refusal_test(example_trace_foreign "hoil-trace: .*trace.csv: line 1: missing column\\(s\\) step, action, reward, lives"
                     ${trace} ${PROJECT_SOURCE_DIR}/tests/sweep/foreign_trace)
+  # DAgger with the brief expert as the teacher: on the full view the student reaches the expert
+  # (within 3 of its return; cloning alone, iteration 0, is about 15 below, a random policy about
+  # 30), and every iteration's labelled steps join the aggregate.
+  add_test(NAME example_dagger_reacher
+           COMMAND hoil-dagger --task Reacher --policy ${expert_dir}/policy --view full --iterations 4
+                   --steps-per-iteration 2000 --epochs 10 --eval-episodes 5 --out ${expert_dir}/dagger)
+  set_tests_properties(example_dagger_reacher PROPERTIES FIXTURES_REQUIRED reacher_expert FIXTURES_SETUP reacher_dagger)
+  add_test(NAME example_dagger_reacher_outputs
+           COMMAND /usr/bin/python3 -c "import csv, json, sys; s = json.load(open(sys.argv[1] + '/summary.json')); rows = list(csv.DictReader(open(sys.argv[1] + '/metrics.csv'))); print('expert', s['expert_return_mean'], 'student', [float(r['eval_return_mean']) for r in rows]); sys.exit(0 if len(rows) == 5 and [int(r['pairs']) for r in rows] == [2000 * (k + 1) for k in range(5)] and s['pairs'] == 10000 and s['view_size'] == 11 and abs(s['final_return_mean'] - float(rows[-1]['eval_return_mean'])) < 0.01 and s['final_return_mean'] >= s['expert_return_mean'] - 3 else 1)"
+                   ${expert_dir}/dagger)
+  set_tests_properties(example_dagger_reacher_outputs PROPERTIES FIXTURES_REQUIRED reacher_dagger)
+  # A policy of another task's network is refused before the output folder exists.
+  add_test(NAME example_dagger_foreign_policy
+           COMMAND ${CMAKE_COMMAND} -DPROGRAM=$<TARGET_FILE:hoil-dagger> -DOUT=${expert_dir}/dagger_foreign
+                   "-DARGS=--task;Swimmer;--policy;${expert_dir}/policy"
+                   -P ${CMAKE_CURRENT_SOURCE_DIR}/refused_without_output.cmake)
+  set_tests_properties(example_dagger_foreign_policy PROPERTIES FIXTURES_REQUIRED reacher_expert
+                       PASS_REGULAR_EXPRESSION "saved from another architecture")
+  hoil_refusal_test(example_dagger_unknown_view "--view: sideways not in"
+                    hoil-dagger --task Reacher --policy ${expert_dir}/policy --view sideways --out ${expert_dir}/unused)
+  hoil_refusal_test(example_dagger_task_without_policy "hoil-dagger: --task needs --policy"
+                    hoil-dagger --task Reacher --out ${expert_dir}/unused)
+  hoil_refusal_test(example_dagger_task_and_game "hoil-dagger: give one of --task and --game"
+                    hoil-dagger --task Reacher --game dodge --out ${expert_dir}/unused)
+  hoil_refusal_test(example_dagger_game_screen_view "hoil-dagger: --view expert: on a game the student acts on the RAM"
+                    hoil-dagger --game dodge --view expert --out ${expert_dir}/unused)
+  # On a game, the scripted expert teaches pi_2's RAM policy: after 6 iterations it has scored
+  # at least 10 times a random player's 0.3 on bricks, and hoil-atari plays its policy file to the
+  # same final score on the same games.
+  set(dagger_bricks ${CMAKE_CURRENT_BINARY_DIR}/example_dagger_bricks)
+  add_test(NAME example_dagger_bricks
+           COMMAND hoil-dagger --game bricks --iterations 6 --steps-per-iteration 4000 --eval-episodes 3 --out ${dagger_bricks})
+  set_tests_properties(example_dagger_bricks PROPERTIES FIXTURES_SETUP dagger_bricks)
+  add_test(NAME example_dagger_bricks_play
+           COMMAND hoil-atari --game bricks --algo play --policy ${dagger_bricks}/policy --eval-episodes 3 --out ${dagger_bricks}/play)
+  set_tests_properties(example_dagger_bricks_play PROPERTIES FIXTURES_REQUIRED dagger_bricks FIXTURES_SETUP dagger_bricks_play)
+  add_test(NAME example_dagger_bricks_outputs
+           COMMAND /usr/bin/python3 -c "import json, sys; s = json.load(open(sys.argv[1] + '/summary.json')); p = json.load(open(sys.argv[1] + '/play/summary.json')); print('dagger', s['final_return_mean'], 'best', s['best_return_mean'], 'play', p['score_mean'], 'expert', s['expert_return_mean'], p['expert_score_mean']); sys.exit(0 if s['best_return_mean'] >= 3 and p['score_mean'] == s['final_return_mean'] and p['expert_score_mean'] == s['expert_return_mean'] and s['view_size'] == 128 and s['pairs'] == 28000 else 1)"
+                   ${dagger_bricks})
+  set_tests_properties(example_dagger_bricks_outputs PROPERTIES FIXTURES_REQUIRED dagger_bricks_play)
+  # The figure and table of hoil-dagger's runs (example_dagger_reacher's); a folder without a
+  # run and a summary of another program are refused.
+  set(dagger_plot ${HOIL_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/sweep/hoil_dagger_plot.py)
+  add_test(NAME example_dagger_plot COMMAND ${dagger_plot} ${expert_dir}/dagger --out ${CMAKE_CURRENT_BINARY_DIR}/example_dagger_plot/dagger.png)
+  set_tests_properties(example_dagger_plot PROPERTIES FIXTURES_REQUIRED reacher_dagger
+                       PASS_REGULAR_EXPRESSION "\\| full observation \\| 1 \\| -[0-9.]+ \\| -[0-9.]+ \\| n/a \\|.*wrote .*example_dagger_plot/dagger.png")
+  hoil_refusal_test(example_dagger_plot_missing "hoil-dagger-plot: .*no_dagger/summary.json: no such file \\(run hoil-dagger"
+                    ${dagger_plot} ${CMAKE_CURRENT_BINARY_DIR}/no_dagger --out ${CMAKE_CURRENT_BINARY_DIR}/unused.png)
+  hoil_refusal_test(example_dagger_plot_foreign "hoil-dagger-plot: .*summary.json: missing field\\(s\\) view, expert_return_mean"
+                    ${dagger_plot} ${expert_dir} --out ${CMAKE_CURRENT_BINARY_DIR}/unused.png)
+  set_tests_properties(example_dagger_plot_foreign example_dagger_plot_foreign_status PROPERTIES FIXTURES_REQUIRED reacher_expert)
   # A grid of one of those cells still gathers the other into the tree's CSVs.
   add_test(NAME example_sweep_gathers_earlier_grids
            COMMAND ${sweep_arcade} --tasks dodge --algos iwre --gather -- --episodes 2 --pretrain-epochs 1 --eval-every 4096 --eval-episodes 1)
