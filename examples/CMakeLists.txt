@@ -426,10 +426,14 @@ if(HOIL_BUILD_TESTS)
   # A policy of another task's network is refused before the output folder exists.
   add_test(NAME example_dagger_foreign_policy
            COMMAND ${CMAKE_COMMAND} -DPROGRAM=$<TARGET_FILE:hoil-dagger> -DOUT=${expert_dir}/dagger_foreign
-                   "-DARGS=--task;Swimmer;--policy;${expert_dir}/policy"
+                   "-DARGS=--task;Swimmer;--policy;${expert_dir}/policy" "-DEXPECT=saved from another architecture"
                    -P ${CMAKE_CURRENT_SOURCE_DIR}/refused_without_output.cmake)
-  set_tests_properties(example_dagger_foreign_policy PROPERTIES FIXTURES_REQUIRED reacher_expert
-                       PASS_REGULAR_EXPRESSION "saved from another architecture")
+  set_tests_properties(example_dagger_foreign_policy PROPERTIES FIXTURES_REQUIRED reacher_expert)
+  # So is a run whose labelled pairs would not fit in memory.
+  add_test(NAME example_dagger_too_large
+           COMMAND ${CMAKE_COMMAND} -DPROGRAM=$<TARGET_FILE:hoil-dagger> -DOUT=${expert_dir}/dagger_too_large
+                   "-DARGS=--game;dodge;--iterations;1000000000;--steps-per-iteration;1000000000" "-DEXPECT=would keep .* GB\\); the machine has"
+                   -P ${CMAKE_CURRENT_SOURCE_DIR}/refused_without_output.cmake)
   hoil_refusal_test(example_dagger_unknown_view "--view: sideways not in"
                     hoil-dagger --task Reacher --policy ${expert_dir}/policy --view sideways --out ${expert_dir}/unused)
   hoil_refusal_test(example_dagger_task_without_policy "hoil-dagger: --task needs --policy"
@@ -438,8 +442,8 @@ if(HOIL_BUILD_TESTS)
                     hoil-dagger --task Reacher --game dodge --out ${expert_dir}/unused)
   hoil_refusal_test(example_dagger_game_screen_view "hoil-dagger: --view expert: on a game the student acts on the RAM"
                     hoil-dagger --game dodge --view expert --out ${expert_dir}/unused)
-  # On a game, the scripted expert teaches pi_2's RAM policy: after 6 iterations it has scored
-  # at least 10 times a random player's 0.3 on bricks, and hoil-atari plays its policy file to the
+  # On a game, the scripted expert teaches pi_2's RAM policy: after 6 iterations it scores at
+  # least 10 times a random player's 0.3 on bricks, and hoil-atari plays its policy file to the
   # same final score on the same games.
   set(dagger_bricks ${CMAKE_CURRENT_BINARY_DIR}/example_dagger_bricks)
   add_test(NAME example_dagger_bricks
@@ -449,7 +453,7 @@ if(HOIL_BUILD_TESTS)
            COMMAND hoil-atari --game bricks --algo play --policy ${dagger_bricks}/policy --eval-episodes 3 --out ${dagger_bricks}/play)
   set_tests_properties(example_dagger_bricks_play PROPERTIES FIXTURES_REQUIRED dagger_bricks FIXTURES_SETUP dagger_bricks_play)
   add_test(NAME example_dagger_bricks_outputs
-           COMMAND /usr/bin/python3 -c "import json, sys; s = json.load(open(sys.argv[1] + '/summary.json')); p = json.load(open(sys.argv[1] + '/play/summary.json')); print('dagger', s['final_return_mean'], 'best', s['best_return_mean'], 'play', p['score_mean'], 'expert', s['expert_return_mean'], p['expert_score_mean']); sys.exit(0 if s['best_return_mean'] >= 3 and p['score_mean'] == s['final_return_mean'] and p['expert_score_mean'] == s['expert_return_mean'] and s['view_size'] == 128 and s['pairs'] == 28000 else 1)"
+           COMMAND /usr/bin/python3 -c "import json, sys; s = json.load(open(sys.argv[1] + '/summary.json')); p = json.load(open(sys.argv[1] + '/play/summary.json')); print('dagger', s['final_return_mean'], 'best', s['best_return_mean'], 'play', p['score_mean'], 'expert', s['expert_return_mean'], p['expert_score_mean']); sys.exit(0 if s['final_return_mean'] >= 3 and p['score_mean'] == s['final_return_mean'] and p['expert_score_mean'] == s['expert_return_mean'] and s['view_size'] == 128 and s['pairs'] == 28000 else 1)"
                    ${dagger_bricks})
   set_tests_properties(example_dagger_bricks_outputs PROPERTIES FIXTURES_REQUIRED dagger_bricks_play)
   # The figure and table of hoil-dagger's runs (example_dagger_reacher's); a folder without a

@@ -16,7 +16,8 @@
 // with the teacher's action, adds the pairs to all the earlier ones and trains the student on the
 // whole aggregate for --epochs passes (behaviour_cloning.hpp: mean squared error of a Gaussian's
 // mean, as LBC's updates on MuJoCo; cross-entropy of a game's action). After each iteration the
-// student is evaluated on the episodes (whole games) that every run with this seed is evaluated on.
+// student is evaluated, with the expert beside it: on a task on the episodes hoil-expert evaluates
+// with this seed, on a game on the whole games that every hoil-atari run with this seed plays.
 // Writes DIR/metrics.csv (iteration, pairs, loss, eval_return_mean, eval_return_std,
 // wall_seconds), DIR/summary.json (with the expert's return on the same episodes) and
 // DIR/policy (the last student, readable by the learners' policy loaders and hoil-atari --algo play).
@@ -25,6 +26,7 @@
 
 #include <chrono>
 #include <cstdio>
+#include <exception>
 #include <filesystem>
 #include <fstream>
 #include <string>
@@ -38,6 +40,7 @@
 #include "atari/atari_ppo.hpp"
 #include "atari/play.hpp"
 #include "atari/tasks.hpp"
+#include "memory_limit.hpp"
 #include "ppo_defaults.hpp"
 #include "training_loop.hpp"
 
@@ -92,6 +95,15 @@ DaggerResult train_dagger(Student& student, Env env, const Options& o, Label&& l
   using Input = typename Student::Input;
   constexpr std::size_t features = Student::features;
   constexpr std::size_t action_rows = std::remove_cvref_t<decltype(std::declval<Student&>().head())>::action_rows;
+  // The aggregate keeps every pair as floats; a run whose pairs would not fit is refused before
+  // anything is written.
+  const double pairs = double(o.iterations + 1) * double(o.steps_per_iteration);
+  const double bytes = pairs * double(features + action_rows) * sizeof(float), limit = hoil::examples::data_memory_limit(0);
+  if (!(bytes <= limit)) {
+    throw hoil::invalid_argument(hoil::detail::concat("--iterations ", o.iterations, " and --steps-per-iteration ",
+                                                      o.steps_per_iteration, " would keep ", pairs, " pairs (", bytes / 1e9,
+                                                      " GB); the machine has ", limit / 1e9, " GB available"));
+  }
   hoil::process::BehaviourCloning<Student> cloning({}, hoil::Rng::derive(o.seed, 2).next());
   Aggregate<Input, typename Student::T, features, action_rows> aggregate;
   std::filesystem::create_directories(o.out);
@@ -169,7 +181,9 @@ int run_task(const Options& o, const std::string& command_line) {
   ex::ExpertAgent<Task> expert(std::vector<hoil::FullView<Base>>(1), settings, 0, 1);
   expert.load_policy(o.policy);  // before anything is written: a foreign file leaves DIR alone
   Student student(std::vector<View>(1), settings, hoil::Rng::derive(o.seed, 1).next(), 1);
-  const std::uint64_t eval_seed = 1'000'000 + o.seed;  // as hoil-expert and hoil-mujoco evaluate
+  // hoil-expert's evaluation episodes, so that the expert's return is the one it reported
+  // (hoil-mujoco's learners are evaluated on a fixed set, from 2'000'000).
+  const std::uint64_t eval_seed = 1'000'000 + o.seed;
   const ex::Statistics expert_return = ex::statistics(expert.evaluate(hoil::FullView<Base>{}, o.eval_episodes, eval_seed));
   std::printf("dagger: %s, student on the %s view (%zu features), expert %s: %.1f +- %.1f\n",
               std::string(Task::name).c_str(), o.view.c_str(), features, o.policy.c_str(), expert_return.mean,
@@ -249,7 +263,7 @@ int main(int argc, char** argv) {
       if (o.view == "learner") return run_task<Task, hoil::LearnerSide>(o, command_line);
       return run_task<Task, hoil::FullSide>(o, command_line);
     });
-  } catch (const hoil::error& e) {
+  } catch (const std::exception& e) {  // hoil::error, and a file system's refusal of --out
     std::fprintf(stderr, "hoil-dagger: %s\n", e.what());
     return 2;
   }

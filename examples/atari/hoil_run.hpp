@@ -33,6 +33,7 @@
 #include <hoil/process/cloned_policy.hpp>
 #include <hoil/process/hoil_data.hpp>
 
+#include "../memory_limit.hpp"
 #include "../pipeline.hpp"
 #include "atari_ppo.hpp"
 #include "options.hpp"
@@ -40,22 +41,6 @@
 #include "tasks.hpp"
 
 namespace hoil::examples {
-
-// What the demonstrations and the initial data may take in memory, in bytes: `gigabytes` when
-// positive (--data-memory), else what the machine has available now (Linux's MemAvailable;
-// unlimited where that cannot be read). A frame stack is 28 KB as bytes and 113 KB as floats, so
-// a few hundred long lives fill the machine; past the limit the run stops with a message instead
-// of being killed by the kernel.
-inline double data_memory_limit(double gigabytes) {
-  if (gigabytes > 0) return gigabytes * 1e9;
-  std::ifstream meminfo("/proc/meminfo");
-  std::string key, unit;
-  double kilobytes = 0;
-  while (meminfo >> key >> kilobytes >> unit) {
-    if (key == "MemAvailable:") return kilobytes * 1024;
-  }
-  return std::numeric_limits<double>::infinity();
-}
 
 // The bytes recorded data take until their matrices are built: the views as bytes, then as floats.
 struct DataMemory {
