@@ -33,13 +33,11 @@ struct Options {
 template <typename Task>
 int collect(const Options& o, const std::string& command_line) {
   using Env = hoil::mujoco::Environment<Task>;
-  hoil::examples::ExpertAgent<Task> agent(std::vector<hoil::FullView<Env>>(1), hoil::examples::ppo_defaults(Task::name),
-                                          0, 1);
-  agent.load_policy(o.policy);
+  const auto agent = hoil::examples::load_expert<Task>(o.policy);
   hoil::Rng action_rng = hoil::Rng::derive(o.seed, 1);
   std::vector<double> returns;
   const hoil::data::Dataset dataset = hoil::examples::record_episodes<Task>(
-      [&](const Env& env) { return agent.act(env.full_view(env.state()), !o.stochastic, action_rng); }, o.episodes,
+      [&](const Env& env) { return agent->act(env.full_view(env.state()), !o.stochastic, action_rng); }, o.episodes,
       o.seed, "PPO expert from " + o.policy.string() + (o.stochastic ? " (sampled)" : " (deterministic)"), command_line,
       returns);
   if (o.out.has_parent_path()) std::filesystem::create_directories(o.out.parent_path());

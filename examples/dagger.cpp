@@ -113,9 +113,9 @@ DaggerResult train_dagger(Student& student, Env env, const Options& o, Label&& l
   env.reset(resets.next());
   const auto start = std::chrono::steady_clock::now();
   DaggerResult result;
+  hoil::Matrix<Input> fresh(Eigen::Index(features), Eigen::Index(o.steps_per_iteration));  // the rollout's, for the normaliser
   for (std::size_t iteration = 0; iteration <= o.iterations; ++iteration) {
     // One rollout of the teacher (iteration 0) or of the student, every state labelled by the teacher.
-    hoil::Matrix<Input> fresh(Eigen::Index(features), Eigen::Index(o.steps_per_iteration));
     for (std::size_t t = 0; t < o.steps_per_iteration; ++t) {
       const auto action = label(std::as_const(env));
       const auto& observation = observe(std::as_const(env));
@@ -177,20 +177,17 @@ int run_task(const Options& o, const std::string& command_line) {
   using Student = hoil::rl::Ppo<View, hoil::nn::Mlp<float, hoil::nn::Tanh, features, 64, 64, actions>,
                                 hoil::nn::Mlp<float, hoil::nn::Tanh, features, 64, 64, 1>,
                                 hoil::rl::GaussianHead<float, actions>>;
-  const hoil::rl::PpoSettings settings = ex::ppo_defaults(Task::name);
-  ex::ExpertAgent<Task> expert(std::vector<hoil::FullView<Base>>(1), settings, 0, 1);
-  expert.load_policy(o.policy);  // before anything is written: a foreign file leaves DIR alone
-  Student student(std::vector<View>(1), settings, hoil::Rng::derive(o.seed, 1).next(), 1);
-  // hoil-expert's evaluation episodes, so that the expert's return is the one it reported
-  // (hoil-mujoco's learners are evaluated on a fixed set, from 2'000'000).
-  const std::uint64_t eval_seed = 1'000'000 + o.seed;
-  const ex::Statistics expert_return = ex::statistics(expert.evaluate(hoil::FullView<Base>{}, o.eval_episodes, eval_seed));
+  const auto expert = ex::load_expert<Task>(o.policy);  // before anything is written: a foreign file leaves DIR alone
+  Student student(std::vector<View>(1), ex::ppo_defaults(Task::name), hoil::Rng::derive(o.seed, 1).next(), 1);
+  // hoil-expert's evaluation episodes, so that the expert's return is the one it reported.
+  const std::uint64_t eval_seed = ex::evaluation_seed(o.seed);
+  const ex::Statistics expert_return = ex::statistics(expert->evaluate(hoil::FullView<Base>{}, o.eval_episodes, eval_seed));
   std::printf("dagger: %s, student on the %s view (%zu features), expert %s: %.1f +- %.1f\n",
               std::string(Task::name).c_str(), o.view.c_str(), features, o.policy.c_str(), expert_return.mean,
               expert_return.std);
   hoil::Rng unused(0);
   const DaggerResult r = train_dagger(
-      student, Base{}, o, [&](const Base& env) { return expert.act(env.full_view(env.state()), true, unused); },
+      student, Base{}, o, [&](const Base& env) { return expert->act(env.full_view(env.state()), true, unused); },
       [](const Base& env) { return Side::observe(env); },
       [&] { return student.evaluate(View{}, o.eval_episodes, eval_seed); });
   write_summary(o, r, expert_return, Task::name, features, {{"policy", o.policy.string()}}, command_line);
@@ -206,18 +203,16 @@ int run_game(const Options& o, const std::string& command_line) {
   using Task = ex::BuiltinTask<Game>;
   using View = hoil::LearnerView<typename Task::Env>;
   const Task task;
-  hoil::rl::PpoSettings settings = ex::atari_ppo_defaults();
-  settings.rollout_steps = settings.minibatch_size = 1;  // the student only acts; it never runs PPO
-  ex::RamPpo<Task> student(std::vector<View>(1, View(task.environment())), settings, hoil::Rng::derive(o.seed, 1).next(), 1);
+  const auto student = ex::ram_policy(task, hoil::Rng::derive(o.seed, 1).next());
   const std::uint64_t eval_seed = ex::evaluation_seed(o.seed);
   const ex::Statistics expert_score = ex::statistics(ex::play_expert(task, o.eval_episodes, eval_seed).scores);
   std::printf("dagger: %s, student on the RAM (%zu bytes), the scripted expert as teacher (expert %.1f +- %.1f)\n",
               task.name().c_str(), hoil::arcade::ram_size, expert_score.mean, expert_score.std);
   auto teacher = task.expert(hoil::Rng::derive(o.seed, 4).next(), 0.0);
   const DaggerResult r = train_dagger(
-      student, task.environment(), o, [&](const typename Task::Env& env) { return teacher.act(env.state().ram); },
+      *student, task.environment(), o, [&](const typename Task::Env& env) { return teacher.act(env.state().ram); },
       [](const typename Task::Env& env) -> const auto& { return env.learner_view(env.state()); },
-      [&] { return student.evaluate(View(task.whole_games()), o.eval_episodes, eval_seed); });
+      [&] { return student->evaluate(View(task.whole_games()), o.eval_episodes, eval_seed); });
   write_summary(o, r, expert_score, task.name(), hoil::arcade::ram_size, {{"scripted_expert_epsilon", 0.0}}, command_line);
   return 0;
 }

@@ -51,7 +51,7 @@ TrainingResult train_expert(const ExpertRun& o) {
   std::printf("expert: PPO on %s (full observation %zu, actions %zu), %llu steps, seed %llu, %zu copies\n",
               std::string(Task::name).c_str(), n, a, static_cast<unsigned long long>(o.steps),
               static_cast<unsigned long long>(o.seed), o.copies);
-  const Evaluations evaluations{.every = o.eval_every, .episodes = o.eval_episodes, .seed = 1'000'000 + o.seed};
+  const Evaluations evaluations{.every = o.eval_every, .episodes = o.eval_episodes, .seed = evaluation_seed(o.seed)};
   // What the results depend on (threads do not), for the checkpoint and the summary.
   nlohmann::json run_settings = {{"task", Task::name},
                                  {"steps", o.steps},

@@ -59,7 +59,7 @@ TrainingResult train_gail(const GailRun& o, const Matrix<float>& positives) {
   auto& agent = learner.agent();
   std::filesystem::create_directories(o.out);
   double mean_reward = std::nan("");
-  const Evaluations evaluations{.every = o.eval_every, .episodes = o.eval_episodes, .seed = 1'000'000 + o.seed};
+  const Evaluations evaluations{.every = o.eval_every, .episodes = o.eval_episodes, .seed = evaluation_seed(o.seed)};
   nlohmann::json run_settings = {{"task", Task::name},
                                  {"view", o.view},
                                  {"steps", o.steps},

@@ -5,7 +5,10 @@
 // Per-task changes say where they come from.
 #pragma once
 
+#include <filesystem>
+#include <memory>
 #include <string_view>
+#include <vector>
 
 #include <hoil/core/single_view.hpp>
 #include <hoil/env/mujoco/environment.hpp>
@@ -45,5 +48,14 @@ using ExpertAgent = rl::Ppo<FullView<mujoco::Environment<Task>>,
                             nn::Mlp<float, nn::Tanh, Task::observation_size, 64, 64, Task::action_size>,
                             nn::Mlp<float, nn::Tanh, Task::observation_size, 64, 64, 1>,
                             rl::GaussianHead<float, Task::action_size>>;
+
+// A trained expert (hoil-expert's DIR/policy), to act with; a file of another network is refused.
+template <typename Task>
+std::unique_ptr<ExpertAgent<Task>> load_expert(const std::filesystem::path& path) {
+  auto expert = std::make_unique<ExpertAgent<Task>>(std::vector<FullView<mujoco::Environment<Task>>>(1),
+                                                    ppo_defaults(Task::name), 0, 1);
+  expert->load_policy(path);
+  return expert;
+}
 
 }  // namespace hoil::examples

@@ -49,6 +49,10 @@ inline Statistics statistics(const std::vector<double>& x) {
   return s;
 }
 
+// The episodes a run with `seed` is evaluated on are seeded from this: hoil-expert's, hoil-gail's,
+// hoil-dagger's and every hoil-atari run's (hoil-mujoco's learners share one set, from 2'000'000).
+[[nodiscard]] inline std::uint64_t evaluation_seed(std::uint64_t seed) noexcept { return 1'000'000 + seed; }
+
 struct Evaluations {
   std::uint64_t every = 50'000;  // environment steps between evaluations
   std::size_t episodes = 10;

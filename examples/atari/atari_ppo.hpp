@@ -37,15 +37,22 @@ inline rl::PpoSettings atari_ppo_defaults() {
   return s;
 }
 
-// A RAM policy read from a policy file (DIR/policy or DIR/policy_final of a ppo or HOIL run: pi_2
-// is a RamPpo's policy), to act with; a file of another architecture is refused.
+// A RAM policy that only acts (and learns by supervision, as hoil-dagger's student): one copy of
+// the game, no PPO rollout; its networks are initialised from `seed`.
 template <typename Task>
-std::unique_ptr<RamPpo<Task>> load_ram_policy(const Task& task, const std::filesystem::path& path) {
+std::unique_ptr<RamPpo<Task>> ram_policy(const Task& task, std::uint64_t seed) {
   rl::PpoSettings settings = atari_ppo_defaults();
   settings.rollout_steps = 1;
   settings.minibatch_size = 1;
   using View = LearnerView<typename Task::Env>;
-  auto policy = std::make_unique<RamPpo<Task>>(std::vector<View>(1, View(task.environment())), settings, 0, 1);
+  return std::make_unique<RamPpo<Task>>(std::vector<View>(1, View(task.environment())), settings, seed, 1);
+}
+
+// A RAM policy read from a policy file (DIR/policy or DIR/policy_final of a ppo or HOIL run: pi_2
+// is a RamPpo's policy), to act with; a file of another architecture is refused.
+template <typename Task>
+std::unique_ptr<RamPpo<Task>> load_ram_policy(const Task& task, const std::filesystem::path& path) {
+  auto policy = ram_policy(task, 0);
   policy->load_policy(path);
   return policy;
 }

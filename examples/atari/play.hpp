@@ -26,9 +26,6 @@ struct Played {
   std::vector<std::size_t> steps;
 };
 
-// The games a learner's evaluations play (rl::episode_returns with this seed) in a run with `seed`.
-[[nodiscard]] inline std::uint64_t evaluation_seed(std::uint64_t seed) noexcept { return 1'000'000 + seed; }
-
 // What play() calls after each step unless told otherwise: nothing.
 struct IgnoreSteps {
   void operator()(std::size_t, const auto&, int, const StepResult&) const noexcept {}

@@ -106,8 +106,7 @@ Prepared prepare(const MujocoOptions& o) {
                         .eval_every = o.eval_every, .eval_episodes = o.eval_episodes, .normalize_rewards = {},
                         .checkpoint = cached_step_checkpoints(o, expert_dir), .out = expert_dir});
   }
-  ExpertAgent<Task> expert(std::vector<FullView<Env>>(1), ppo_defaults(Task::name), 0, 1);
-  expert.load_policy(expert_dir / "policy");
+  const auto expert = load_expert<Task>(expert_dir / "policy");
 
   // The demonstrations.
   if (!std::filesystem::exists(demos_path)) {
@@ -115,7 +114,7 @@ Prepared prepare(const MujocoOptions& o) {
     Rng unused(0);
     std::vector<double> returns;
     const data::Dataset demos = record_episodes<Task>(
-        [&](const Env& env) { return expert.act(env.full_view(env.state()), true, unused); }, o.episodes,
+        [&](const Env& env) { return expert->act(env.full_view(env.state()), true, unused); }, o.episodes,
         Rng::derive(o.data_seed, 1).next(), "PPO expert (deterministic)", o.command_line, returns);
     data::write_dataset(demos_path, demos);
   }
