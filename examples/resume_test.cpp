@@ -5,6 +5,10 @@
 // exits with 130 and resumes the same way. A fresh run into a folder holding a checkpoint, and a
 // resume with other settings, are refused.
 //
+// The moments are drawn within 300 ms of a new checkpoint. On a machine fast enough to finish the
+// run before a kill lands, the kills are drawn again, from the start, within a quarter of that
+// (down to 0.3 ms): a kill that comes too late tests nothing, and is not a failure of resuming.
+//
 //   hoil_test_resume WORKDIR PROGRAM ARGS...     (the test adds --out DIR or --resume DIR)
 #include <sys/stat.h>
 #include <sys/wait.h>
@@ -12,6 +16,7 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <cstdint>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -35,6 +40,7 @@ std::vector<std::string> base_command;
 pid_t spawn(const std::vector<std::string>& extra, const fs::path& log) {
   std::vector<std::string> words = base_command;
   words.insert(words.end(), extra.begin(), extra.end());
+  std::fflush(nullptr);  // or the child's freopen writes what this process has buffered again
   const pid_t pid = fork();
   if (pid == 0) {
     std::FILE* out = std::freopen(log.c_str(), "a", stdout);
@@ -48,11 +54,12 @@ pid_t spawn(const std::vector<std::string>& extra, const fs::path& log) {
   return pid;
 }
 
+int exit_code(int status) { return WIFSIGNALED(status) ? 128 + WTERMSIG(status) : WEXITSTATUS(status); }
+
 int wait_exit(pid_t pid) {
   int status = 0;
   waitpid(pid, &status, 0);
-  if (WIFSIGNALED(status)) return 128 + WTERMSIG(status);
-  return WEXITSTATUS(status);
+  return exit_code(status);
 }
 
 int run(const std::vector<std::string>& extra, const fs::path& log) { return wait_exit(spawn(extra, log)); }
@@ -63,13 +70,21 @@ ino_t checkpoint_inode(const fs::path& dir) {
   return stat((dir / "checkpoint").c_str(), &info) == 0 ? info.st_ino : 0;
 }
 
-// Waits until the checkpoint is a newer file than `seen` (or the process ended); true if it is.
-bool wait_for_new_checkpoint(const fs::path& dir, ino_t seen, pid_t pid) {
+constexpr int still_running = -1;
+
+// Waits until the checkpoint is a newer file than `seen`: true. False if the process ended first
+// (its exit code in `code`) or has written none for 5 minutes (`code` is still_running).
+bool wait_for_new_checkpoint(const fs::path& dir, ino_t seen, pid_t pid, int& code) {
   const auto deadline = Clock::now() + std::chrono::minutes(5);
+  code = still_running;
   while (Clock::now() < deadline) {
     const ino_t now = checkpoint_inode(dir);
     if (now != 0 && now != seen) return true;
-    if (waitpid(pid, nullptr, WNOHANG) == pid) return false;
+    int status = 0;
+    if (waitpid(pid, &status, WNOHANG) == pid) {
+      code = exit_code(status);
+      return false;
+    }
     std::this_thread::sleep_for(std::chrono::milliseconds(2));
   }
   return false;
@@ -108,6 +123,39 @@ void check_same_results(const fs::path& reference, const fs::path& resumed, cons
 
 bool log_contains(const fs::path& log, const std::string& text) { return read(log).find(text) != std::string::npos; }
 
+enum class KillOutcome { landed, too_late, failed };
+
+// A run into `killed`, killed twice with SIGKILL, each time within `max_delay_us` (drawn from
+// `rng`) of a new checkpoint, and resumed each time. too_late: the run ended, or had finished
+// its work and removed its checkpoint, before a kill landed. failed: a check failed.
+KillOutcome kill_twice_and_resume(const fs::path& killed, const fs::path& log, hoil::Rng& rng,
+                                  std::uint64_t max_delay_us) {
+  fs::remove_all(killed);
+  pid_t pid = spawn({"--out", killed.string()}, log);
+  for (int kill_round = 0; kill_round < 2; ++kill_round) {
+    int code = 0;
+    if (!wait_for_new_checkpoint(killed, checkpoint_inode(killed), pid, code)) {
+      if (code == 0) return KillOutcome::too_late;
+      if (code == still_running) kill(pid, SIGKILL), wait_exit(pid);
+      HOIL_CHECK_MSG(false, "the run " + (code == still_running ? std::string("wrote no checkpoint for 5 minutes")
+                                                                : "ended with exit code " + std::to_string(code)) +
+                                " before writing a checkpoint; see " + log.string());
+      return KillOutcome::failed;
+    }
+    std::this_thread::sleep_for(std::chrono::microseconds(rng.below(max_delay_us)));
+    kill(pid, SIGKILL);
+    code = wait_exit(pid);
+    if (code == 0) return KillOutcome::too_late;
+    HOIL_CHECK_MSG(code == 128 + SIGKILL, "the killed run ended with exit code " + std::to_string(code) + "; see " + log.string());
+    if (code != 128 + SIGKILL) return KillOutcome::failed;
+    if (!fs::exists(killed / "checkpoint")) return KillOutcome::too_late;
+    pid = spawn({"--resume", killed.string()}, log);
+  }
+  const int code = wait_exit(pid);
+  HOIL_CHECK_MSG(code == 0, "the resumed run ended with exit code " + std::to_string(code) + "; see " + log.string());
+  return code == 0 ? KillOutcome::landed : KillOutcome::failed;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -125,23 +173,24 @@ int main(int argc, char** argv) {
     // Killed twice, each time at a moment drawn from the seed after a new checkpoint appeared.
     const fs::path killed = work / "killed";
     hoil::Rng rng(20261213);
-    pid_t pid = spawn({"--out", killed.string()}, log);
-    for (int kill_round = 0; kill_round < 2; ++kill_round) {
-      const bool checkpointed = wait_for_new_checkpoint(killed, checkpoint_inode(killed), pid);
-      HOIL_CHECK_MSG(checkpointed, "the run ended or stalled before writing a checkpoint");
-      if (!checkpointed) return;
-      std::this_thread::sleep_for(std::chrono::microseconds(rng.below(300'000)));
-      kill(pid, SIGKILL);
-      HOIL_CHECK(wait_exit(pid) == 128 + SIGKILL);
-      pid = spawn({"--resume", killed.string()}, log);
+    std::uint64_t max_delay_us = 300'000;
+    KillOutcome outcome = kill_twice_and_resume(killed, log, rng, max_delay_us);
+    while (outcome == KillOutcome::too_late && max_delay_us > 1000) {
+      max_delay_us /= 4;
+      std::printf("resume: the run finished before a kill landed; again, with kills within %.1f ms of a checkpoint\n",
+                  double(max_delay_us) / 1000.0);
+      outcome = kill_twice_and_resume(killed, log, rng, max_delay_us);
     }
-    HOIL_CHECK_MSG(wait_exit(pid) == 0, "the resumed run failed; see " + log.string());
-    check_same_results(reference, killed, "killed twice and resumed");
+    HOIL_CHECK_MSG(outcome != KillOutcome::too_late,
+                   "no kill landed, even within " + std::to_string(max_delay_us) +
+                       " us of a checkpoint: the run finishes too soon after its checkpoints; give the test a longer run");
+    if (outcome == KillOutcome::landed) check_same_results(reference, killed, "killed twice and resumed");
 
     // SIGINT: the run writes a checkpoint, says how to continue, and exits with 130.
     const fs::path interrupted = work / "interrupted";
-    pid = spawn({"--out", interrupted.string()}, log);
-    HOIL_CHECK(wait_for_new_checkpoint(interrupted, 0, pid));
+    pid_t pid = spawn({"--out", interrupted.string()}, log);
+    int code = 0;
+    HOIL_CHECK(wait_for_new_checkpoint(interrupted, 0, pid, code));
     kill(pid, SIGINT);
     HOIL_CHECK_MSG(wait_exit(pid) == 130, "a run stopped by SIGINT should exit with 130");
     HOIL_CHECK(log_contains(log, "continue with the same command and --resume"));
