@@ -54,4 +54,4 @@ target_link_libraries(hoil_header_units PRIVATE hoil::hoil $<TARGET_NAME_IF_EXIS
                       $<TARGET_NAME_IF_EXISTS:hoil::mpi>)
 target_compile_options(hoil_header_units PRIVATE ${HOIL_WARNINGS})
 add_test(NAME headers_compile_alone
-         COMMAND ${CMAKE_COMMAND} --build ${PROJECT_BINARY_DIR} --target hoil_header_units)
+         COMMAND ${CMAKE_COMMAND} --build ${PROJECT_BINARY_DIR} --target hoil_header_units --parallel 2)
