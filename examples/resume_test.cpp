@@ -190,7 +190,12 @@ int main(int argc, char** argv) {
     const fs::path interrupted = work / "interrupted";
     pid_t pid = spawn({"--out", interrupted.string()}, log);
     int code = 0;
-    HOIL_CHECK(wait_for_new_checkpoint(interrupted, 0, pid, code));
+    if (!wait_for_new_checkpoint(interrupted, 0, pid, code)) {
+      if (code == still_running) kill(pid, SIGKILL), wait_exit(pid);
+      HOIL_CHECK_MSG(false, "the run to be stopped by SIGINT wrote no checkpoint (exit code " + std::to_string(code) +
+                                "); see " + log.string());
+      return;
+    }
     kill(pid, SIGINT);
     HOIL_CHECK_MSG(wait_exit(pid) == 130, "a run stopped by SIGINT should exit with 130");
     HOIL_CHECK(log_contains(log, "continue with the same command and --resume"));
