@@ -70,13 +70,12 @@ ino_t checkpoint_inode(const fs::path& dir) {
   return stat((dir / "checkpoint").c_str(), &info) == 0 ? info.st_ino : 0;
 }
 
-constexpr int still_running = -1;
+constexpr int stalled = -1;
 
 // Waits until the checkpoint is a newer file than `seen`: true. False if the process ended first
-// (its exit code in `code`) or has written none for 5 minutes (`code` is still_running).
+// (its exit code in `code`), or wrote none for 5 minutes (then it is killed; `code` is stalled).
 bool wait_for_new_checkpoint(const fs::path& dir, ino_t seen, pid_t pid, int& code) {
   const auto deadline = Clock::now() + std::chrono::minutes(5);
-  code = still_running;
   while (Clock::now() < deadline) {
     const ino_t now = checkpoint_inode(dir);
     if (now != 0 && now != seen) return true;
@@ -87,7 +86,16 @@ bool wait_for_new_checkpoint(const fs::path& dir, ino_t seen, pid_t pid, int& co
     }
     std::this_thread::sleep_for(std::chrono::milliseconds(2));
   }
+  kill(pid, SIGKILL);
+  wait_exit(pid);
+  code = stalled;
   return false;
+}
+
+// What wait_for_new_checkpoint's `code` says about a run that wrote no new checkpoint.
+std::string no_checkpoint(int code, const fs::path& log) {
+  return (code == stalled ? std::string("wrote no checkpoint for 5 minutes") : "ended with exit code " + std::to_string(code)) +
+         " before writing a checkpoint; see " + log.string();
 }
 
 std::string read(const fs::path& path) {
@@ -127,7 +135,8 @@ enum class KillOutcome { landed, too_late, failed };
 
 // A run into `killed`, killed twice with SIGKILL, each time within `max_delay_us` (drawn from
 // `rng`) of a new checkpoint, and resumed each time. too_late: the run ended, or had finished
-// its work and removed its checkpoint, before a kill landed. failed: a check failed.
+// its work and removed its checkpoint, before a kill landed (its results are whole all the same,
+// killed once or never). failed: a check failed.
 KillOutcome kill_twice_and_resume(const fs::path& killed, const fs::path& log, hoil::Rng& rng,
                                   std::uint64_t max_delay_us) {
   fs::remove_all(killed);
@@ -136,10 +145,7 @@ KillOutcome kill_twice_and_resume(const fs::path& killed, const fs::path& log, h
     int code = 0;
     if (!wait_for_new_checkpoint(killed, checkpoint_inode(killed), pid, code)) {
       if (code == 0) return KillOutcome::too_late;
-      if (code == still_running) kill(pid, SIGKILL), wait_exit(pid);
-      HOIL_CHECK_MSG(false, "the run " + (code == still_running ? std::string("wrote no checkpoint for 5 minutes")
-                                                                : "ended with exit code " + std::to_string(code)) +
-                                " before writing a checkpoint; see " + log.string());
+      HOIL_CHECK_MSG(false, "the run " + no_checkpoint(code, log));
       return KillOutcome::failed;
     }
     std::this_thread::sleep_for(std::chrono::microseconds(rng.below(max_delay_us)));
@@ -175,7 +181,9 @@ int main(int argc, char** argv) {
     hoil::Rng rng(20261213);
     std::uint64_t max_delay_us = 300'000;
     KillOutcome outcome = kill_twice_and_resume(killed, log, rng, max_delay_us);
-    while (outcome == KillOutcome::too_late && max_delay_us > 1000) {
+    while (outcome == KillOutcome::too_late) {
+      check_same_results(reference, killed, "a run that finished before a kill landed");
+      if (max_delay_us <= 1000) break;
       max_delay_us /= 4;
       std::printf("resume: the run finished before a kill landed; again, with kills within %.1f ms of a checkpoint\n",
                   double(max_delay_us) / 1000.0);
@@ -191,9 +199,7 @@ int main(int argc, char** argv) {
     pid_t pid = spawn({"--out", interrupted.string()}, log);
     int code = 0;
     if (!wait_for_new_checkpoint(interrupted, 0, pid, code)) {
-      if (code == still_running) kill(pid, SIGKILL), wait_exit(pid);
-      HOIL_CHECK_MSG(false, "the run to be stopped by SIGINT wrote no checkpoint (exit code " + std::to_string(code) +
-                                "); see " + log.string());
+      HOIL_CHECK_MSG(false, "the run to be stopped by SIGINT " + no_checkpoint(code, log));
       return;
     }
     kill(pid, SIGINT);
