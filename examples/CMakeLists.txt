@@ -221,9 +221,25 @@ if(HOIL_BUILD_TESTS)
   set(mujoco_brief --task Reacher --steps 4096 --expert-steps 4096 --pi1-steps 2048 --episodes 3 --eval-every 4096
                    --eval-episodes 2 --work ${mujoco_dir})
   # A work folder left by an earlier build with other settings would be refused, so start empty.
+  set(expert_apart_dir ${CMAKE_CURRENT_BINARY_DIR}/example_mujoco_expert_apart)
   add_test(NAME example_mujoco_fresh
-           COMMAND ${CMAKE_COMMAND} -E rm -rf ${mujoco_dir} ${CMAKE_CURRENT_BINARY_DIR}/example_mujoco_swimmer)
+           COMMAND ${CMAKE_COMMAND} -E rm -rf ${mujoco_dir} ${CMAKE_CURRENT_BINARY_DIR}/example_mujoco_swimmer ${expert_apart_dir})
   set_tests_properties(example_mujoco_fresh PROPERTIES FIXTURES_SETUP mujoco_fresh)
+  # pi_2's evaluation settings do not choose the expert: it keeps its best evaluated policy on its
+  # own cadence (--expert-eval-every). Two work folders prepared with --eval-every 50000 and 110000
+  # hold the same expert; when the expert was evaluated on pi_2's cadence, this expert was the one
+  # of 102,400 steps with the first and the final one (110,592) with the second.
+  foreach(every 50000 110000)
+    add_test(NAME example_mujoco_expert_apart_${every}
+             COMMAND hoil-mujoco --task Hopper --algo gail --steps 2048 --expert-steps 110000 --expert-eval-episodes 2
+                     --pi1-steps 2048 --episodes 2 --eval-every ${every} --eval-episodes 2
+                     --work ${expert_apart_dir}/${every} --out ${expert_apart_dir}/${every}/gail)
+    set_tests_properties(example_mujoco_expert_apart_${every} PROPERTIES FIXTURES_REQUIRED mujoco_fresh
+                         FIXTURES_SETUP mujoco_expert_apart PASS_REGULAR_EXPRESSION "done: gail on Hopper")
+  endforeach()
+  add_test(NAME example_mujoco_expert_apart
+           COMMAND ${CMAKE_COMMAND} -E compare_files ${expert_apart_dir}/50000/expert/policy ${expert_apart_dir}/110000/expert/policy)
+  set_tests_properties(example_mujoco_expert_apart PROPERTIES FIXTURES_REQUIRED mujoco_expert_apart)
   add_test(NAME example_mujoco_reacher_iwre COMMAND hoil-mujoco ${mujoco_brief} --algo iwre --out ${mujoco_dir}/iwre-1)
   set_tests_properties(example_mujoco_reacher_iwre PROPERTIES FIXTURES_REQUIRED mujoco_fresh FIXTURES_SETUP mujoco_reacher
                        PASS_REGULAR_EXPRESSION "done: iwre on Reacher, final eval return")
@@ -285,6 +301,10 @@ if(HOIL_BUILD_TESTS)
   add_test(NAME example_mujoco_other_settings COMMAND hoil-mujoco ${mujoco_brief} --data-seed 2 --algo gail --out ${mujoco_dir}/x)
   set_tests_properties(example_mujoco_other_settings PROPERTIES FIXTURES_REQUIRED mujoco_reacher
                        PASS_REGULAR_EXPRESSION "was prepared with .*choose another --work folder")
+  add_test(NAME example_mujoco_other_expert_evaluations
+           COMMAND hoil-mujoco ${mujoco_brief} --expert-eval-episodes 3 --algo gail --out ${mujoco_dir}/x)
+  set_tests_properties(example_mujoco_other_expert_evaluations PROPERTIES FIXTURES_REQUIRED mujoco_reacher
+                       PASS_REGULAR_EXPRESSION "was prepared with .*\"expert_evaluations\":{\"episodes\":10,.*this run needs .*\"expert_evaluations\":{\"episodes\":3,")
   add_test(NAME example_mujoco_foreign_demos
            COMMAND ${CMAKE_COMMAND} -E copy ${mujoco_dir}/demos.h5 ${CMAKE_CURRENT_BINARY_DIR}/example_mujoco_swimmer/demos.h5)
   set_tests_properties(example_mujoco_foreign_demos PROPERTIES FIXTURES_REQUIRED mujoco_reacher FIXTURES_SETUP foreign_demos)

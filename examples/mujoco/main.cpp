@@ -61,6 +61,13 @@ int run(int argc, char** argv, const hoil::examples::ProcessGroup& group) {
   app.add_option("--episodes", o.episodes, "demonstration and initial-data episodes")->check(CLI::PositiveNumber);
   app.add_option("--eval-every", o.eval_every, "environment steps between evaluations")->check(CLI::PositiveNumber);
   app.add_option("--eval-episodes", o.eval_episodes, "episodes per evaluation")->check(CLI::PositiveNumber);
+  app.add_option("--expert-eval-every", o.expert_eval_every,
+                 "the expert's environment steps between evaluations (it keeps the best evaluated policy)")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  app.add_option("--expert-eval-episodes", o.expert_eval_episodes, "episodes per evaluation of the expert")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
   app.add_option("--occupancy-episodes", o.occupancy_episodes,
                  "episodes of the final pi_2 recorded with every view into DIR/occupancy.h5 (0: none)")
       ->check(CLI::NonNegativeNumber);

@@ -25,8 +25,12 @@ struct MujocoOptions {
   std::uint64_t expert_steps = 0;    // 0: the task's default (expert_steps_for)
   std::uint64_t pi1_steps = 0;       // 0: a quarter of `steps` (paper section 5.1)
   std::size_t episodes = 20;         // demonstrations and initial-data trajectories (paper: 20 each)
-  std::uint64_t eval_every = 50'000;
+  std::uint64_t eval_every = 50'000;    // pi_2's evaluations (and pi_1's curve)
   std::size_t eval_episodes = 10;
+  // The expert's evaluations: it keeps its best evaluated policy, so these choose the expert and
+  // are recorded in the work folder, apart from pi_2's (--eval-every must not change the expert).
+  std::uint64_t expert_eval_every = 50'000;
+  std::size_t expert_eval_episodes = 10;
   std::size_t occupancy_episodes = 20;  // of the final pi_2 into DIR/occupancy.h5 (0: none; paper: 20)
   std::size_t threads = 1;
   bool adopt_latent_demonstrations = false;  // IWRE: LearnerSettings::adopt_latent_demonstrations

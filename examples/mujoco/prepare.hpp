@@ -89,6 +89,7 @@ Prepared prepare(const MujocoOptions& o) {
                                 {"data_seed", o.data_seed},
                                 {"expert_steps", expert_steps},
                                 {"expert_reward_scaling", ppo_defaults(Task::name).normalize_rewards},
+                                {"expert_evaluations", {{"every", o.expert_eval_every}, {"episodes", o.expert_eval_episodes}}},
                                 {"pi1_steps", pi1_steps},
                                 {"pi1_discriminator", discriminator_settings_json(single_view_gail_discriminator())},
                                 {"episodes", o.episodes}});
@@ -103,7 +104,7 @@ Prepared prepare(const MujocoOptions& o) {
   if (!std::filesystem::exists(expert_dir / "policy")) {
     std::printf("[1/4] expert -> %s\n", expert_dir.c_str());
     train_expert<Task>({.steps = expert_steps, .seed = o.data_seed, .copies = 1, .threads = o.threads,
-                        .eval_every = o.eval_every, .eval_episodes = o.eval_episodes, .normalize_rewards = {},
+                        .eval_every = o.expert_eval_every, .eval_episodes = o.expert_eval_episodes, .normalize_rewards = {},
                         .checkpoint = cached_step_checkpoints(o, expert_dir), .out = expert_dir});
   }
   const auto expert = load_expert<Task>(expert_dir / "policy");
@@ -121,7 +122,8 @@ Prepared prepare(const MujocoOptions& o) {
   const data::Dataset demos = detail::read_cached<Task>(demos_path, {View::expert});
 
   // pi_1: GAIL on O_E against the demonstrations, the policy at the end of its budget rather than
-  // the best evaluated one: pi_1 is what a quarter of the training buys (paper section 5.1).
+  // the best evaluated one: pi_1 is what a quarter of the training buys (paper section 5.1). So
+  // pi_2's evaluation settings draw only pi_1's curve (pi1/metrics.csv), not pi_1.
   const std::filesystem::path pi1_dir = o.work / "pi1";
   const std::uint64_t pi1_seed = Rng::derive(o.data_seed, 2).next();
   if (!std::filesystem::exists(pi1_dir / "policy")) {

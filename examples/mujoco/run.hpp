@@ -78,6 +78,7 @@ int run_learner(const MujocoOptions& o, const Prepared& prepared) {
                                  {"data_seed", o.data_seed},
                                  {"work", std::filesystem::absolute(o.work).lexically_normal().string()},
                                  {"expert_steps", o.expert_steps},
+                                 {"expert_evaluations", {{"every", o.expert_eval_every}, {"episodes", o.expert_eval_episodes}}},
                                  {"pi1_steps", o.pi1_steps},
                                  {"episodes", o.episodes},
                                  {"eval_every", o.eval_every},
