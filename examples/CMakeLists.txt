@@ -227,8 +227,8 @@ if(HOIL_BUILD_TESTS)
   set_tests_properties(example_mujoco_fresh PROPERTIES FIXTURES_SETUP mujoco_fresh)
   # pi_2's evaluation settings do not choose the expert: it keeps its best evaluated policy on its
   # own cadence (--expert-eval-every). Two work folders prepared with --eval-every 50000 and 110000
-  # hold the same expert; when the expert was evaluated on pi_2's cadence, this expert was the one
-  # of 102,400 steps with the first and the final one (110,592) with the second.
+  # hold the same expert. (When the expert was evaluated on pi_2's cadence, the first held its
+  # policy of 102,400 steps and the second its final one, of 110,592.)
   foreach(every 50000 110000)
     add_test(NAME example_mujoco_expert_apart_${every}
              COMMAND hoil-mujoco --task Hopper --algo gail --steps 2048 --expert-steps 110000 --expert-eval-episodes 2
@@ -240,6 +240,11 @@ if(HOIL_BUILD_TESTS)
   add_test(NAME example_mujoco_expert_apart
            COMMAND ${CMAKE_COMMAND} -E compare_files ${expert_apart_dir}/50000/expert/policy ${expert_apart_dir}/110000/expert/policy)
   set_tests_properties(example_mujoco_expert_apart PROPERTIES FIXTURES_REQUIRED mujoco_expert_apart)
+  # A run's summary.json records the evaluations that chose its expert.
+  add_test(NAME example_mujoco_summary_expert_evaluations
+           COMMAND /usr/bin/python3 -c "import json, sys; e = json.load(open(sys.argv[1]))['expert_evaluations']; print(e); sys.exit(0 if e == {'every': 50000, 'episodes': 2} else 1)"
+                   ${expert_apart_dir}/110000/gail/summary.json)
+  set_tests_properties(example_mujoco_summary_expert_evaluations PROPERTIES FIXTURES_REQUIRED mujoco_expert_apart)
   add_test(NAME example_mujoco_reacher_iwre COMMAND hoil-mujoco ${mujoco_brief} --algo iwre --out ${mujoco_dir}/iwre-1)
   set_tests_properties(example_mujoco_reacher_iwre PROPERTIES FIXTURES_REQUIRED mujoco_fresh FIXTURES_SETUP mujoco_reacher
                        PASS_REGULAR_EXPRESSION "done: iwre on Reacher, final eval return")

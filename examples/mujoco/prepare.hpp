@@ -79,6 +79,12 @@ inline CheckpointOptions cached_step_checkpoints(const MujocoOptions& o, const s
   return {.every = o.checkpoint.every, .resume = std::filesystem::exists(dir / "checkpoint")};
 }
 
+// How the expert is evaluated (it keeps its best evaluated policy): in prepare.json and in each
+// run's summary.json.
+inline nlohmann::json expert_evaluations_json(const MujocoOptions& o) {
+  return {{"every", o.expert_eval_every}, {"episodes", o.expert_eval_episodes}};
+}
+
 template <typename Task>
 Prepared prepare(const MujocoOptions& o) {
   using Env = mujoco::Environment<Task>;
@@ -89,7 +95,7 @@ Prepared prepare(const MujocoOptions& o) {
                                 {"data_seed", o.data_seed},
                                 {"expert_steps", expert_steps},
                                 {"expert_reward_scaling", ppo_defaults(Task::name).normalize_rewards},
-                                {"expert_evaluations", {{"every", o.expert_eval_every}, {"episodes", o.expert_eval_episodes}}},
+                                {"expert_evaluations", expert_evaluations_json(o)},
                                 {"pi1_steps", pi1_steps},
                                 {"pi1_discriminator", discriminator_settings_json(single_view_gail_discriminator())},
                                 {"episodes", o.episodes}});

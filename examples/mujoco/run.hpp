@@ -78,7 +78,7 @@ int run_learner(const MujocoOptions& o, const Prepared& prepared) {
                                  {"data_seed", o.data_seed},
                                  {"work", std::filesystem::absolute(o.work).lexically_normal().string()},
                                  {"expert_steps", o.expert_steps},
-                                 {"expert_evaluations", {{"every", o.expert_eval_every}, {"episodes", o.expert_eval_episodes}}},
+                                 {"expert_evaluations", expert_evaluations_json(o)},
                                  {"pi1_steps", o.pi1_steps},
                                  {"episodes", o.episodes},
                                  {"eval_every", o.eval_every},
@@ -105,6 +105,7 @@ int run_learner(const MujocoOptions& o, const Prepared& prepared) {
                   {"ranks", ranks},
                   {"seconds_in_collectives", o.group->seconds_in_collectives()},
                   {"eval_episodes", o.eval_episodes},
+                  {"expert_evaluations", expert_evaluations_json(o)},
                   {"settings", learner_settings_json(settings)},
                   {"command_line", o.command_line}});
   summary["occupancy_episodes"] = occupancy_return ? o.occupancy_episodes : 0;
