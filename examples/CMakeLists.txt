@@ -401,6 +401,11 @@ if(HOIL_BUILD_TESTS)
   add_test(NAME example_episodes_reacher COMMAND ${episodes} demos=${sweep_dir}/Reacher/work/demos.h5)
   set_tests_properties(example_episodes_reacher PROPERTIES FIXTURES_REQUIRED sweep_done PASS_REGULAR_EXPRESSION
                        "demos +Reacher +3 +50 \\(50-50\\) +0 +3 .* n/a\n")
+  # A Hopper run's summary.json gives its recorded episodes' mean return, length and forward speed
+  # as hoil_episodes.py reads them from its occupancy.h5.
+  add_test(NAME example_mujoco_summary_occupancy
+           COMMAND ${HOIL_PYTHON} ${PROJECT_SOURCE_DIR}/tests/sweep/check_occupancy_summary.py ${expert_apart_dir}/110000/gail)
+  set_tests_properties(example_mujoco_summary_occupancy PROPERTIES FIXTURES_REQUIRED mujoco_expert_apart)
   hoil_refusal_test(example_episodes_missing_file "hoil_episodes: .*no_such/occupancy.h5: no such file"
                     ${episodes} ${CMAKE_CURRENT_BINARY_DIR}/no_such/occupancy.h5)
   hoil_refusal_test(example_episodes_foreign_file "hoil_episodes: .*malformed/results.csv: not an HDF5 file"

@@ -10,6 +10,7 @@
 #include <numeric>
 #include <optional>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 #include <hoil/algorithms.hpp>
@@ -39,13 +40,52 @@ inline process::LearnerSettings learner_settings(const MujocoOptions& o) {
 }
 
 
+// The row of the root's x velocity (qvel[0]) in a locomotion task's full observation, Gymnasium's
+// v4 layout: qpos without the root's x (Hopper, Walker2d) or x and y (Swimmer, Humanoid), then
+// qvel. Reacher does not move forward. examples/sweep/hoil_episodes.py reads the same rows.
+template <typename Task>
+constexpr std::optional<Eigen::Index> forward_velocity_row() {
+  if constexpr (std::is_same_v<Task, mujoco::HopperTask>) return 5;
+  else if constexpr (std::is_same_v<Task, mujoco::Walker2dTask>) return 8;
+  else if constexpr (std::is_same_v<Task, mujoco::SwimmerTask>) return 3;
+  else if constexpr (std::is_same_v<Task, mujoco::HumanoidTask>) return 22;
+  else return std::nullopt;
+}
+
+// What the recorded episodes of the final pi_2 did: their mean return and length, and for a
+// locomotion task the mean forward speed, the root's x velocity after each action averaged over
+// every step of every episode. On Hopper and Walker2d, which pay 1 a step for staying up, the
+// return alone cannot tell a walker that stands still from one that moves forward.
+struct OccupancyFigures {
+  double return_mean = 0;
+  double length_mean = 0;
+  std::optional<double> forward_speed_mean;
+};
+
+template <typename Task>
+OccupancyFigures occupancy_figures(const data::Dataset& occupancy, const std::vector<double>& returns) {
+  OccupancyFigures figures;
+  figures.return_mean = std::accumulate(returns.begin(), returns.end(), 0.0) / double(returns.size());
+  double steps = 0;
+  double speed_sum = 0;
+  for (const data::Episode& episode : occupancy.episodes) {
+    steps += double(episode.steps());
+    if (const auto row = forward_velocity_row<Task>()) {
+      const Matrix<float>& full = episode.view(data::View::full);
+      for (Eigen::Index t = 1; t <= episode.steps(); ++t) speed_sum += double(full(*row, t));
+    }
+  }
+  figures.length_mean = steps / double(occupancy.episodes.size());
+  if (forward_velocity_row<Task>()) figures.forward_speed_mean = speed_sum / steps;
+  return figures;
+}
+
 // DIR/occupancy.h5: episodes of the final pi_2 (deterministic, acting on O_L) with every view of
 // every step, like the demonstrations and the initial data, so that its O_E occupancy can be set
 // beside theirs (paper figures 5 and 6; examples/sweep/hoil_tsne.py). The O_E views come from the
 // environment, for evaluation only: pi_2 has finished learning and never reads them.
-// Returns the episodes' mean return.
 template <typename Task, typename Algorithm, typename LearnerType>
-double record_occupancy(LearnerType& learner, const MujocoOptions& o) {
+OccupancyFigures record_occupancy(LearnerType& learner, const MujocoOptions& o) {
   using Env = mujoco::Environment<Task>;
   std::printf("occupancy: %zu episodes of the final pi_2 -> %s\n", o.occupancy_episodes, (o.out / "occupancy.h5").c_str());
   std::vector<double> returns;
@@ -54,7 +94,11 @@ double record_occupancy(LearnerType& learner, const MujocoOptions& o) {
       Rng::derive(o.seed, 4).next(), hoil::detail::concat(Algorithm::name, ": pi_2 on O_L (deterministic, final)"),
       o.command_line, returns);
   data::write_dataset(o.out / "occupancy.h5", occupancy);
-  return std::accumulate(returns.begin(), returns.end(), 0.0) / double(returns.size());
+  const OccupancyFigures figures = occupancy_figures<Task>(occupancy, returns);
+  std::printf("occupancy: mean return %.1f, mean length %.1f steps", figures.return_mean, figures.length_mean);
+  if (figures.forward_speed_mean) std::printf(", mean forward speed %.2f m/s", *figures.forward_speed_mean);
+  std::printf("\n");
+  return figures;
 }
 
 template <typename Task, typename Algorithm>
@@ -96,8 +140,8 @@ int run_learner(const MujocoOptions& o, const Prepared& prepared) {
       .ranks = settings.ppo.communicator};
   const TrainingResult r = loop.run(o.steps, evaluations, o.out / "metrics.csv", learner_metrics_header, [&] { return learner.finished(); });
   learner.save_policy(o.out / "policy");
-  std::optional<double> occupancy_return;
-  if (o.occupancy_episodes > 0 && o.group->leader()) occupancy_return = record_occupancy<Task, Algorithm>(learner, o);
+  std::optional<OccupancyFigures> occupancy;
+  if (o.occupancy_episodes > 0 && o.group->leader()) occupancy = record_occupancy<Task, Algorithm>(learner, o);
 
   nlohmann::json summary = comparison_summary(Task::name, Algorithm::name, o.seed, r, learner.env_steps(),
                                               prepared.expert_return, prepared.pi1_return, learner.queries());
@@ -108,8 +152,12 @@ int run_learner(const MujocoOptions& o, const Prepared& prepared) {
                   {"expert_evaluations", expert_evaluations_json(o)},
                   {"settings", learner_settings_json(settings)},
                   {"command_line", o.command_line}});
-  summary["occupancy_episodes"] = occupancy_return ? o.occupancy_episodes : 0;
-  if (occupancy_return) summary["occupancy_return_mean"] = *occupancy_return;
+  summary["occupancy_episodes"] = occupancy ? o.occupancy_episodes : 0;
+  if (occupancy) {
+    summary["occupancy_return_mean"] = occupancy->return_mean;
+    summary["occupancy_length_mean"] = occupancy->length_mean;
+    if (occupancy->forward_speed_mean) summary["occupancy_forward_speed_mean"] = *occupancy->forward_speed_mean;
+  }
   std::ofstream(o.out / "summary.json") << summary.dump(2) << '\n';
   std::filesystem::remove(o.out / "checkpoint");  // the run is complete: nothing left to resume
   std::printf("done: %s on %s, final eval return %.1f +- %.1f (expert %.1f, pi_1 %.1f), %llu queries, %.0f s; wrote %s\n",
