@@ -358,7 +358,9 @@ if(HOIL_BUILD_TESTS)
   add_test(NAME example_plot_sample_std
            COMMAND ${HOIL_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/sweep/hoil_plot.py --results ${PROJECT_SOURCE_DIR}/tests/sweep/two_seeds
                    --out ${CMAKE_CURRENT_BINARY_DIR}/two_seeds_plots --tsne-points 0)
-  set_tests_properties(example_plot_sample_std PROPERTIES PASS_REGULAR_EXPRESSION "\\| Swimmer \\| iwre \\| 0.1 \\| 2 \\| 20.0 ± 14.1 \\|")
+  # The recorded episodes' mean length and forward speed: (100 + 300) / 2 and (0.5 + 1.5) / 2.
+  set_tests_properties(example_plot_sample_std PROPERTIES PASS_REGULAR_EXPRESSION
+                       "\\| Swimmer \\| iwre \\| 0.1 \\| 2 \\| 20.0 ± 14.1 \\| .* \\| 200 \\| 1.00 \\|")
   # A refusal: the message (PASS_REGULAR_EXPRESSION ignores the exit status) and, as NAME_status,
   # a non-zero exit status.
   function(hoil_refusal_test name message)

@@ -17,7 +17,8 @@ run), both written by hoil_sweep.py, and writes PNG files into --out:
                             finished cell (lowest budget, lowest seed) that wrote occupancy.h5;
                             --tsne-points 0 leaves it out.
 It prints the results as a Markdown table (final return mean +- sample std over seeds, share of the
-expert's return, query ratio, wall time) and writes it to OUT/table.md. A missing or malformed
+expert's return, query ratio, wall time, and where results.csv has them, hoil-mujoco's mean length
+and forward speed of the final pi_2's recorded episodes) and writes it to OUT/table.md. A missing or malformed
 CSV file stops it with a message naming the file, the line and the column (exit status 2).
 Needs Debian's python3-matplotlib and python3-numpy (/usr/bin/python3), and python3-h5py for the t-SNE.
 """
@@ -33,6 +34,8 @@ import hoil_tsne  # noqa: E402 (after the line above)
 
 RESULT_COLUMNS = ["task", "algo", "budget", "seed", "final_return_mean", "final_return_std", "expert_return_mean",
                   "pi1_return_mean", "query_ratio", "wall_seconds"]
+# Optional: hoil-mujoco's figures of the final pi_2's recorded episodes (the speed on locomotion tasks).
+EPISODE_COLUMNS = ["occupancy_length_mean", "occupancy_forward_speed_mean"]
 CURVE_COLUMNS = ["task", "algo", "budget", "seed", "env_steps", "eval_return_mean"]
 HON = ["H", "O", "N"]
 
@@ -96,8 +99,11 @@ def table(results):
     groups = defaultdict(list)
     for r in results:
         groups[(r["task"], r["algo"], r["budget"])].append(r)
-    lines = ["| task | algo | budget | seeds | final return (mean ± sample std) | % expert | query ratio | wall s |",
-             "|---|---|---|---|---|---|---|---|"]
+    # On Hopper and Walker2d, which pay for staying up, the speed tells standing from moving.
+    speeds = any(not math.isnan(r.get("occupancy_forward_speed_mean", math.nan)) for r in results)
+    lines = ["| task | algo | budget | seeds | final return (mean ± sample std) | % expert | query ratio | wall s |" +
+             (" episode length | forward m/s |" if speeds else ""),
+             "|---|---|---|---|---|---|---|---|" + ("---|---|" if speeds else "")]
     for (task, algo, budget), rows in sorted(groups.items()):
         finals = [r["final_return_mean"] for r in rows]
         final, _ = mean_std(finals)
@@ -106,8 +112,12 @@ def table(results):
         share = f"{100 * final / expert:.1f}" if expert > 0 and final >= 0 else "n/a"
         ratio, _ = mean_std([r["query_ratio"] for r in rows])
         wall, _ = mean_std([r["wall_seconds"] for r in rows])
-        lines.append(f"| {task} | {algo} | {budget:g} | {len(rows)} | {mean_pm_std(finals)} | {share} | "
-                     f"{ratio:.3f} | {wall:.0f} |")
+        line = f"| {task} | {algo} | {budget:g} | {len(rows)} | {mean_pm_std(finals)} | {share} | {ratio:.3f} | {wall:.0f} |"
+        if speeds:
+            length, _ = mean_std([r.get("occupancy_length_mean", math.nan) for r in rows])
+            speed, _ = mean_std([r.get("occupancy_forward_speed_mean", math.nan) for r in rows])
+            line += f" {length:.0f} | {speed:.2f} |"
+        lines.append(line)
     return "\n".join(lines) + "\n"
 
 
@@ -233,7 +243,8 @@ def main():
     out = a.out or a.results / "plots"
     try:
         results = read_table(a.results / "results.csv", RESULT_COLUMNS,
-                             [c for c in RESULT_COLUMNS if c not in ("task", "algo", "seed")], ["budget"])
+                             [c for c in RESULT_COLUMNS + EPISODE_COLUMNS if c not in ("task", "algo", "seed")],
+                             ["budget"])
         curves = read_table(a.results / "curves.csv", CURVE_COLUMNS,
                             ["budget", "env_steps", "eval_return_mean"] +
                             [f"{k}_{r}" for k in ("accuracy", "ratio") for r in HON], ["budget", "env_steps"])

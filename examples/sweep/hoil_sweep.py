@@ -59,8 +59,11 @@ import uuid
 from pathlib import Path
 from typing import NamedTuple
 
+# The last two are hoil-mujoco's (its final pi_2's recorded episodes; the speed on locomotion tasks
+# only), empty for a cell whose summary has none.
 SUMMARY_FIELDS = ["env_steps", "wall_seconds", "env_steps_per_second", "expert_return_mean", "pi1_return_mean",
-                  "final_return_mean", "final_return_std", "queries", "query_ratio"]
+                  "final_return_mean", "final_return_std", "queries", "query_ratio", "occupancy_length_mean",
+                  "occupancy_forward_speed_mean"]
 KEY_FIELDS = ["task", "algo", "budget", "seed"]
 # The launchers' rank and size variables, and the variables a launcher sets alike for every process
 # of one launch (joined, they tell this launch's records from an earlier one's).
