@@ -240,11 +240,6 @@ if(HOIL_BUILD_TESTS)
   add_test(NAME example_mujoco_expert_apart
            COMMAND ${CMAKE_COMMAND} -E compare_files ${expert_apart_dir}/50000/expert/policy ${expert_apart_dir}/110000/expert/policy)
   set_tests_properties(example_mujoco_expert_apart PROPERTIES FIXTURES_REQUIRED mujoco_expert_apart)
-  # A run's summary.json records the evaluations that chose its expert.
-  add_test(NAME example_mujoco_summary_expert_evaluations
-           COMMAND /usr/bin/python3 -c "import json, sys; e = json.load(open(sys.argv[1]))['expert_evaluations']; print(e); sys.exit(0 if e == {'every': 50000, 'episodes': 2} else 1)"
-                   ${expert_apart_dir}/110000/gail/summary.json)
-  set_tests_properties(example_mujoco_summary_expert_evaluations PROPERTIES FIXTURES_REQUIRED mujoco_expert_apart)
   add_test(NAME example_mujoco_reacher_iwre COMMAND hoil-mujoco ${mujoco_brief} --algo iwre --out ${mujoco_dir}/iwre-1)
   set_tests_properties(example_mujoco_reacher_iwre PROPERTIES FIXTURES_REQUIRED mujoco_fresh FIXTURES_SETUP mujoco_reacher
                        PASS_REGULAR_EXPRESSION "done: iwre on Reacher, final eval return")
@@ -403,8 +398,13 @@ if(HOIL_BUILD_TESTS)
   add_test(NAME example_episodes_reacher COMMAND ${episodes} demos=${sweep_dir}/Reacher/work/demos.h5)
   set_tests_properties(example_episodes_reacher PROPERTIES FIXTURES_REQUIRED sweep_done PASS_REGULAR_EXPRESSION
                        "demos +Reacher +3 +50 \\(50-50\\) +0 +3 .* n/a\n")
-  # A Hopper run's summary.json gives its recorded episodes' mean return, length and forward speed
-  # as hoil_episodes.py reads them from its occupancy.h5.
+  # A Hopper run's summary.json records the evaluations that chose its expert, and gives its
+  # recorded episodes' mean return, length and forward speed as hoil_episodes.py reads them from
+  # its occupancy.h5.
+  add_test(NAME example_mujoco_summary_expert_evaluations
+           COMMAND ${HOIL_PYTHON} -c "import json, sys; e = json.load(open(sys.argv[1]))['expert_evaluations']; print(e); sys.exit(0 if e == {'every': 50000, 'episodes': 2} else 1)"
+                   ${expert_apart_dir}/110000/gail/summary.json)
+  set_tests_properties(example_mujoco_summary_expert_evaluations PROPERTIES FIXTURES_REQUIRED mujoco_expert_apart)
   add_test(NAME example_mujoco_summary_occupancy
            COMMAND ${HOIL_PYTHON} ${PROJECT_SOURCE_DIR}/tests/sweep/check_occupancy_summary.py ${expert_apart_dir}/110000/gail)
   set_tests_properties(example_mujoco_summary_occupancy PROPERTIES FIXTURES_REQUIRED mujoco_expert_apart)

@@ -41,16 +41,22 @@ inline process::LearnerSettings learner_settings(const MujocoOptions& o) {
 
 
 // The row of the root's x velocity (qvel[0]) in a locomotion task's full observation, Gymnasium's
-// v4 layout: qpos without the root's x (Hopper, Walker2d) or x and y (Swimmer, Humanoid), then
-// qvel. Reacher does not move forward. examples/sweep/hoil_episodes.py reads the same rows.
+// v4 layout: the planar walkers' and the swimmer's observation ends with qvel; Humanoid's begins
+// with qpos without the root's x and y, then qvel. Reacher does not move forward.
 template <typename Task>
 constexpr std::optional<Eigen::Index> forward_velocity_row() {
-  if constexpr (std::is_same_v<Task, mujoco::HopperTask>) return 5;
-  else if constexpr (std::is_same_v<Task, mujoco::Walker2dTask>) return 8;
-  else if constexpr (std::is_same_v<Task, mujoco::SwimmerTask>) return 3;
-  else if constexpr (std::is_same_v<Task, mujoco::HumanoidTask>) return 22;
-  else return std::nullopt;
+  if constexpr (std::is_base_of_v<mujoco::detail::ForwardLocomotion<Task>, Task>) {
+    return Eigen::Index(Task::observation_size) - Task::nv;
+  } else if constexpr (std::is_same_v<Task, mujoco::HumanoidTask>) {
+    return Task::nq - 2;
+  } else {
+    return std::nullopt;
+  }
 }
+// The rows examples/sweep/hoil_episodes.py reads (FORWARD_VELOCITY_INDEX).
+static_assert(forward_velocity_row<mujoco::HopperTask>() == 5 && forward_velocity_row<mujoco::Walker2dTask>() == 8 &&
+              forward_velocity_row<mujoco::SwimmerTask>() == 3 && forward_velocity_row<mujoco::HumanoidTask>() == 22 &&
+              !forward_velocity_row<mujoco::ReacherTask>());
 
 // What the recorded episodes of the final pi_2 did: their mean return and length, and for a
 // locomotion task the mean forward speed, the root's x velocity after each action averaged over
@@ -66,17 +72,18 @@ template <typename Task>
 OccupancyFigures occupancy_figures(const data::Dataset& occupancy, const std::vector<double>& returns) {
   OccupancyFigures figures;
   figures.return_mean = std::accumulate(returns.begin(), returns.end(), 0.0) / double(returns.size());
+  constexpr std::optional<Eigen::Index> row = forward_velocity_row<Task>();
   double steps = 0;
-  double speed_sum = 0;
+  double speed_sum = 0;  // over the observations after each action (column 0 is the reset's)
   for (const data::Episode& episode : occupancy.episodes) {
     steps += double(episode.steps());
-    if (const auto row = forward_velocity_row<Task>()) {
+    if constexpr (row) {
       const Matrix<float>& full = episode.view(data::View::full);
       for (Eigen::Index t = 1; t <= episode.steps(); ++t) speed_sum += double(full(*row, t));
     }
   }
   figures.length_mean = steps / double(occupancy.episodes.size());
-  if (forward_velocity_row<Task>()) figures.forward_speed_mean = speed_sum / steps;
+  if constexpr (row) figures.forward_speed_mean = speed_sum / steps;
   return figures;
 }
 
