@@ -1,7 +1,8 @@
 // The built-in games: the screen is a function of the RAM alone and a frame a function of the
 // RAM and the action; the same seed gives the same game and other seeds other games; every
 // scripted expert beats a random player by a wide margin; the environment's views are the
-// game's RAM and its preprocessed screen.
+// game's RAM and its preprocessed screen. Dodge keeps its falling objects' slots lowest first.
+#include <algorithm>
 #include <cstdio>
 #include <string>
 #include <string_view>
@@ -123,11 +124,51 @@ void check_game() {
   views<Game>();
 }
 
+// What is out of order in dodge's slots ("" when nothing): the occupied slots come first, by
+// height (largest y first), and the empty ones after them with all four bytes zero.
+std::string dodge_slot_fault(const RamBytes& ram, std::size_t& in_the_air) {
+  in_the_air = 0;
+  int previous_y = 256;
+  for (std::size_t slot = 0; slot < Dodge::slots; ++slot) {
+    const std::uint8_t* object = ram.data() + Dodge::objects + 4 * slot;
+    const std::string where = "slot " + std::to_string(slot);
+    if (object[2] == Dodge::empty) {
+      if (object[0] != 0 || object[1] != 0 || object[3] != 0) return where + ": an empty slot is not cleared";
+      continue;
+    }
+    if (in_the_air != slot) return where + ": an object after an empty slot";
+    if (object[1] > previous_y) return where + ": an object lower than the one before it";
+    previous_y = object[1];
+    ++in_the_air;
+  }
+  return "";
+}
+
+// After every frame of a random game, dodge's slots are in order.
+void dodge_slots_ordered() {
+  BuiltinConsole<Dodge> console;
+  console.reset(7);
+  Rng rng(2);
+  std::size_t most_in_the_air = 0;
+  for (int frame = 0; frame < 3000 && !console.game_over(); ++frame) {
+    console.act(int(rng.below(Dodge::action_count)));
+    std::size_t in_the_air = 0;
+    const std::string fault = dodge_slot_fault(console.ram(), in_the_air);
+    if (!fault.empty()) {
+      HOIL_CHECK_MSG(false, "dodge, frame " + std::to_string(frame) + ", " + fault);
+      return;
+    }
+    most_in_the_air = std::max(most_in_the_air, in_the_air);
+  }
+  HOIL_CHECK_MSG(most_in_the_air >= 4, "dodge: never more than " + std::to_string(most_in_the_air) + " objects at once, too few to test the order");
+}
+
 }  // namespace
 
 int main() {
   return hoil::test::run("arcade games", [] {
     for (const std::string_view name : game_names) with_game(name, [](auto game) { check_game<typename decltype(game)::type>(); });
+    dodge_slots_ordered();
     HOIL_CHECK_THROWS(invalid_argument, with_game("pong", [](auto) {}), "unknown built-in game 'pong'; the games are bricks, dodge, climb");
   });
 }

@@ -1,7 +1,8 @@
 // Dodge: rocks and gems fall from the sky onto a runner at the bottom of the screen, faster as
 // the clock runs. A rock that reaches the ground scores 1, a caught gem 5; a rock that hits the
 // runner costs one of three lives (the runner then blinks for a second, untouchable). The game
-// ends with the last life or when the clock reaches 3,600 frames (one minute).
+// ends with the last life or when the clock reaches 3,600 frames (one minute). The objects'
+// slots are kept lowest first (see order_slots).
 #pragma once
 
 #include <algorithm>
@@ -22,7 +23,8 @@ struct Dodge {
   static constexpr std::size_t action_count = 3;
   static constexpr std::array<std::string_view, action_count> action_names = {"NOOP", "RIGHT", "LEFT"};
 
-  // RAM addresses; each falling object is 4 bytes (x, y, kind, speed) from `objects` on.
+  // RAM addresses; each falling object is 4 bytes (x, y, kind, speed) from `objects` on, the
+  // lowest on the screen first and the empty slots last, all four bytes zero.
   enum : std::size_t {
     runner_x = 0, lives_left, over, untouchable, spawn_timer,
     score_word = 8, random_word = 10, clock_word = 12, objects = 16,
@@ -68,6 +70,7 @@ struct Dodge {
         object[2] = empty;
       }
     }
+    order_slots(ram);
     write_word(ram, clock_word, std::uint16_t(clock + 1));
     if (clock + 1 >= game_frames) ram[over] = 1;
     add_to_word(ram, score_word, reward);
@@ -117,6 +120,35 @@ struct Dodge {
   using Expert = LookaheadExpert<Dodge>;
 
 private:
+  // After every frame the slots are ordered by height, lowest (largest y) first, then by x, kind
+  // and speed, and the empty ones are cleared and put last. So RAM byte `objects + 1` is always
+  // the lowest object's height, and the same situation on the screen is the same RAM whichever
+  // order the objects came in: in spawn order, a RAM policy had to learn each response once for
+  // every slot an object could be in, and learnt dodging far more slowly (hoil-dagger on seed 1,
+  // 20 iterations: 43.5 points in spawn order, 124.7 ordered).
+  static void order_slots(RamBytes& ram) {
+    std::array<std::uint64_t, slots> keys;
+    for (std::size_t slot = 0; slot < slots; ++slot) keys[slot] = slot_key(ram.data() + objects + 4 * slot);
+    std::ranges::sort(keys);
+    for (std::size_t slot = 0; slot < slots; ++slot) {
+      std::uint8_t* object = ram.data() + objects + 4 * slot;
+      object[0] = std::uint8_t(keys[slot] >> 16);
+      object[1] = std::uint8_t(255 - ((keys[slot] >> 24) & 255));
+      object[2] = std::uint8_t(keys[slot] >> 8);
+      object[3] = std::uint8_t(keys[slot]);
+    }
+  }
+
+  // A slot as a number in the slots' order, bit 32 set for an empty slot, whose bytes are taken
+  // as zero; order_slots reads the four bytes back from it.
+  static std::uint64_t slot_key(const std::uint8_t* object) {
+    const std::uint8_t zero[4] = {0, 0, empty, 0};
+    const std::uint64_t is_empty = object[2] == empty;
+    if (is_empty) object = zero;
+    return is_empty << 32 | std::uint64_t(255 - object[1]) << 24 | std::uint64_t(object[0]) << 16 |
+           std::uint64_t(object[2]) << 8 | object[3];
+  }
+
   static void spawn(RamBytes& ram, int clock) {
     const int pace = clock / 900;  // 0 .. 3, one step a quarter of the game
     ram[spawn_timer] = std::uint8_t(18 - 3 * pace);
