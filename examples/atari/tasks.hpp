@@ -39,7 +39,7 @@ struct BuiltinTask {
   [[nodiscard]] Expert expert(std::uint64_t seed, double epsilon) const { return Expert(seed, epsilon); }
   [[nodiscard]] bool has_expert() const { return true; }
   [[nodiscard]] double expert_epsilon() const { return Expert::default_epsilon; }
-  [[nodiscard]] nlohmann::json describe() const { return {{"game", name()}}; }
+  [[nodiscard]] nlohmann::json describe() const { return {{"game", name()}, {"game_revision", Game::revision}}; }
 };
 
 }  // namespace hoil::examples

@@ -20,6 +20,7 @@ namespace hoil::arcade {
 
 struct Bricks {
   static constexpr std::string_view name = "bricks";
+  static constexpr int revision = 1;
   static constexpr std::size_t action_count = 3;
   static constexpr std::array<std::string_view, action_count> action_names = {"NOOP", "RIGHT", "LEFT"};
 

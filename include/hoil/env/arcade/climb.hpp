@@ -21,6 +21,7 @@ namespace hoil::arcade {
 
 struct Climb {
   static constexpr std::string_view name = "climb";
+  static constexpr int revision = 1;
   static constexpr std::size_t action_count = 6;
   static constexpr std::array<std::string_view, action_count> action_names = {"NOOP", "FIRE", "UP",
                                                                               "RIGHT", "LEFT", "DOWN"};

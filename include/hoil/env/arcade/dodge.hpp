@@ -20,6 +20,8 @@ namespace hoil::arcade {
 
 struct Dodge {
   static constexpr std::string_view name = "dodge";
+  // 1: the objects' slots in spawn order (up to commit 10eb163); 2: ordered (order_slots).
+  static constexpr int revision = 2;
   static constexpr std::size_t action_count = 3;
   static constexpr std::array<std::string_view, action_count> action_names = {"NOOP", "RIGHT", "LEFT"};
 

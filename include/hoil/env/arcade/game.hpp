@@ -21,11 +21,14 @@
 namespace hoil::arcade {
 
 // `frame` returns the frame's reward; `score` is the game's running total; `Expert` is the
-// game's scripted player, which reads the RAM and plays well but not perfectly.
+// game's scripted player, which reads the RAM and plays well but not perfectly. `revision`
+// counts the changes to the game's rules or RAM layout, so that a run can record which game it
+// played (hoil-atari's summary.json) and refuse to resume on another.
 template <typename G>
 concept ArcadeGame = requires(RamBytes& ram, const RamBytes& const_ram, Screen& screen, std::uint64_t seed,
                               int action, typename G::Expert& expert) {
   { G::name } -> std::convertible_to<std::string_view>;
+  { G::revision } -> std::convertible_to<int>;
   { G::action_count } -> std::convertible_to<std::size_t>;
   { G::action_names } -> std::convertible_to<std::array<std::string_view, G::action_count>>;
   { G::start(ram, seed) } -> std::same_as<void>;
