@@ -125,10 +125,13 @@ void check_game() {
 }
 
 // What is out of order in dodge's slots ("" when nothing): the occupied slots come first, by
-// height (largest y first), and the empty ones after them with all four bytes zero.
+// height (largest y first), equal heights by x, and the empty ones after them with all four bytes
+// zero. Each object's bytes must also be what the game can hold (x between the walls, y between
+// the sky and the ground, a rock or a gem, speed 1 to 3), so that bytes read back into the wrong
+// place by the ordering show.
 std::string dodge_slot_fault(const RamBytes& ram, std::size_t& in_the_air) {
   in_the_air = 0;
-  int previous_y = 256;
+  int previous_y = 256, previous_x = -1;
   for (std::size_t slot = 0; slot < Dodge::slots; ++slot) {
     const std::uint8_t* object = ram.data() + Dodge::objects + 4 * slot;
     const std::string where = "slot " + std::to_string(slot);
@@ -137,8 +140,15 @@ std::string dodge_slot_fault(const RamBytes& ram, std::size_t& in_the_air) {
       continue;
     }
     if (in_the_air != slot) return where + ": an object after an empty slot";
+    if (object[0] < Dodge::left_wall || object[0] > Dodge::right_wall - Dodge::object_size || object[1] < Dodge::sky ||
+        object[1] >= Dodge::ground || (object[2] != Dodge::rock && object[2] != Dodge::gem) || object[3] < 1 || object[3] > 3) {
+      return where + ": bytes no object can have (" + std::to_string(object[0]) + ", " + std::to_string(object[1]) + ", " +
+             std::to_string(object[2]) + ", " + std::to_string(object[3]) + ")";
+    }
     if (object[1] > previous_y) return where + ": an object lower than the one before it";
+    if (object[1] == previous_y && object[0] < previous_x) return where + ": at the height of the one before it, but left of it";
     previous_y = object[1];
+    previous_x = object[0];
     ++in_the_air;
   }
   return "";
