@@ -16,6 +16,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -274,6 +275,24 @@ int run_hoil(const Task& task, const AtariOptions& o) {
       learner.expert_side(initial_probe, d1, g1);
       std::printf("      sigmoid(D1): %.3f on demonstrations, %.3f on initial data (training samples)\n", on_demos, mean(d1));
     }
+    // Whether D1 knows the expert's action in a state, or only the states (preferred_actions.hpp).
+    nlohmann::json d1_preferences;
+    if constexpr (requires { learner.expert_discriminator_preferences(); }) {
+      const process::PreferredActions p = learner.expert_discriminator_preferences();
+      const auto percents = [](const std::vector<double>& shares) {
+        std::string text;
+        for (const double share : shares) text += hoil::detail::concat(text.empty() ? "" : " / ", std::round(1000 * share) / 10);
+        return text;
+      };
+      std::printf("      D1's preferred action on %zu demonstration steps: the expert's on %.1f%% (its most frequent "
+                  "action's share %.1f%%); by action index, D1 prefers %s%%, the expert takes %s%%\n",
+                  p.instances, 100 * p.agreement, 100 * p.most_taken(), percents(p.preferred).c_str(), percents(p.taken).c_str());
+      d1_preferences = {{"instances", p.instances},
+                        {"agreement_with_expert", p.agreement},
+                        {"expert_most_frequent_action", p.most_taken()},
+                        {"preferred_share", p.preferred},
+                        {"expert_share", p.taken}};
+    }
     std::printf("[3/3] %s on %s's RAM, %llu steps, seed %llu, budget %.3g\n", std::string(Algorithm::name).c_str(),
                 task.name().c_str(), static_cast<unsigned long long>(o.steps),
                 static_cast<unsigned long long>(o.seed), o.budget);
@@ -325,6 +344,7 @@ int run_hoil(const Task& task, const AtariOptions& o) {
         {"environment", environment_settings(arcade::AtariSettings{})},
         {"command_line", o.command_line}});
     summary.update(task.describe());
+    if (!d1_preferences.is_null()) summary["d1_preferred_actions"] = d1_preferences;
     if (teacher) {
       summary["teacher"] = {{"steps", teacher->steps},
                             {"epochs", o.teacher_epochs},

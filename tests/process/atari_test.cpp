@@ -8,6 +8,7 @@
 #include <cstdint>
 #include <limits>
 #include <memory>
+#include <numeric>
 #include <string>
 #include <vector>
 
@@ -104,6 +105,14 @@ void iwre_on_a_game() {
     LearnerSettings settings = small_settings();
     settings.ppo.threads = threads;  // two: D1 and g1 learn and infer at once
     Learner learner(std::vector<Env>(2), small_data(), settings, 5, 256);
+    // D1's preferred actions on the demonstrations: every one looked at, shares that add up to 1.
+    const PreferredActions preferences = learner.expert_discriminator_preferences();
+    const auto sum = [](const std::vector<double>& v) { return std::accumulate(v.begin(), v.end(), 0.0); };
+    HOIL_CHECK(preferences.instances == std::size_t(small_data().demonstrations.cols()));
+    HOIL_CHECK(preferences.preferred.size() == arcade::Dodge::action_count);
+    HOIL_CHECK_CLOSE(sum(preferences.preferred), 1.0, 1e-12, 0);
+    HOIL_CHECK_CLOSE(sum(preferences.taken), 1.0, 1e-12, 0);
+    HOIL_CHECK(preferences.agreement >= 0 && preferences.agreement <= 1);
     std::uint64_t queries = 0;
     for (int i = 0; i < 3; ++i) {
       const LearnerIteration report = learner.iterate();

@@ -1,11 +1,13 @@
-// Labels, the H/O/N figures on a batch built so that the answer is known, and reward
-// normalisation into [0, 1].
+// Labels, the H/O/N figures on a batch built so that the answer is known, a discriminator's
+// preferred actions on classifiers whose preferences are known, and reward normalisation into
+// [0, 1].
 #include <cmath>
 #include <vector>
 
 #include "check.hpp"
 #include "hoil/process/diagnostics.hpp"
 #include "hoil/process/labels.hpp"
+#include "hoil/process/preferred_actions.hpp"
 #include "hoil/process/reward_normalizer.hpp"
 
 namespace {
@@ -38,6 +40,51 @@ void figures() {
   HOIL_CHECK_THROWS(hoil::invalid_argument, (void)region_figures(expert, no_n), "learner-side labels: expected 10, got 2");
 }
 
+// Instances (feature 0: the action a state calls for; feature 1: anything; last row: the action
+// taken), scored by two classifiers: one that knows the action each state calls for, and one that
+// only likes action 0 (as a discriminator that tells states apart and carries the action prior).
+void preferred() {
+  using hoil::Matrix;
+  const std::vector<int> calls_for{0, 1, 2, 2, 1, 0, 0, 2, 1, 1};
+  const std::vector<int> taken{0, 1, 2, 0, 0, 0, 1, 2, 1, 2};  // 6 of 10 as called for
+  Matrix<float> instances(3, 10);
+  for (int i = 0; i < 10; ++i) instances.col(i) << float(calls_for[std::size_t(i)]), float(i), float(taken[std::size_t(i)]);
+  Matrix<float> z;
+  const auto knows_actions = [&](const Matrix<float>& b) -> const Matrix<float>& {
+    z = -(b.row(0) - b.row(2)).array().square().matrix();
+    return z;
+  };
+  const auto likes_noop = [&](const Matrix<float>& b) -> const Matrix<float>& {
+    z = b.row(1) + (b.row(2).array() == 0).cast<float>().matrix() * 0.5f;
+    return z;
+  };
+  for (const Eigen::Index batch : {Eigen::Index(256), Eigen::Index(3)}) {  // one batch, and four with a short last one
+    const PreferredActions k = preferred_actions<float>(instances, 3, knows_actions, 2048, batch);
+    HOIL_CHECK(k.instances == 10);
+    HOIL_CHECK_CLOSE(k.agreement, 0.6, 1e-12, 0);
+    HOIL_CHECK(k.preferred == (std::vector<double>{0.3, 0.4, 0.3}));
+    HOIL_CHECK(k.taken == (std::vector<double>{0.4, 0.3, 0.3}));
+    HOIL_CHECK_CLOSE(k.most_taken(), 0.4, 1e-12, 0);
+    const PreferredActions n = preferred_actions<float>(instances, 3, likes_noop, 2048, batch);
+    HOIL_CHECK(n.preferred == (std::vector<double>{1.0, 0.0, 0.0}));
+    HOIL_CHECK_CLOSE(n.agreement, n.most_taken(), 1e-12, 0);  // the prior's share, no more
+  }
+  // At most `sample` instances, evenly spaced: columns 0, 2, 4, 6 and 8.
+  const PreferredActions half = preferred_actions<float>(instances, 3, knows_actions, 5, 2);
+  HOIL_CHECK(half.instances == 5);
+  HOIL_CHECK_CLOSE(half.agreement, 0.6, 1e-12, 0);  // 0, 2 and 8 are taken as called for; 4 and 6 are not
+  HOIL_CHECK(half.taken == (std::vector<double>{0.4, 0.4, 0.2}));
+  // Ties go to the lowest action.
+  const auto flat = [&](const Matrix<float>& b) -> const Matrix<float>& { return z = Matrix<float>::Zero(1, b.cols()); };
+  HOIL_CHECK(preferred_actions<float>(instances, 3, flat).preferred == (std::vector<double>{1.0, 0.0, 0.0}));
+  Matrix<float> bad = instances;
+  bad(2, 4) = 3;
+  HOIL_CHECK_THROWS(hoil::invalid_argument, (void)preferred_actions<float>(bad, 3, flat), "instance 4's action is 3");
+  bad(2, 4) = 1.5f;
+  HOIL_CHECK_THROWS(hoil::invalid_argument, (void)preferred_actions<float>(bad, 3, flat), "instance 4's action is 1.5");
+  HOIL_CHECK_THROWS(hoil::invalid_argument, (void)preferred_actions<float>(instances, 1, flat), "two actions or more");
+}
+
 void rewards() {
   RewardNormalizer normalizer;
   std::vector<float> first{2, 4, 3};
@@ -60,6 +107,7 @@ int main() {
   return hoil::test::run("diagnostics_test", [] {
     labels();
     figures();
+    preferred();
     rewards();
   });
 }

@@ -57,6 +57,7 @@
 #include "hoil/process/learner_settings_check.hpp"
 #include "hoil/process/minibatches.hpp"
 #include "hoil/process/ppo_agent.hpp"
+#include "hoil/process/preferred_actions.hpp"
 #include "hoil/process/reward_normalizer.hpp"
 #include "hoil/process/rollout_instances.hpp"
 
@@ -232,6 +233,15 @@ public:
   void learner_side(const Matrix<T>& instances, std::vector<float>& d2, std::vector<float>& g2) {
     d2_.probabilities(instances, d2);
     coverage(instances, g2);
+  }
+
+  // With discrete actions: D1's preferred action on (at most `sample` of) the demonstrations,
+  // against the expert's own (preferred_actions.hpp). D1 is fixed after pretraining.
+  [[nodiscard]] PreferredActions expert_discriminator_preferences(std::size_t sample = 2048)
+    requires(!Networks::head::continuous)
+  {
+    return preferred_actions<T>(data_.demonstrations, Networks::head::output_size,
+                                [this](const Matrix<T>& batch) -> const Matrix<T>& { return d1_.logits(batch); }, sample);
   }
 
 private:
