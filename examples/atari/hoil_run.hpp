@@ -285,9 +285,11 @@ int run_hoil(const Task& task, const AtariOptions& o) {
         return text;
       };
       std::printf("      D1's preferred action on %zu demonstration steps: the expert's on %.1f%% (its most frequent "
-                  "action's share %.1f%%); by action index, D1 prefers %s%%, the expert takes %s%%\n",
-                  p.instances, 100 * p.agreement, 100 * p.most_taken(), percents(p.preferred).c_str(), percents(p.taken).c_str());
+                  "action's share %.1f%%); by action index, D1 prefers %s%%, the expert takes %s%%%s\n",
+                  p.instances, 100 * p.agreement, 100 * p.most_taken(), percents(p.preferred).c_str(), percents(p.taken).c_str(),
+                  p.ties > 0 ? hoil::detail::concat("; ", p.ties, " ties, given to the lowest action").c_str() : "");
       d1_preferences = {{"instances", p.instances},
+                        {"ties", p.ties},
                         {"agreement_with_expert", p.agreement},
                         {"expert_most_frequent_action", p.most_taken()},
                         {"preferred_share", p.preferred},

@@ -1,8 +1,9 @@
 // The HOIL process on the Atari setting: discrete actions enter the discriminators' instances as
 // their index (never clipped like Gaussian actions), inference in chunks gives the logits a single
 // pass gives, and IWRE runs on a built-in game with D1/g1 on the screens and pi_2 on the RAM:
-// it queries, its rewards are finite, and the same seed gives the same policy with one thread
-// and with two (D1 and g1 then run at once); TPIL and LBC give the same policy run after run.
+// it queries, its rewards are finite, D1's preferred actions cover the demonstrations, and the
+// same seed gives the same policy with one thread and with two (D1 and g1 then run at once);
+// TPIL and LBC give the same policy run after run.
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
@@ -105,13 +106,17 @@ void iwre_on_a_game() {
     LearnerSettings settings = small_settings();
     settings.ppo.threads = threads;  // two: D1 and g1 learn and infer at once
     Learner learner(std::vector<Env>(2), small_data(), settings, 5, 256);
-    // D1's preferred actions on the demonstrations: every one looked at, shares that add up to 1.
+    // D1's preferred actions on the demonstrations: every one looked at, the expert's shares
+    // those of the demonstrations' actions, and the preferred shares adding up to 1.
+    const Matrix<float> demonstrations = small_data().demonstrations;
     const PreferredActions preferences = learner.expert_discriminator_preferences();
-    const auto sum = [](const std::vector<double>& v) { return std::accumulate(v.begin(), v.end(), 0.0); };
-    HOIL_CHECK(preferences.instances == std::size_t(small_data().demonstrations.cols()));
+    HOIL_CHECK(preferences.instances == std::size_t(demonstrations.cols()));
     HOIL_CHECK(preferences.preferred.size() == arcade::Dodge::action_count);
-    HOIL_CHECK_CLOSE(sum(preferences.preferred), 1.0, 1e-12, 0);
-    HOIL_CHECK_CLOSE(sum(preferences.taken), 1.0, 1e-12, 0);
+    for (std::size_t a = 0; a < arcade::Dodge::action_count; ++a) {
+      const double share = double((demonstrations.bottomRows(1).array() == float(a)).count()) / double(demonstrations.cols());
+      HOIL_CHECK_CLOSE(preferences.taken[a], share, 1e-12, 0);
+    }
+    HOIL_CHECK_CLOSE(std::accumulate(preferences.preferred.begin(), preferences.preferred.end(), 0.0), 1.0, 1e-12, 0);
     HOIL_CHECK(preferences.agreement >= 0 && preferences.agreement <= 1);
     std::uint64_t queries = 0;
     for (int i = 0; i < 3; ++i) {

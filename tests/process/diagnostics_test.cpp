@@ -58,9 +58,9 @@ void preferred() {
     z = b.row(1) + (b.row(2).array() == 0).cast<float>().matrix() * 0.5f;
     return z;
   };
-  for (const Eigen::Index batch : {Eigen::Index(256), Eigen::Index(3)}) {  // one batch, and four with a short last one
+  for (const std::size_t batch : {std::size_t(256), std::size_t(3)}) {  // one batch, and four with a short last one
     const PreferredActions k = preferred_actions<float>(instances, 3, knows_actions, 2048, batch);
-    HOIL_CHECK(k.instances == 10);
+    HOIL_CHECK(k.instances == 10 && k.ties == 0);
     HOIL_CHECK_CLOSE(k.agreement, 0.6, 1e-12, 0);
     HOIL_CHECK(k.preferred == (std::vector<double>{0.3, 0.4, 0.3}));
     HOIL_CHECK(k.taken == (std::vector<double>{0.4, 0.3, 0.3}));
@@ -69,20 +69,34 @@ void preferred() {
     HOIL_CHECK(n.preferred == (std::vector<double>{1.0, 0.0, 0.0}));
     HOIL_CHECK_CLOSE(n.agreement, n.most_taken(), 1e-12, 0);  // the prior's share, no more
   }
-  // At most `sample` instances, evenly spaced: columns 0, 2, 4, 6 and 8.
+  // At most `sample` instances, evenly spaced: columns 0, 2, 4, 6 and 8 (the first five would
+  // prefer 0, 1, 2, 2, 1 and take 0, 1, 2, 0, 0).
   const PreferredActions half = preferred_actions<float>(instances, 3, knows_actions, 5, 2);
   HOIL_CHECK(half.instances == 5);
   HOIL_CHECK_CLOSE(half.agreement, 0.6, 1e-12, 0);  // 0, 2 and 8 are taken as called for; 4 and 6 are not
+  HOIL_CHECK(half.preferred == (std::vector<double>{0.4, 0.4, 0.2}));
   HOIL_CHECK(half.taken == (std::vector<double>{0.4, 0.4, 0.2}));
-  // Ties go to the lowest action.
+  // Ties go to the lowest action, and are counted.
   const auto flat = [&](const Matrix<float>& b) -> const Matrix<float>& { return z = Matrix<float>::Zero(1, b.cols()); };
-  HOIL_CHECK(preferred_actions<float>(instances, 3, flat).preferred == (std::vector<double>{1.0, 0.0, 0.0}));
-  Matrix<float> bad = instances;
-  bad(2, 4) = 3;
-  HOIL_CHECK_THROWS(hoil::invalid_argument, (void)preferred_actions<float>(bad, 3, flat), "instance 4's action is 3");
-  bad(2, 4) = 1.5f;
-  HOIL_CHECK_THROWS(hoil::invalid_argument, (void)preferred_actions<float>(bad, 3, flat), "instance 4's action is 1.5");
+  const PreferredActions tied = preferred_actions<float>(instances, 3, flat);
+  HOIL_CHECK(tied.preferred == (std::vector<double>{1.0, 0.0, 0.0}) && tied.ties == 10);
+  // Bad input: an action that is no index, logits of the wrong shape or not finite, no sample.
+  for (const float action : {3.0f, 1.5f, -1.0f, std::nanf("")}) {
+    Matrix<float> bad = instances;
+    bad(2, 4) = action;
+    HOIL_CHECK_THROWS(hoil::invalid_argument, (void)preferred_actions<float>(bad, 3, flat), "instance 4's action is");
+  }
+  const auto short_logits = [&](const Matrix<float>& b) -> const Matrix<float>& { return z = Matrix<float>::Zero(1, b.cols() - 1); };
+  HOIL_CHECK_THROWS(hoil::invalid_argument, (void)preferred_actions<float>(instances, 3, short_logits), "logits");
+  const auto nan_logits = [&](const Matrix<float>& b) -> const Matrix<float>& {
+    z = Matrix<float>::Zero(1, b.cols());
+    if (b(2, 0) == 2) z(0, 0) = std::nanf("");
+    return z;
+  };
+  HOIL_CHECK_THROWS(hoil::numeric_error, (void)preferred_actions<float>(instances, 3, nan_logits), "the logit of action 2 on instance 0");
   HOIL_CHECK_THROWS(hoil::invalid_argument, (void)preferred_actions<float>(instances, 1, flat), "two actions or more");
+  HOIL_CHECK_THROWS(hoil::invalid_argument, (void)preferred_actions<float>(instances, 3, flat, 0), "must be positive");
+  HOIL_CHECK_THROWS(hoil::invalid_argument, (void)preferred_actions<float>(instances, 3, flat, 8, 0), "must be positive");
 }
 
 void rewards() {

@@ -237,7 +237,7 @@ public:
 
   // With discrete actions: D1's preferred action on (at most `sample` of) the demonstrations,
   // against the expert's own (preferred_actions.hpp). D1 is fixed after pretraining.
-  [[nodiscard]] PreferredActions expert_discriminator_preferences(std::size_t sample = 2048)
+  [[nodiscard]] PreferredActions expert_discriminator_preferences(std::size_t sample = preferred_actions_sample)
     requires(!Networks::head::continuous)
   {
     return preferred_actions<T>(data_.demonstrations, Networks::head::output_size,

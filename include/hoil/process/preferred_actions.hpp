@@ -3,10 +3,12 @@
 // often that is the instance's own action. On the demonstrations this asks whether D1 knows what
 // the expert does in a state (its preferred action is the expert's) or only which states the
 // expert visits (it prefers one action everywhere, and agrees with the expert as often as that
-// action's share). Evaluation only: nothing here is fed to pi_2.
+// action's share). A diagnostic of ours, not one of the paper's; evaluation only, nothing here is
+// fed to pi_2.
 #pragma once
 
 #include <algorithm>
+#include <cmath>
 #include <cstddef>
 #include <vector>
 
@@ -18,55 +20,77 @@ namespace hoil::process {
 struct PreferredActions {
   std::size_t instances = 0;        // how many were looked at
   double agreement = 0;             // the share whose own action is the preferred one
-  std::vector<double> preferred;    // per action: the share of instances that prefer it
+  std::vector<double> preferred;    // per action: the share of instances on which the classifier prefers it
   std::vector<double> taken;        // per action: the share of instances that take it
+  std::size_t ties = 0;             // instances whose highest logit two actions or more share
   [[nodiscard]] double most_taken() const { return taken.empty() ? 0.0 : *std::ranges::max_element(taken); }
 };
+
+// How many instances preferred_actions looks at by default: enough for shares within about 1%.
+inline constexpr std::size_t preferred_actions_sample = 2048;
 
 // `instances`: one column each, the action's index in the last row, in [0, action_count).
 // `logits(batch)` gives the classifier's logits (1 x batch.cols()) of a batch laid out as
 // `instances`. At most `sample` instances are looked at, evenly spaced over the columns, in
-// batches of `batch_columns` (times action_count) so that pixel instances fit in memory. Ties
-// go to the lowest action index.
+// batches of `batch_columns`, each batch given to `logits` once per action (so that pixel
+// instances fit in memory whatever the number of actions). Ties go to the lowest action index
+// and are counted.
 template <typename T, typename Logits>
 PreferredActions preferred_actions(const MatrixRef<T>& instances, std::size_t action_count, Logits&& logits,
-                                   std::size_t sample = 2048, Eigen::Index batch_columns = 256) {
+                                   std::size_t sample = preferred_actions_sample, std::size_t batch_columns = 256) {
   if (action_count < 2) throw invalid_argument("preferred_actions: needs two actions or more");
-  if (instances.cols() == 0 || instances.rows() < 2) throw invalid_argument("preferred_actions: no instances");
+  if (instances.rows() < 2) throw invalid_argument("preferred_actions: instances need an observation and an action row");
+  if (instances.cols() == 0) throw invalid_argument("preferred_actions: no instances");
+  if (sample == 0 || batch_columns == 0) throw invalid_argument("preferred_actions: sample and batch_columns must be positive");
   const auto n = std::size_t(instances.cols());
-  const std::size_t m = std::min(n, std::max<std::size_t>(sample, 1));
+  const std::size_t m = std::min(n, sample);
   const Eigen::Index action_row = instances.rows() - 1;
   PreferredActions out{.instances = m, .preferred = std::vector<double>(action_count), .taken = std::vector<double>(action_count)};
   Matrix<T> batch;
+  std::vector<std::size_t> own_actions;
+  std::vector<T> best_logit;
+  std::vector<std::size_t> best_action, sharing_best;
   std::size_t agreeing = 0;
-  for (std::size_t first = 0; first < m; first += std::size_t(batch_columns)) {
-    const auto count = Eigen::Index(std::min<std::size_t>(std::size_t(batch_columns), m - first));
-    // Column k * count + j: instance j of this batch with action k.
-    batch.resize(instances.rows(), count * Eigen::Index(action_count));
-    std::vector<std::size_t> taken(static_cast<std::size_t>(count));
-    for (Eigen::Index j = 0; j < count; ++j) {
-      const Eigen::Index column = Eigen::Index((first + std::size_t(j)) * n / m);
+  for (std::size_t first = 0; first < m; first += batch_columns) {
+    const std::size_t count = std::min(batch_columns, m - first);
+    batch.resize(instances.rows(), Eigen::Index(count));
+    own_actions.resize(count);
+    for (std::size_t j = 0; j < count; ++j) {
+      const auto column = Eigen::Index((first + j) * n / m);
       const T action = instances(action_row, column);
       if (!(action >= 0 && action < T(action_count)) || action != T(std::size_t(action))) {
         throw invalid_argument(hoil::detail::concat("preferred_actions: instance ", column, "'s action is ", action,
                                                     "; expected an index in [0, ", action_count, ")"));
       }
-      taken[std::size_t(j)] = std::size_t(action);
-      for (std::size_t k = 0; k < action_count; ++k) {
-        batch.col(Eigen::Index(k) * count + j) = instances.col(column);
-        batch(action_row, Eigen::Index(k) * count + j) = T(k);
+      own_actions[j] = std::size_t(action);
+      batch.col(Eigen::Index(j)) = instances.col(column);
+    }
+    best_logit.assign(count, T(0));
+    best_action.assign(count, 0);
+    sharing_best.assign(count, 0);
+    for (std::size_t k = 0; k < action_count; ++k) {
+      batch.row(action_row).setConstant(T(k));
+      const Matrix<T>& z = logits(batch);
+      require_size("preferred_actions: logit rows", std::size_t(z.rows()), 1);
+      require_size("preferred_actions: logits", std::size_t(z.cols()), count);
+      for (std::size_t j = 0; j < count; ++j) {
+        const T logit = z(0, Eigen::Index(j));
+        if (!std::isfinite(logit)) {
+          throw numeric_error(hoil::detail::concat("preferred_actions: the logit of action ", k, " on instance ",
+                                                   (first + j) * n / m, " is ", logit));
+        }
+        if (k == 0 || logit > best_logit[j]) {
+          best_logit[j] = logit, best_action[j] = k, sharing_best[j] = 1;
+        } else if (logit == best_logit[j]) {
+          ++sharing_best[j];
+        }
       }
     }
-    const Matrix<T> z = logits(batch);
-    require_size("preferred_actions: logits", std::size_t(z.cols()), std::size_t(batch.cols()));
-    for (Eigen::Index j = 0; j < count; ++j) {
-      std::size_t best = 0;
-      for (std::size_t k = 1; k < action_count; ++k) {
-        if (z(0, Eigen::Index(k) * count + j) > z(0, Eigen::Index(best) * count + j)) best = k;
-      }
-      out.preferred[best] += 1;
-      out.taken[taken[std::size_t(j)]] += 1;
-      agreeing += best == taken[std::size_t(j)];
+    for (std::size_t j = 0; j < count; ++j) {
+      out.preferred[best_action[j]] += 1;
+      out.taken[own_actions[j]] += 1;
+      agreeing += best_action[j] == own_actions[j];
+      out.ties += sharing_best[j] > 1;
     }
   }
   for (double& share : out.preferred) share /= double(m);
