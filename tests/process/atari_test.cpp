@@ -11,6 +11,7 @@
 #include <memory>
 #include <numeric>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "check.hpp"
@@ -105,10 +106,11 @@ void iwre_on_a_game() {
   const auto train = [](std::size_t threads) {
     LearnerSettings settings = small_settings();
     settings.ppo.threads = threads;  // two: D1 and g1 learn and infer at once
-    Learner learner(std::vector<Env>(2), small_data(), settings, 5, 256);
+    HoilData data = small_data();
+    const Matrix<float> demonstrations = data.demonstrations;
+    Learner learner(std::vector<Env>(2), std::move(data), settings, 5, 256);
     // D1's preferred actions on the demonstrations: every one looked at, the expert's shares
     // those of the demonstrations' actions, and the preferred shares adding up to 1.
-    const Matrix<float> demonstrations = small_data().demonstrations;
     const PreferredActions preferences = learner.expert_discriminator_preferences();
     HOIL_CHECK(preferences.instances == std::size_t(demonstrations.cols()));
     HOIL_CHECK(preferences.preferred.size() == arcade::Dodge::action_count);

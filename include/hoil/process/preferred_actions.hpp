@@ -49,7 +49,8 @@ PreferredActions preferred_actions(const MatrixRef<T>& instances, std::size_t ac
   Matrix<T> batch;
   std::vector<std::size_t> own_actions;
   std::vector<T> best_logit;
-  std::vector<std::size_t> best_action, sharing_best;
+  std::vector<std::size_t> best_action;
+  std::vector<bool> tied;  // the best logit so far shared by two actions or more
   std::size_t agreeing = 0;
   for (std::size_t first = 0; first < m; first += batch_columns) {
     const std::size_t count = std::min(batch_columns, m - first);
@@ -67,7 +68,7 @@ PreferredActions preferred_actions(const MatrixRef<T>& instances, std::size_t ac
     }
     best_logit.assign(count, T(0));
     best_action.assign(count, 0);
-    sharing_best.assign(count, 0);
+    tied.assign(count, false);
     for (std::size_t k = 0; k < action_count; ++k) {
       batch.row(action_row).setConstant(T(k));
       const Matrix<T>& z = logits(batch);
@@ -80,9 +81,9 @@ PreferredActions preferred_actions(const MatrixRef<T>& instances, std::size_t ac
                                                    (first + j) * n / m, " is ", logit));
         }
         if (k == 0 || logit > best_logit[j]) {
-          best_logit[j] = logit, best_action[j] = k, sharing_best[j] = 1;
+          best_logit[j] = logit, best_action[j] = k, tied[j] = false;
         } else if (logit == best_logit[j]) {
-          ++sharing_best[j];
+          tied[j] = true;
         }
       }
     }
@@ -90,7 +91,7 @@ PreferredActions preferred_actions(const MatrixRef<T>& instances, std::size_t ac
       out.preferred[best_action[j]] += 1;
       out.taken[own_actions[j]] += 1;
       agreeing += best_action[j] == own_actions[j];
-      out.ties += sharing_best[j] > 1;
+      out.ties += tied[j];
     }
   }
   for (double& share : out.preferred) share /= double(m);
