@@ -96,9 +96,10 @@ if(HOIL_BUILD_TESTS)
   set_tests_properties(example_atari_iwre PROPERTIES PASS_REGULAR_EXPRESSION "done: iwre on dodge, final eval score"
                        FIXTURES_SETUP atari_iwre)
   # Its summary counts the data's steps, as the progress line does, not their lives, names the
-  # game's revision (dodge's 2: its objects' slots ordered) and has D1's preferred actions.
+  # game's revision (dodge's 2: its objects' slots ordered) and has D1's preferred actions, and
+  # D2's and D1's on every sample of the last rollout.
   add_test(NAME example_atari_iwre_summary
-           COMMAND /usr/bin/python3 -c "import json, sys; s = json.load(open(sys.argv[1])); print('game', s['game'], 'revision', s['game_revision'], 'demonstrations', s['demonstrations'], 'initial_data', s['initial_data']); sys.exit(0 if s['demonstrations']['steps'] > 10 * s['demonstrations']['episodes'] and s['initial_data']['steps'] > s['initial_data']['episodes'] and s['game'] == 'dodge' and s['game_revision'] == 2 and s['d1_preferred_actions']['instances'] == min(2048, s['demonstrations']['steps']) and abs(sum(s['d1_preferred_actions']['preferred_share']) - 1) < 1e-9 and len(s['d1_preferred_actions']['expert_share']) == 3 else 1)"
+           COMMAND /usr/bin/python3 -c "import json, sys; s = json.load(open(sys.argv[1])); print('game', s['game'], 'revision', s['game_revision'], 'demonstrations', s['demonstrations'], 'initial_data', s['initial_data']); sys.exit(0 if s['demonstrations']['steps'] > 10 * s['demonstrations']['episodes'] and s['initial_data']['steps'] > s['initial_data']['episodes'] and s['game'] == 'dodge' and s['game_revision'] == 2 and s['d1_preferred_actions']['instances'] == min(2048, s['demonstrations']['steps']) and abs(sum(s['d1_preferred_actions']['preferred_share']) - 1) < 1e-9 and len(s['d1_preferred_actions']['expert_share']) == 3 and s['final_rollout_preferred_actions']['instances'] == s['copies'] * s['settings']['ppo']['rollout_steps'] and abs(sum(s['final_rollout_preferred_actions']['pi2_share']) - 1) < 1e-9 and 0 <= s['final_rollout_preferred_actions']['d2_agreement_with_d1'] <= 1 else 1)"
                    ${atari_dir}/iwre/summary.json)
   set_tests_properties(example_atari_iwre_summary PROPERTIES FIXTURES_REQUIRED atari_iwre)
   # Killed and resumed, a HOIL run on a game ends as one never interrupted: IWRE; LBC, which clones

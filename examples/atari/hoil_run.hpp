@@ -276,14 +276,14 @@ int run_hoil(const Task& task, const AtariOptions& o) {
       std::printf("      sigmoid(D1): %.3f on demonstrations, %.3f on initial data (training samples)\n", on_demos, mean(d1));
     }
     // Whether D1 knows the expert's action in a state, or only the states (preferred_actions.hpp).
+    const auto percents = [](const std::vector<double>& shares) {
+      std::string text;
+      for (const double share : shares) text += hoil::detail::concat(text.empty() ? "" : " / ", std::round(1000 * share) / 10);
+      return text;
+    };
     nlohmann::json d1_preferences;
     if constexpr (requires { learner.expert_discriminator_preferences(); }) {
       const process::PreferredActions p = learner.expert_discriminator_preferences();
-      const auto percents = [](const std::vector<double>& shares) {
-        std::string text;
-        for (const double share : shares) text += hoil::detail::concat(text.empty() ? "" : " / ", std::round(1000 * share) / 10);
-        return text;
-      };
       std::printf("      D1's preferred action on %zu demonstration steps: the expert's on %.1f%% (its most frequent "
                   "action's share %.1f%%); by action index, D1 prefers %s%%, the expert takes %s%%%s\n",
                   p.instances, 100 * p.agreement, 100 * p.most_taken(), percents(p.preferred).c_str(), percents(p.taken).c_str(),
@@ -324,6 +324,33 @@ int run_hoil(const Task& task, const AtariOptions& o) {
                             .ranks = settings.ppo.communicator};
     const TrainingResult r = loop.run(o.steps, evaluations, o.out / "metrics.csv", learner_metrics_header, [&] { return learner.finished(); });
     learner.save_policy(o.out / "policy_final");
+    // Whether D2, on pi_2's last rollout, prefers the actions D1 prefers on the same samples. A
+    // diagnostic: if it fails, the run's outputs are still written.
+    nlohmann::json rollout_preferences;
+    if constexpr (requires { learner.last_rollout_preferences(); }) {
+      try {
+        if (const auto p = learner.last_rollout_preferences()) {
+          std::printf("      on %zu steps of pi_2's last rollout, D2 prefers D1's preferred action on %.1f%%, pi_2's own on "
+                      "%.1f%% (D1: %.1f%%); by action index, D2 prefers %s%%, D1 %s%%, pi_2 takes %s%%\n",
+                      p->d2.instances, 100 * p->d2_agrees_with_d1, 100 * p->d2.agreement, 100 * p->d1.agreement,
+                      percents(p->d2.preferred).c_str(), percents(p->d1.preferred).c_str(), percents(p->d2.taken).c_str());
+          rollout_preferences = {{"instances", p->d2.instances},
+                                 {"d2_agreement_with_d1", p->d2_agrees_with_d1},
+                                 {"d2_agreement_with_pi2", p->d2.agreement},
+                                 {"d1_agreement_with_pi2", p->d1.agreement},
+                                 {"d2_preferred_share", p->d2.preferred},
+                                 {"d1_preferred_share", p->d1.preferred},
+                                 {"pi2_share", p->d2.taken},
+                                 {"d2_ties", p->d2.ties},
+                                 {"d1_ties", p->d1.ties}};
+        } else {
+          std::printf("      no rollout since the resume, so no preferred actions on pi_2's last rollout\n");
+        }
+      } catch (const hoil::error& e) {
+        std::fprintf(stderr, "hoil-atari: the preferred actions on pi_2's last rollout: %s\n", e.what());
+        rollout_preferences = {{"error", e.what()}};
+      }
+    }
     const Statistics expert_score = statistics(play_expert(task, o.eval_episodes, evaluations.seed).scores);
     const Statistics pi1_score =
         statistics(play_pi1(task, o.data_seed, o.pi1_epsilon, o.eval_episodes, evaluations.seed).scores);
@@ -347,6 +374,7 @@ int run_hoil(const Task& task, const AtariOptions& o) {
         {"command_line", o.command_line}});
     summary.update(task.describe());
     if (!d1_preferences.is_null()) summary["d1_preferred_actions"] = d1_preferences;
+    if (!rollout_preferences.is_null()) summary["final_rollout_preferred_actions"] = rollout_preferences;
     if (teacher) {
       summary["teacher"] = {{"steps", teacher->steps},
                             {"epochs", o.teacher_epochs},

@@ -10,6 +10,7 @@
 #include <limits>
 #include <memory>
 #include <numeric>
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -120,13 +121,33 @@ void iwre_on_a_game() {
     }
     HOIL_CHECK_CLOSE(std::accumulate(preferences.preferred.begin(), preferences.preferred.end(), 0.0), 1.0, 1e-12, 0);
     HOIL_CHECK(preferences.agreement >= 0 && preferences.agreement <= 1);
+    HOIL_CHECK_MSG(!learner.last_rollout_preferences(), "preferences on a rollout before the first");
     std::uint64_t queries = 0;
     for (int i = 0; i < 3; ++i) {
       const LearnerIteration report = learner.iterate();
       HOIL_CHECK(std::isfinite(report.ppo.mean_reward) && report.ppo.mean_reward >= 0 && report.ppo.mean_reward <= 1);
       queries = report.queries;
+      // Asked after every iteration with two threads only: the policies compared below then show
+      // that asking changes nothing the training reads.
+      if (threads == 2) (void)learner.last_rollout_preferences();
     }
     HOIL_CHECK_MSG(queries > 0, "IWRE made no query on Dodge");
+    // D2 and D1 on the last rollout: all 2 x 32 samples, the same samples on both sides (the
+    // actions taken alike), and a sample of 24 the evenly spaced columns of the whole on both.
+    const auto rollout = learner.last_rollout_preferences();
+    const auto sampled = learner.last_rollout_preferences(24);
+    HOIL_CHECK_MSG(rollout && sampled, "no preferences on the last rollout");
+    if (rollout && sampled) {
+      HOIL_CHECK(rollout->d2.instances == 64 && rollout->d1.instances == 64 && rollout->d2.choices.size() == 64);
+      HOIL_CHECK(rollout->d2.taken == rollout->d1.taken && sampled->d2.taken == sampled->d1.taken);
+      HOIL_CHECK_CLOSE(std::accumulate(rollout->d2.taken.begin(), rollout->d2.taken.end(), 0.0), 1.0, 1e-12, 0);
+      HOIL_CHECK(sampled->d2.instances == 24 && sampled->d1.choices.size() == 24);
+      for (std::size_t j = 0; j < 24; ++j) {
+        HOIL_CHECK(sampled->d2.choices[j] == rollout->d2.choices[j * 64 / 24]);
+        HOIL_CHECK(sampled->d1.choices[j] == rollout->d1.choices[j * 64 / 24]);
+      }
+      HOIL_CHECK_CLOSE(rollout->d2_agrees_with_d1, preference_agreement(rollout->d2, rollout->d1), 1e-12, 0);
+    }
     HOIL_CHECK(learner.queries() <= learner.env_steps() / 2);
     const std::vector<double> scores = learner.evaluate(Env(arcade::BuiltinConsole<arcade::Dodge>{}, {.max_episode_steps = 50}), 1, 9);
     HOIL_CHECK(scores.size() == 1 && std::isfinite(scores[0]));

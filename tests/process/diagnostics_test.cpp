@@ -68,6 +68,12 @@ void preferred() {
     const PreferredActions n = preferred_actions<float>(instances, 3, likes_noop, 2048, batch);
     HOIL_CHECK(n.preferred == (std::vector<double>{1.0, 0.0, 0.0}));
     HOIL_CHECK_CLOSE(n.agreement, n.most_taken(), 1e-12, 0);  // the prior's share, no more
+    // Each instance's preferred action, in order, and how often two classifiers share it: the
+    // three states that call for action 0.
+    HOIL_CHECK(k.choices == (std::vector<std::size_t>{0, 1, 2, 2, 1, 0, 0, 2, 1, 1}));
+    HOIL_CHECK(n.choices == std::vector<std::size_t>(10, 0));
+    HOIL_CHECK_CLOSE(preference_agreement(k, n), 0.3, 1e-12, 0);
+    HOIL_CHECK_CLOSE(preference_agreement(k, k), 1.0, 1e-12, 0);
   }
   // At most `sample` instances, evenly spaced: columns 0, 2, 4, 6 and 8 (the first five would
   // prefer 0, 1, 2, 2, 1 and take 0, 1, 2, 0, 0).
@@ -76,6 +82,10 @@ void preferred() {
   HOIL_CHECK_CLOSE(half.agreement, 0.6, 1e-12, 0);  // 0, 2 and 8 are taken as called for; 4 and 6 are not
   HOIL_CHECK(half.preferred == (std::vector<double>{0.4, 0.4, 0.2}));
   HOIL_CHECK(half.taken == (std::vector<double>{0.4, 0.4, 0.2}));
+  HOIL_CHECK(half.choices == (std::vector<std::size_t>{0, 2, 1, 0, 1}));
+  const PreferredActions all = preferred_actions<float>(instances, 3, knows_actions);
+  HOIL_CHECK_THROWS(hoil::invalid_argument, (void)preference_agreement(all, half), "instances of the second");
+  HOIL_CHECK_THROWS(hoil::invalid_argument, (void)preference_agreement(PreferredActions{}, PreferredActions{}), "no instances");
   // Ties go to the lowest action, and are counted.
   const auto flat = [&](const Matrix<float>& b) -> const Matrix<float>& { return z = Matrix<float>::Zero(1, b.cols()); };
   const PreferredActions tied = preferred_actions<float>(instances, 3, flat);

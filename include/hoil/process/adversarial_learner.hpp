@@ -244,6 +244,28 @@ public:
                                 [this](const Matrix<T>& batch) -> const Matrix<T>& { return d1_.logits(batch); }, sample);
   }
 
+  // With discrete actions, on this rank's last rollout (evaluation only, as the H/O/N figures):
+  // D2's preferred action on (at most `sample` of) its samples' O_L views, D1's on the same
+  // samples' hidden O_E views, and how often the two agree. D2 learns from what D1 labels; this
+  // says whether it took D1's preferences between actions too. D2 is taken as it is now, after
+  // any update on this rollout. Empty as last_rollout_regions is.
+  struct RolloutPreferences {
+    PreferredActions d2, d1;
+    double d2_agrees_with_d1 = 0;
+  };
+  [[nodiscard]] std::optional<RolloutPreferences> last_rollout_preferences(std::size_t sample = preferred_actions_sample)
+    requires(!Networks::head::continuous)
+  {
+    if (instances_.cols() == 0) return std::nullopt;
+    load_hidden_expert_views();
+    constexpr std::size_t actions = Networks::head::output_size;
+    RolloutPreferences p{
+        .d2 = preferred_actions<T>(instances_, actions, [this](const Matrix<T>& batch) -> const Matrix<T>& { return d2_.logits(batch); }, sample),
+        .d1 = preferred_actions<T>(hidden_, actions, [this](const Matrix<T>& batch) -> const Matrix<T>& { return d1_.logits(batch); }, sample)};
+    p.d2_agrees_with_d1 = preference_agreement(p.d2, p.d1);
+    return p;
+  }
+
 private:
   static Query make_query(const LearnerSettings& s) {
     if constexpr (std::is_same_v<Query, RandomQuery>) {
@@ -526,8 +548,7 @@ private:
   // The learner's side is that of D2 and g2 as they are now (reward(), learn_when_buffer_full()).
   RegionFigures diagnose() {
     const std::vector<ExpertViewHandle>& handles = rollouts_.handles();
-    hidden_expert_instances(rollouts_.channel(), std::span<const ExpertViewHandle>(handles),
-                            MatrixRef<T>(instances_.bottomRows(Eigen::Index(action_rows))), hidden_);
+    load_hidden_expert_views();
     expert_side(hidden_, d1_probability_, g1_probability_);
     expert_regions_.resize(handles.size());
     learner_regions_.resize(handles.size());
@@ -536,6 +557,12 @@ private:
       learner_regions_[i] = region_of(d2_probability_[i], g2_probability_[i]);
     }
     return region_figures(expert_regions_, learner_regions_);
+  }
+
+  // hidden_ = the last rollout's (O_E; action) instances, past the channel's budget (evaluation only).
+  void load_hidden_expert_views() {
+    hidden_expert_instances(rollouts_.channel(), std::span<const ExpertViewHandle>(rollouts_.handles()),
+                            MatrixRef<T>(instances_.bottomRows(Eigen::Index(action_rows))), hidden_);
   }
 
   LearnerSettings settings_;

@@ -18,13 +18,24 @@
 namespace hoil::process {
 
 struct PreferredActions {
-  std::size_t instances = 0;        // how many were looked at
-  double agreement = 0;             // the share whose own action is the preferred one
-  std::vector<double> preferred;    // per action: the share of instances on which the classifier prefers it
-  std::vector<double> taken;        // per action: the share of instances that take it
-  std::size_t ties = 0;             // instances whose highest logit two actions or more share
+  std::size_t instances = 0;            // how many were looked at
+  double agreement = 0;                 // the share whose own action is the preferred one
+  std::vector<double> preferred;        // per action: the share of instances on which the classifier prefers it
+  std::vector<double> taken;            // per action: the share of instances that take it
+  std::size_t ties = 0;                 // instances whose highest logit two actions or more share
+  std::vector<std::size_t> choices{};   // per instance looked at, in order: the preferred action
   [[nodiscard]] double most_taken() const { return taken.empty() ? 0.0 : *std::ranges::max_element(taken); }
 };
+
+// How often two classifiers prefer the same action, over the same instances looked at (two
+// results of preferred_actions on one sample, say D2 on pi_2's O_L views and D1 on their O_E views).
+inline double preference_agreement(const PreferredActions& a, const PreferredActions& b) {
+  require_size("preference_agreement: instances of the second", b.choices.size(), a.choices.size());
+  if (a.choices.empty()) throw invalid_argument("preference_agreement: no instances");
+  std::size_t alike = 0;
+  for (std::size_t i = 0; i < a.choices.size(); ++i) alike += a.choices[i] == b.choices[i];
+  return double(alike) / double(a.choices.size());
+}
 
 // How many instances preferred_actions looks at by default: enough for shares within about 1%.
 inline constexpr std::size_t preferred_actions_sample = 2048;
@@ -46,6 +57,7 @@ PreferredActions preferred_actions(const MatrixRef<T>& instances, std::size_t ac
   const std::size_t m = std::min(n, sample);
   const Eigen::Index action_row = instances.rows() - 1;
   PreferredActions out{.instances = m, .preferred = std::vector<double>(action_count), .taken = std::vector<double>(action_count)};
+  out.choices.reserve(m);
   Matrix<T> batch;
   std::vector<std::size_t> own_actions;
   std::vector<T> best_logit;
@@ -88,6 +100,7 @@ PreferredActions preferred_actions(const MatrixRef<T>& instances, std::size_t ac
       }
     }
     for (std::size_t j = 0; j < count; ++j) {
+      out.choices.push_back(best_action[j]);
       out.preferred[best_action[j]] += 1;
       out.taken[own_actions[j]] += 1;
       agreeing += best_action[j] == own_actions[j];
