@@ -325,7 +325,7 @@ int run_hoil(const Task& task, const AtariOptions& o) {
     const TrainingResult r = loop.run(o.steps, evaluations, o.out / "metrics.csv", learner_metrics_header, [&] { return learner.finished(); });
     learner.save_policy(o.out / "policy_final");
     // Whether D2, on pi_2's last rollout, prefers the actions D1 prefers on the same samples. A
-    // diagnostic: if it fails, the run's outputs are still written.
+    // diagnostic: if it throws a hoil::error, the run's outputs are still written.
     nlohmann::json rollout_preferences;
     if constexpr (requires { learner.last_rollout_preferences(); }) {
       try {

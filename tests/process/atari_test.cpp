@@ -146,7 +146,9 @@ void iwre_on_a_game() {
         HOIL_CHECK(sampled->d2.choices[j] == rollout->d2.choices[j * 64 / 24]);
         HOIL_CHECK(sampled->d1.choices[j] == rollout->d1.choices[j * 64 / 24]);
       }
-      HOIL_CHECK_CLOSE(rollout->d2_agrees_with_d1, preference_agreement(rollout->d2, rollout->d1), 1e-12, 0);
+      std::size_t alike = 0;
+      for (std::size_t i = 0; i < 64; ++i) alike += rollout->d2.choices[i] == rollout->d1.choices[i];
+      HOIL_CHECK_CLOSE(rollout->d2_agrees_with_d1, double(alike) / 64, 1e-12, 0);
     }
     HOIL_CHECK(learner.queries() <= learner.env_steps() / 2);
     const std::vector<double> scores = learner.evaluate(Env(arcade::BuiltinConsole<arcade::Dodge>{}, {.max_episode_steps = 50}), 1, 9);
