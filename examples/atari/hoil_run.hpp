@@ -133,6 +133,30 @@ inline double most_frequent_action_share(const Matrix<float>& instances, std::si
   return double(std::ranges::max(counts)) / double(instances.cols());
 }
 
+// The expert's own choice (no random actions) on the RAM of the rollout's samples that `d2`
+// looked at (preferred_actions' evenly spaced columns): how often D2's preferred action is the
+// expert's, how often pi_2 took it, and the share of the expert's most frequent action there.
+template <typename Task>
+nlohmann::json expert_on_rollout(const Task& task, const Matrix<float>& instances, const process::PreferredActions& d2) {
+  auto expert = task.expert(0, 0.0);
+  const auto n = std::size_t(instances.cols()), m = d2.choices.size();
+  std::vector<double> share(task.action_count, 0.0);
+  std::size_t d2_agrees = 0, pi2_agrees = 0;
+  for (std::size_t j = 0; j < m; ++j) {
+    const auto column = Eigen::Index(j * n / m);
+    arcade::RamBytes ram;
+    for (std::size_t r = 0; r < ram.size(); ++r) ram[r] = std::uint8_t(instances(Eigen::Index(r), column));
+    const auto action = std::size_t(expert.act(ram));
+    share[action] += 1.0 / double(m);
+    d2_agrees += d2.choices[j] == action;
+    pi2_agrees += std::size_t(instances(instances.rows() - 1, column)) == action;
+  }
+  return {{"d2_agreement", double(d2_agrees) / double(m)},
+          {"pi2_agreement", double(pi2_agrees) / double(m)},
+          {"most_frequent_action", std::ranges::max(share)},
+          {"share", share}};
+}
+
 // LBC's teacher, pi_1 on O_E: a Nature CNN (AtariNetworks::auxiliary_policy) cloned from pi_1's
 // play on the screen, its actions the mode of its logits. As on MuJoCo, where the teacher gives
 // pi_1's deterministic action, the labels are pi_1's deterministic action, the expert's
@@ -343,6 +367,14 @@ int run_hoil(const Task& task, const AtariOptions& o) {
                                  {"pi2_share", p->d2.taken},
                                  {"d2_ties", p->d2.ties},
                                  {"d1_ties", p->d1.ties}};
+          if (task.has_expert()) {
+            const nlohmann::json e = expert_on_rollout(task, learner.last_rollout_instances(), p->d2);
+            std::printf("      the expert's own action on those steps: D2 prefers it on %.1f%%, pi_2 takes it on %.1f%% (its most "
+                        "frequent action's share %.1f%%); by action index, the expert takes %s%%\n",
+                        100 * e["d2_agreement"].get<double>(), 100 * e["pi2_agreement"].get<double>(),
+                        100 * e["most_frequent_action"].get<double>(), percents(e["share"].get<std::vector<double>>()).c_str());
+            rollout_preferences["expert"] = e;
+          }
         } else {
           std::printf("      no rollout since the resume, so no preferred actions on pi_2's last rollout\n");
         }

@@ -244,6 +244,11 @@ public:
                                 [this](const Matrix<T>& batch) -> const Matrix<T>& { return d1_.logits(batch); }, sample);
   }
 
+  // This rank's last rollout as (O_L; action) instances, column i = sample i, in the order
+  // last_rollout_preferences looks at them. No columns before the first rollout, or after
+  // load_state until the next.
+  [[nodiscard]] const Matrix<T>& last_rollout_instances() const noexcept { return instances_; }
+
   // With discrete actions, on this rank's last rollout (evaluation only, as the H/O/N figures):
   // D2's preferred action on (at most `sample` of) its samples' O_L views, D1's on the same
   // samples' hidden O_E views, and how often the two agree. D2 learns from what D1 labels; this
