@@ -133,28 +133,21 @@ inline double most_frequent_action_share(const Matrix<float>& instances, std::si
   return double(std::ranges::max(counts)) / double(instances.cols());
 }
 
-// The expert's own choice (no random actions) on the RAM of the rollout's samples that `d2`
-// looked at (preferred_actions' evenly spaced columns): how often D2's preferred action is the
-// expert's, how often pi_2 took it, and the share of the expert's most frequent action there.
+// The expert's own choice (no random actions) on the RAM of the `m` rollout samples that
+// preferred_actions looks at (process::sampled_column), tallied against the action pi_2 took.
 template <typename Task>
-nlohmann::json expert_on_rollout(const Task& task, const Matrix<float>& instances, const process::PreferredActions& d2) {
+process::PreferredActions expert_on_rollout(const Task& task, const Matrix<float>& instances, std::size_t m) {
   auto expert = task.expert(0, 0.0);
-  const auto n = std::size_t(instances.cols()), m = d2.choices.size();
-  std::vector<double> share(task.action_count, 0.0);
-  std::size_t d2_agrees = 0, pi2_agrees = 0;
+  const auto n = std::size_t(instances.cols());
+  std::vector<std::size_t> choices(m), taken(m);
+  arcade::RamBytes ram;
   for (std::size_t j = 0; j < m; ++j) {
-    const auto column = Eigen::Index(j * n / m);
-    arcade::RamBytes ram;
+    const Eigen::Index column = process::sampled_column(j, n, m);
     for (std::size_t r = 0; r < ram.size(); ++r) ram[r] = std::uint8_t(instances(Eigen::Index(r), column));
-    const auto action = std::size_t(expert.act(ram));
-    share[action] += 1.0 / double(m);
-    d2_agrees += d2.choices[j] == action;
-    pi2_agrees += std::size_t(instances(instances.rows() - 1, column)) == action;
+    choices[j] = std::size_t(expert.act(ram));
+    taken[j] = std::size_t(instances(instances.rows() - 1, column));
   }
-  return {{"d2_agreement", double(d2_agrees) / double(m)},
-          {"pi2_agreement", double(pi2_agrees) / double(m)},
-          {"most_frequent_action", std::ranges::max(share)},
-          {"share", share}};
+  return process::tally_preferences(std::move(choices), taken, task.action_count);
 }
 
 // LBC's teacher, pi_1 on O_E: a Nature CNN (AtariNetworks::auxiliary_policy) cloned from pi_1's
@@ -310,9 +303,9 @@ int run_hoil(const Task& task, const AtariOptions& o) {
       const process::PreferredActions p = learner.expert_discriminator_preferences();
       std::printf("      D1's preferred action on %zu demonstration steps: the expert's on %.1f%% (its most frequent "
                   "action's share %.1f%%); by action index, D1 prefers %s%%, the expert takes %s%%%s\n",
-                  p.instances, 100 * p.agreement, 100 * p.most_taken(), percents(p.preferred).c_str(), percents(p.taken).c_str(),
+                  p.instances(), 100 * p.agreement, 100 * p.most_taken(), percents(p.preferred).c_str(), percents(p.taken).c_str(),
                   p.ties > 0 ? hoil::detail::concat("; ", p.ties, " ties, given to the lowest action").c_str() : "");
-      d1_preferences = {{"instances", p.instances},
+      d1_preferences = {{"instances", p.instances()},
                         {"ties", p.ties},
                         {"agreement_with_expert", p.agreement},
                         {"expert_most_frequent_action", p.most_taken()},
@@ -356,9 +349,9 @@ int run_hoil(const Task& task, const AtariOptions& o) {
         if (const auto p = learner.last_rollout_preferences()) {
           std::printf("      on %zu steps of pi_2's last rollout, D2 prefers D1's preferred action on %.1f%%, pi_2's own on "
                       "%.1f%% (D1: %.1f%%); by action index, D2 prefers %s%%, D1 %s%%, pi_2 takes %s%%\n",
-                      p->d2.instances, 100 * p->d2_agrees_with_d1, 100 * p->d2.agreement, 100 * p->d1.agreement,
+                      p->d2.instances(), 100 * p->d2_agrees_with_d1, 100 * p->d2.agreement, 100 * p->d1.agreement,
                       percents(p->d2.preferred).c_str(), percents(p->d1.preferred).c_str(), percents(p->d2.taken).c_str());
-          rollout_preferences = {{"instances", p->d2.instances},
+          rollout_preferences = {{"instances", p->d2.instances()},
                                  {"d2_agreement_with_d1", p->d2_agrees_with_d1},
                                  {"d2_agreement_with_pi2", p->d2.agreement},
                                  {"d1_agreement_with_pi2", p->d1.agreement},
@@ -368,12 +361,15 @@ int run_hoil(const Task& task, const AtariOptions& o) {
                                  {"d2_ties", p->d2.ties},
                                  {"d1_ties", p->d1.ties}};
           if (task.has_expert()) {
-            const nlohmann::json e = expert_on_rollout(task, learner.last_rollout_instances(), p->d2);
+            const process::PreferredActions e = expert_on_rollout(task, learner.last_rollout_instances(), p->d2.instances());
+            const double d2_agrees = process::preference_agreement(p->d2, e);
             std::printf("      the expert's own action on those steps: D2 prefers it on %.1f%%, pi_2 takes it on %.1f%% (its most "
                         "frequent action's share %.1f%%); by action index, the expert takes %s%%\n",
-                        100 * e["d2_agreement"].get<double>(), 100 * e["pi2_agreement"].get<double>(),
-                        100 * e["most_frequent_action"].get<double>(), percents(e["share"].get<std::vector<double>>()).c_str());
-            rollout_preferences["expert"] = e;
+                        100 * d2_agrees, 100 * e.agreement, 100 * std::ranges::max(e.preferred), percents(e.preferred).c_str());
+            rollout_preferences["expert"] = {{"d2_agreement", d2_agrees},
+                                             {"pi2_agreement", e.agreement},
+                                             {"most_frequent_action", std::ranges::max(e.preferred)},
+                                             {"share", e.preferred}};
           }
         } else {
           std::printf("      no rollout since the resume, so no preferred actions on pi_2's last rollout\n");

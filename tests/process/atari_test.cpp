@@ -113,7 +113,7 @@ void iwre_on_a_game() {
     // D1's preferred actions on the demonstrations: every one looked at, the expert's shares
     // those of the demonstrations' actions, and the preferred shares adding up to 1.
     const PreferredActions preferences = learner.expert_discriminator_preferences();
-    HOIL_CHECK(preferences.instances == std::size_t(demonstrations.cols()));
+    HOIL_CHECK(preferences.instances() == std::size_t(demonstrations.cols()));
     HOIL_CHECK(preferences.preferred.size() == arcade::Dodge::action_count);
     for (std::size_t a = 0; a < arcade::Dodge::action_count; ++a) {
       const double share = double((demonstrations.bottomRows(1).array() == float(a)).count()) / double(demonstrations.cols());
@@ -138,10 +138,10 @@ void iwre_on_a_game() {
     const auto sampled = learner.last_rollout_preferences(24);
     HOIL_CHECK_MSG(rollout && sampled, "no preferences on the last rollout");
     if (rollout && sampled) {
-      HOIL_CHECK(rollout->d2.instances == 64 && rollout->d1.instances == 64 && rollout->d2.choices.size() == 64);
+      HOIL_CHECK(rollout->d2.instances() == 64 && rollout->d1.instances() == 64 && rollout->d2.choices.size() == 64);
       HOIL_CHECK(rollout->d2.taken == rollout->d1.taken && sampled->d2.taken == sampled->d1.taken);
       HOIL_CHECK_CLOSE(std::accumulate(rollout->d2.taken.begin(), rollout->d2.taken.end(), 0.0), 1.0, 1e-12, 0);
-      HOIL_CHECK(sampled->d2.instances == 24 && sampled->d1.choices.size() == 24);
+      HOIL_CHECK(sampled->d2.instances() == 24 && sampled->d1.choices.size() == 24);
       for (std::size_t j = 0; j < 24; ++j) {
         HOIL_CHECK(sampled->d2.choices[j] == rollout->d2.choices[j * 64 / 24]);
         HOIL_CHECK(sampled->d1.choices[j] == rollout->d1.choices[j * 64 / 24]);

@@ -60,7 +60,7 @@ void preferred() {
   };
   for (const std::size_t batch : {std::size_t(256), std::size_t(3)}) {  // one batch, and four with a short last one
     const PreferredActions k = preferred_actions<float>(instances, 3, knows_actions, 2048, batch);
-    HOIL_CHECK(k.instances == 10 && k.ties == 0);
+    HOIL_CHECK(k.instances() == 10 && k.ties == 0);
     HOIL_CHECK_CLOSE(k.agreement, 0.6, 1e-12, 0);
     HOIL_CHECK(k.preferred == (std::vector<double>{0.3, 0.4, 0.3}));
     HOIL_CHECK(k.taken == (std::vector<double>{0.4, 0.3, 0.3}));
@@ -78,7 +78,7 @@ void preferred() {
   // At most `sample` instances, evenly spaced: columns 0, 2, 4, 6 and 8 (the first five would
   // prefer 0, 1, 2, 2, 1 and take 0, 1, 2, 0, 0).
   const PreferredActions half = preferred_actions<float>(instances, 3, knows_actions, 5, 2);
-  HOIL_CHECK(half.instances == 5);
+  HOIL_CHECK(half.instances() == 5);
   HOIL_CHECK_CLOSE(half.agreement, 0.6, 1e-12, 0);  // 0, 2 and 8 are taken as called for; 4 and 6 are not
   HOIL_CHECK(half.preferred == (std::vector<double>{0.4, 0.4, 0.2}));
   HOIL_CHECK(half.taken == (std::vector<double>{0.4, 0.4, 0.2}));
@@ -86,6 +86,15 @@ void preferred() {
   const PreferredActions all = preferred_actions<float>(instances, 3, knows_actions);
   HOIL_CHECK_THROWS(hoil::invalid_argument, (void)preference_agreement(all, half), "instances of the second");
   HOIL_CHECK_THROWS(hoil::invalid_argument, (void)preference_agreement(PreferredActions{}, PreferredActions{}), "no instances");
+  // The same figures from choices made by anyone (a scripted expert, say) against the actions taken.
+  const PreferredActions chosen = tally_preferences({0, 1, 2}, {0, 1, 1}, 3);
+  HOIL_CHECK(chosen.instances() == 3 && chosen.ties == 0);
+  HOIL_CHECK_CLOSE(chosen.agreement, 2.0 / 3, 1e-12, 0);
+  HOIL_CHECK(chosen.preferred == (std::vector<double>{1.0 / 3, 1.0 / 3, 1.0 / 3}));
+  HOIL_CHECK(chosen.taken == (std::vector<double>{1.0 / 3, 2.0 / 3, 0.0}));
+  HOIL_CHECK_THROWS(hoil::invalid_argument, (void)tally_preferences({0, 1}, {0}, 3), "own actions");
+  HOIL_CHECK_THROWS(hoil::invalid_argument, (void)tally_preferences({0, 3}, {0, 1}, 3), "instance 1 has action 3 preferred");
+  HOIL_CHECK_THROWS(hoil::invalid_argument, (void)tally_preferences({}, {}, 3), "no instances");
   // Ties go to the lowest action, and are counted.
   const auto flat = [&](const Matrix<float>& b) -> const Matrix<float>& { return z = Matrix<float>::Zero(1, b.cols()); };
   const PreferredActions tied = preferred_actions<float>(instances, 3, flat);
