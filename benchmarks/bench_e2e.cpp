@@ -5,10 +5,12 @@
 // environment benchmarks (bench_env.cpp), so both run beside BM_RawMjStep/Hopper, the bare
 // simulator loop, and their ratios are measured in one run:
 //   hoil_bench_e2e --benchmark_filter='BM_PpoHopper|BM_IwreHopper|BM_RawMjStep/Hopper'
-// BM_IwreOverRawHopper times IWRE and the raw loop in turn and reports their ratio directly.
+// BM_IwreOverRawHopper times IWRE and the raw loop in turn and reports their ratio directly;
+// BM_IwreOverReplayHopper does the same against MuJoCo replaying IWRE's own states.
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
+#include <memory>
 #include <vector>
 
 #include "../examples/mujoco/options.hpp"
@@ -18,6 +20,7 @@
 #include "../tests/process/random_hoil_data.hpp"
 #include "alternating_timer.hpp"
 #include "raw_mujoco.hpp"
+#include "replayed_mujoco.hpp"
 
 namespace {
 
@@ -61,18 +64,15 @@ void BM_IwreHopper(benchmark::State& state) {
 }
 
 // IWRE's training as hoil-mujoco runs it (the H/O/N figures of the rollout before each metrics
-// row, one every --eval-every steps; the evaluations themselves are not timed) and the bare
-// simulator loop of BM_RawMjStep/Hopper, timed in turn within each benchmark iteration: one
-// IWRE iteration (rollout_steps env steps), then as many raw steps, the order swapped each time,
-// so that a neighbour's load on a shared machine slows both alike. `ratio` is IWRE's env steps
-// per second over the raw loop's.
-void BM_IwreOverRawHopper(benchmark::State& state) {
-  const hoil::process::LearnerSettings settings = iwre_settings(0);
-  IwreOnHopper learner = iwre_on_hopper(settings);
-  hoil::bench::RawMujocoLoop<hoil::mujoco::HopperTask> raw;
-  const std::size_t steps = settings.ppo.rollout_steps;
+// row, one every --eval-every steps; the evaluations themselves are not timed) and `reference`,
+// which simulates as many env steps, timed in turn within each benchmark iteration: one IWRE
+// iteration (rollout_steps env steps), then the reference, the order swapped each time, so that
+// a neighbour's load on a shared machine slows both alike. `ratio` is IWRE's env steps per second
+// over the reference's.
+template <typename Learner, typename Reference>
+void time_iwre_against(benchmark::State& state, Learner& learner, std::size_t steps, Reference&& reference) {
   const std::uint64_t eval_every = hoil::examples::MujocoOptions{}.eval_every;
-  std::uint64_t next_row = eval_every;  // as TrainingLoop schedules its evaluations
+  std::uint64_t next_row = learner.env_steps() + eval_every;  // as TrainingLoop schedules its evaluations
   const auto iwre = [&] {
     benchmark::DoNotOptimize(learner.iterate().queries);
     if (learner.env_steps() >= next_row) {
@@ -80,16 +80,42 @@ void BM_IwreOverRawHopper(benchmark::State& state) {
       next_row = learner.env_steps() + eval_every;
     }
   };
-  const auto bare = [&] {
-    for (std::size_t k = 0; k < steps; ++k) raw.step();
-    benchmark::DoNotOptimize(raw.data().qpos[0]);
-  };
   hoil::bench::AlternatingTimer timer;
-  for (auto _ : state) timer.round(iwre, bare);
+  for (auto _ : state) timer.round(iwre, reference);
   const double total_steps = double(state.iterations()) * double(steps);
   state.counters["ratio"] = timer.second_seconds() / timer.first_seconds();
   state.counters["iwre_steps_per_second"] = total_steps / timer.first_seconds();
-  state.counters["raw_steps_per_second"] = total_steps / timer.second_seconds();
+  state.counters["reference_steps_per_second"] = total_steps / timer.second_seconds();
+}
+
+// Against the bare simulator loop of BM_RawMjStep/Hopper (random actions).
+void BM_IwreOverRawHopper(benchmark::State& state) {
+  const hoil::process::LearnerSettings settings = iwre_settings(0);
+  IwreOnHopper learner = iwre_on_hopper(settings);
+  hoil::bench::RawMujocoLoop<hoil::mujoco::HopperTask> raw;
+  const std::size_t steps = settings.ppo.rollout_steps;
+  time_iwre_against(state, learner, steps, [&] {
+    for (std::size_t k = 0; k < steps; ++k) raw.step();
+    benchmark::DoNotOptimize(raw.data().qpos[0]);
+  });
+}
+
+// Against MuJoCo simulating IWRE's own states again (replayed_mujoco.hpp): the reference replays
+// the iteration before the one just timed, so its ratio is the share of IWRE's time that is not
+// simulation. The replay is checked step by step against the logged x positions.
+void BM_IwreOverReplayHopper(benchmark::State& state) {
+  using Task = hoil::mujoco::HopperTask;
+  using Env = hoil::bench::LoggedEnvironment<Task>;
+  const hoil::process::LearnerSettings settings = iwre_settings(0);
+  const auto log = std::make_shared<hoil::bench::SimulationLog<Task>>();
+  hoil::Learner<hoil::algo::IWRE, Env> learner(std::vector<Env>(1, Env(log)), hoil::test::random_hoil_data<Env>(1), settings,
+                                                1, 1'000'000);
+  hoil::bench::SimulationReplay<Task> replay(log);
+  const std::size_t steps = settings.ppo.rollout_steps;
+  learner.iterate();  // the replay's first iteration
+  bool replayed = true;
+  time_iwre_against(state, learner, steps, [&] { replayed = replayed && replay.replay(steps); });
+  if (!replayed) state.SkipWithError("the replay left IWRE's states (or ran out of logged steps)");
 }
 
 }  // namespace
@@ -99,3 +125,4 @@ BENCHMARK(BM_PpoHopper)->Unit(benchmark::kMillisecond)->MinTime(3.0);
 // for its metrics rows, about one iteration in 25, as BM_IwreOverRawHopper does).
 BENCHMARK(BM_IwreHopper)->Arg(1)->Arg(0)->Unit(benchmark::kMillisecond)->MinTime(3.0);
 BENCHMARK(BM_IwreOverRawHopper)->Unit(benchmark::kMillisecond)->MinTime(6.0);
+BENCHMARK(BM_IwreOverReplayHopper)->Unit(benchmark::kMillisecond)->MinTime(6.0);

@@ -3,6 +3,7 @@ hoil_add_test(test_env_mujoco_views views_test.cpp)
 hoil_add_test(test_env_mujoco_dynamics dynamics_test.cpp)
 hoil_add_test(test_env_mujoco_errors errors_test.cpp)
 hoil_add_test(test_env_mujoco_vector vector_test.cpp)
+hoil_add_test(test_env_mujoco_replayed replayed_mujoco_test.cpp)
 
 # The ALE adapter: built and run where ALE was found (cmake/hoilTargets.cmake), reported skipped
 # otherwise. HOIL_ALE_ROM (and HOIL_ALE_ACTIONS) in the environment add the part that plays a ROM.
