@@ -68,9 +68,10 @@ void BM_IwreHopper(benchmark::State& state) {
 // which simulates as many env steps, timed in turn within each benchmark iteration: one IWRE
 // iteration (rollout_steps env steps), then the reference, the order swapped each time, so that
 // a neighbour's load on a shared machine slows both alike. `ratio` is IWRE's env steps per second
-// over the reference's.
+// over the reference's. A reference that returns false stops the benchmark with `failure`.
 template <typename Learner, typename Reference>
-void time_iwre_against(benchmark::State& state, Learner& learner, std::size_t steps, Reference&& reference) {
+void time_iwre_against(benchmark::State& state, Learner& learner, std::size_t steps, Reference&& reference,
+                       const char* failure = "") {
   const std::uint64_t eval_every = hoil::examples::MujocoOptions{}.eval_every;
   std::uint64_t next_row = learner.env_steps() + eval_every;  // as TrainingLoop schedules its evaluations
   const auto iwre = [&] {
@@ -81,7 +82,14 @@ void time_iwre_against(benchmark::State& state, Learner& learner, std::size_t st
     }
   };
   hoil::bench::AlternatingTimer timer;
-  for (auto _ : state) timer.round(iwre, reference);
+  bool ok = true;
+  for (auto _ : state) {
+    timer.round(iwre, [&] { ok = reference(); });
+    if (!ok) {
+      state.SkipWithError(failure);
+      return;
+    }
+  }
   const double total_steps = double(state.iterations()) * double(steps);
   state.counters["ratio"] = timer.second_seconds() / timer.first_seconds();
   state.counters["iwre_steps_per_second"] = total_steps / timer.first_seconds();
@@ -97,25 +105,27 @@ void BM_IwreOverRawHopper(benchmark::State& state) {
   time_iwre_against(state, learner, steps, [&] {
     for (std::size_t k = 0; k < steps; ++k) raw.step();
     benchmark::DoNotOptimize(raw.data().qpos[0]);
+    return true;
   });
 }
 
 // Against MuJoCo simulating IWRE's own states again (replayed_mujoco.hpp): the reference replays
-// the iteration before the one just timed, so its ratio is the share of IWRE's time that is not
-// simulation. The replay is checked step by step against the logged x positions.
+// the iteration before the one just timed, checked step by step against the logged x positions.
+// Its ratio is the share of IWRE's time that is simulation.
 void BM_IwreOverReplayHopper(benchmark::State& state) {
   using Task = hoil::mujoco::HopperTask;
   using Env = hoil::bench::LoggedEnvironment<Task>;
   const hoil::process::LearnerSettings settings = iwre_settings(0);
   const auto log = std::make_shared<hoil::bench::SimulationLog<Task>>();
-  hoil::Learner<hoil::algo::IWRE, Env> learner(std::vector<Env>(1, Env(log)), hoil::test::random_hoil_data<Env>(1), settings,
-                                                1, 1'000'000);
+  std::vector<Env> environments;
+  environments.emplace_back(log);  // in place: a copy would log nothing
+  hoil::Learner<hoil::algo::IWRE, Env> learner(std::move(environments), hoil::test::random_hoil_data<Env>(1), settings, 1,
+                                                1'000'000);
   hoil::bench::SimulationReplay<Task> replay(log);
   const std::size_t steps = settings.ppo.rollout_steps;
   learner.iterate();  // the replay's first iteration
-  bool replayed = true;
-  time_iwre_against(state, learner, steps, [&] { replayed = replayed && replay.replay(steps); });
-  if (!replayed) state.SkipWithError("the replay left IWRE's states (or ran out of logged steps)");
+  time_iwre_against(state, learner, steps, [&] { return replay.replay(steps); },
+                    "the replay left IWRE's states (or ran out of logged steps)");
 }
 
 }  // namespace

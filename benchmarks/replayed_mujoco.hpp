@@ -4,7 +4,7 @@
 // the task's noise, mj_forward) and mj_step x the frame skip, as the environment does them. The bare loop of raw_mujoco.hpp
 // simulates random actions, whose states cost MuJoCo less than a policy's do (README,
 // "Benchmarks"); a replay costs what the learner's own simulation cost, so a learner's rate over
-// its replay's is the share of its time that is not simulation.
+// its replay's is the share of its time that is simulation.
 #pragma once
 
 #include <cstddef>
@@ -29,7 +29,9 @@ struct SimulationLog {
   std::vector<Event> events;
 };
 
-// The task's environment, logging onto `log` (shared by its copies; none: logs nothing).
+// The task's environment, logging onto `log` (none: logs nothing). Only one instance logs: a copy
+// (for evaluation episodes, say) logs nothing, as a CoexistingView's copy records nothing; a
+// move hands the log on.
 template <typename Task>
 class LoggedEnvironment {
   using Base = mujoco::Environment<Task>;
@@ -42,6 +44,15 @@ public:
 
   LoggedEnvironment() = default;
   explicit LoggedEnvironment(std::shared_ptr<SimulationLog<Task>> log) : log_(std::move(log)) {}
+  LoggedEnvironment(const LoggedEnvironment& other) : base_(other.base_) {}
+  LoggedEnvironment& operator=(const LoggedEnvironment& other) {
+    base_ = other.base_;
+    log_.reset();
+    return *this;
+  }
+  LoggedEnvironment(LoggedEnvironment&&) noexcept = default;
+  LoggedEnvironment& operator=(LoggedEnvironment&&) noexcept = default;
+  ~LoggedEnvironment() = default;
 
   void reset(std::uint64_t seed) {
     base_.reset(seed);
@@ -61,6 +72,7 @@ private:
   Base base_;
   std::shared_ptr<SimulationLog<Task>> log_;
 };
+static_assert(check_heterogeneous_environment<LoggedEnvironment<mujoco::HopperTask>>());
 
 template <typename Task>
 class SimulationReplay {

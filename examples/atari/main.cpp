@@ -275,6 +275,7 @@ int run(int argc, char** argv, const ProcessGroup& group) {
   app.add_option("--eval-episodes", o.eval_episodes, "whole games per evaluation")->check(CLI::PositiveNumber);
   app.add_option("--threads", o.threads, "threads stepping the 8 copies; with two or more, D1 and g1 also learn and infer at once (results do not depend on it)")
       ->check(CLI::PositiveNumber);
+  add_learner_switches(app, o.learner);
   app.add_option("--out", o.out, "output folder");
   std::filesystem::path resume;
   add_checkpoint_options(app, o.checkpoint, resume);
@@ -303,6 +304,7 @@ int run(int argc, char** argv, const ProcessGroup& group) {
     if (o.frames > 0 && o.algo != "play") throw invalid_argument("--frames is for --algo play");
     o.out = group.own_folder(o.out);
     (void)process::QueryBudget::ratio(o.budget);
+    check_learner_switches(o.learner);
     if (!(o.pi1_epsilon >= 0 && o.pi1_epsilon <= 1)) {
       throw invalid_argument(hoil::detail::concat("--pi1-epsilon ", o.pi1_epsilon, " is outside [0, 1]"));
     }

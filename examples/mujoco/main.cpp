@@ -24,11 +24,9 @@
 
 #include <hoil/algorithms.hpp>
 #include <hoil/env/mujoco/tasks.hpp>
-#include <hoil/process/learner_settings_check.hpp>
 #include <hoil/process/query_budget.hpp>
 
 #include "../checkpoint_cli.hpp"
-#include "../cli_switch.hpp"
 #include "options.hpp"
 
 namespace hoil::examples {
@@ -72,20 +70,7 @@ int run(int argc, char** argv, const hoil::examples::ProcessGroup& group) {
                  "episodes of the final pi_2 recorded with every view into DIR/occupancy.h5 (0: none)")
       ->check(CLI::NonNegativeNumber);
   app.add_option("--threads", o.threads, "threads stepping environment copies; with two or more, D1 and g1 also learn and infer at once (results do not depend on it)")->check(CLI::PositiveNumber);
-  add_switch(app, "--adopt-latent", o.adopt_latent_demonstrations,
-             "IWRE: queried samples labelled H also join D2's positives (1) or teach D2 only through the query buffer (0, default)");
-  add_switch(app, "--query-fill-budget", o.query_fill_budget,
-             "IWRE: every rollout queries what the budget allows, highest D2*g2 first (1), or only samples with D2 and g2 above 0.5 (0, default)");
-  app.add_option("--weight-bound", o.weight_bound,
-                 "IW, IWRE, IW-Rand: clip bound of the importance weights alpha = exp(z1)")
-      ->check(CLI::PositiveNumber)
-      ->capture_default_str();
-  app.add_option("--discriminator-every", o.discriminator_every,
-                 "PPO iterations per pass of D2 and g2 (TPIL, GAMA: of their models) over the rollout; pi_1 is trained with the default")
-      ->check(CLI::PositiveNumber)
-      ->capture_default_str();
-  add_switch(app, "--discriminator-decay", o.discriminator_decay,
-             "D2 and g2 (adversarial family) learn at a rate decayed linearly to zero over pi_2's steps (1) or at a constant one (0); pi_1 is trained with the default");
+  add_learner_switches(app, o.learner);
   app.add_option("--expert-pretraining-epochs", o.expert_pretraining_epochs,
                  "passes of D1 and g1 (TPIL: of its encoder) over the demonstrations and the initial data")
       ->check(CLI::PositiveNumber)
@@ -101,9 +86,7 @@ int run(int argc, char** argv, const hoil::examples::ProcessGroup& group) {
     // Every name and range before any training.
     hoil::with_algorithm(o.algo, [](auto) {});
     (void)hoil::process::QueryBudget::ratio(o.budget);
-    hoil::process::LearnerSettings bounded;  // the learners' own check of the bound (PositiveNumber lets NaN through)
-    bounded.weight_bound = o.weight_bound;
-    (void)hoil::process::checked_learner_settings(bounded);
+    check_learner_switches(o.learner);
     return hoil::mujoco::with_task(o.task, [&](auto task) {
       using Task = typename decltype(task)::type;
       if constexpr (std::is_same_v<Task, hoil::mujoco::HopperTask>) return run_hopper(o);

@@ -9,6 +9,7 @@
 #include <hoil/process/learner_settings.hpp>
 
 #include "../process_group.hpp"
+#include "../learner_switches.hpp"
 #include "../training_loop.hpp"
 
 namespace hoil::examples {
@@ -33,11 +34,7 @@ struct MujocoOptions {
   std::size_t expert_eval_episodes = 10;
   std::size_t occupancy_episodes = 20;  // of the final pi_2 into DIR/occupancy.h5 (0: none; paper: 20)
   std::size_t threads = 1;
-  bool adopt_latent_demonstrations = false;  // IWRE: LearnerSettings::adopt_latent_demonstrations
-  bool query_fill_budget = false;            // IWRE: LearnerSettings::query_fill_budget
-  double weight_bound = process::LearnerSettings{}.weight_bound;  // clip bound of alpha = exp(z1)
-  std::size_t discriminator_every = process::DiscriminatorSettings{}.discriminator_every;  // PPO iterations per D2 (g2) pass
-  bool discriminator_decay = process::DiscriminatorSettings{}.decay_learning_rate;  // D2 and g2's rate decays with pi_2's steps
+  LearnerSwitches learner;            // IWRE's query rule, the weights' bound, D2 and g2's cadence and rate
   std::size_t expert_pretraining_epochs = process::LearnerSettings{}.expert_pretraining.epochs;  // D1 and g1's passes
   CheckpointOptions checkpoint;      // pi_2's run; the expert's and pi_1's training resume by themselves
   std::string command_line;

@@ -29,12 +29,8 @@ inline process::LearnerSettings learner_settings(const MujocoOptions& o) {
   s.ppo.threads = o.threads;
   s.ppo.communicator = o.group->communicator();
   s.budget = process::QueryBudget::ratio(o.budget);
-  s.adopt_latent_demonstrations = o.adopt_latent_demonstrations;
-  s.query_fill_budget = o.query_fill_budget;
-  s.weight_bound = o.weight_bound;
+  apply(o.learner, s);
   s.expert_pretraining.epochs = o.expert_pretraining_epochs;
-  s.discriminator.decay_learning_rate = o.discriminator_decay;
-  s.discriminator.discriminator_every = o.discriminator_every;
   s.diagnostics_every = 0;  // the H/O/N figures of each metrics row's rollout only (learner_metrics_columns)
   return s;
 }
