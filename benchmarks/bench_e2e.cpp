@@ -71,7 +71,7 @@ void BM_IwreHopper(benchmark::State& state) {
 // over the reference's. A reference that returns false stops the benchmark with `failure`.
 template <typename Learner, typename Reference>
 void time_iwre_against(benchmark::State& state, Learner& learner, std::size_t steps, Reference&& reference,
-                       const char* failure = "") {
+                       const char* failure = "the reference loop failed") {
   const std::uint64_t eval_every = hoil::examples::MujocoOptions{}.eval_every;
   std::uint64_t next_row = learner.env_steps() + eval_every;  // as TrainingLoop schedules its evaluations
   const auto iwre = [&] {

@@ -46,8 +46,10 @@ public:
   explicit LoggedEnvironment(std::shared_ptr<SimulationLog<Task>> log) : log_(std::move(log)) {}
   LoggedEnvironment(const LoggedEnvironment& other) : base_(other.base_) {}
   LoggedEnvironment& operator=(const LoggedEnvironment& other) {
-    base_ = other.base_;
-    log_.reset();
+    if (this != &other) {
+      base_ = other.base_;
+      log_.reset();
+    }
     return *this;
   }
   LoggedEnvironment(LoggedEnvironment&&) noexcept = default;

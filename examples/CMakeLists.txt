@@ -102,21 +102,23 @@ if(HOIL_BUILD_TESTS)
            COMMAND /usr/bin/python3 -c "import json, sys; s = json.load(open(sys.argv[1])); print('game', s['game'], 'revision', s['game_revision'], 'demonstrations', s['demonstrations'], 'initial_data', s['initial_data']); sys.exit(0 if s['demonstrations']['steps'] > 10 * s['demonstrations']['episodes'] and s['initial_data']['steps'] > s['initial_data']['episodes'] and s['game'] == 'dodge' and s['game_revision'] == 2 and s['d1_preferred_actions']['instances'] == min(2048, s['demonstrations']['steps']) and abs(sum(s['d1_preferred_actions']['preferred_share']) - 1) < 1e-9 and len(s['d1_preferred_actions']['expert_share']) == 3 and s['final_rollout_preferred_actions']['instances'] == s['copies'] * s['settings']['ppo']['rollout_steps'] and abs(sum(s['final_rollout_preferred_actions']['pi2_share']) - 1) < 1e-9 and 0 <= s['final_rollout_preferred_actions']['d2_agreement_with_d1'] <= 1 and abs(sum(s['final_rollout_preferred_actions']['expert']['share']) - 1) < 1e-9 and max(s['final_rollout_preferred_actions']['expert']['share']) == s['final_rollout_preferred_actions']['expert']['most_frequent_action'] and len(s['final_rollout_preferred_actions']['expert']['share']) == 3 and all(0 <= s['final_rollout_preferred_actions']['expert'][k] <= 1 for k in ('d2_agreement', 'pi2_agreement')) else 1)"
                    ${atari_dir}/iwre/summary.json)
   set_tests_properties(example_atari_iwre_summary PROPERTIES FIXTURES_REQUIRED atari_iwre)
-  # The learners' switches, as hoil-mujoco takes them, reach the learner: its settings, as the
-  # summary records them beside a run at the defaults (what each switch does is tested in
-  # tests/process).
+  # The learners' switches, as hoil-mujoco takes them, reach the learner's settings, as the
+  # summary records them: two brief runs with the two on/off switches set apart, so that a swap
+  # shows (what each switch does is tested in tests/process).
+  set(atari_brief --game dodge --algo iwre --steps 4096 --episodes 2 --pretrain-epochs 1 --eval-every 4096 --eval-episodes 1)
   add_test(NAME example_atari_iwre_switches
-           COMMAND hoil-atari --game dodge --algo iwre --steps 4096 --episodes 2 --pretrain-epochs 1 --eval-every 4096
-                   --eval-episodes 1 --query-fill-budget 1 --adopt-latent 1 --weight-bound 5 --discriminator-every 3
+           COMMAND hoil-atari ${atari_brief} --query-fill-budget 1 --adopt-latent 0 --weight-bound 5 --discriminator-every 3
                    --discriminator-decay 0 --out ${atari_dir}/iwre_switches)
-  set_tests_properties(example_atari_iwre_switches PROPERTIES PASS_REGULAR_EXPRESSION "done: iwre on dodge, final eval score"
-                       FIXTURES_SETUP atari_iwre_switches)
+  add_test(NAME example_atari_iwre_adopt_latent COMMAND hoil-atari ${atari_brief} --adopt-latent 1 --out ${atari_dir}/iwre_adopt)
+  set_tests_properties(example_atari_iwre_switches example_atari_iwre_adopt_latent PROPERTIES
+                       PASS_REGULAR_EXPRESSION "done: iwre on dodge, final eval score" FIXTURES_SETUP atari_iwre_switches)
   add_test(NAME example_atari_iwre_switches_summary
-           COMMAND /usr/bin/python3 -c "import json, sys; s = json.load(open(sys.argv[1])); d = json.load(open(sys.argv[2]))['settings']; t = s['settings']; print('switches', {k: t[k] for k in ('query_fill_budget', 'adopt_latent_demonstrations', 'weight_bound')}, t['discriminator']); sys.exit(0 if t['query_fill_budget'] and t['adopt_latent_demonstrations'] and t['weight_bound'] == 5 and t['discriminator']['discriminator_every'] == 3 and not t['discriminator']['decay_learning_rate'] and not (d['query_fill_budget'] or d['adopt_latent_demonstrations'] or d['weight_bound'] == 5 or d['discriminator']['discriminator_every'] == 3 or not d['discriminator']['decay_learning_rate']) else 1)"
-                   ${atari_dir}/iwre_switches/summary.json ${atari_dir}/iwre/summary.json)
-  set_tests_properties(example_atari_iwre_switches_summary PROPERTIES FIXTURES_REQUIRED "atari_iwre;atari_iwre_switches")
+           COMMAND /usr/bin/python3 -c "import json, sys; a = json.load(open(sys.argv[1]))['settings']; b = json.load(open(sys.argv[2]))['settings']; k = ('query_fill_budget', 'adopt_latent_demonstrations', 'weight_bound'); print('switches', {x: a[x] for x in k}, a['discriminator'], 'adopt', {x: b[x] for x in k}, b['discriminator']); sys.exit(0 if a['query_fill_budget'] and not a['adopt_latent_demonstrations'] and a['weight_bound'] == 5 and a['discriminator']['discriminator_every'] == 3 and not a['discriminator']['decay_learning_rate'] and b['adopt_latent_demonstrations'] and not b['query_fill_budget'] and b['weight_bound'] == 20 and b['discriminator']['discriminator_every'] == 9 and b['discriminator']['decay_learning_rate'] else 1)"
+                   ${atari_dir}/iwre_switches/summary.json ${atari_dir}/iwre_adopt/summary.json)
+  set_tests_properties(example_atari_iwre_switches_summary PROPERTIES FIXTURES_REQUIRED atari_iwre_switches)
   add_test(NAME example_atari_bad_weight_bound COMMAND hoil-atari --game climb --algo iwre --weight-bound nan --out ${atari_dir}/unused)
-  set_tests_properties(example_atari_bad_weight_bound PROPERTIES PASS_REGULAR_EXPRESSION "weight_bound nan must be positive and finite")
+  set_tests_properties(example_atari_bad_weight_bound PROPERTIES PASS_REGULAR_EXPRESSION "weight_bound nan must be positive and finite"
+                       FAIL_REGULAR_EXPRESSION "\\[1/3\\]")
   add_test(NAME example_atari_bad_switch COMMAND hoil-atari --game climb --algo iwre --query-fill-budget 2 --out ${atari_dir}/unused)
   set_tests_properties(example_atari_bad_switch PROPERTIES PASS_REGULAR_EXPRESSION "--query-fill-budget: 2 not in \\{0,1\\}")
   # Killed and resumed, a HOIL run on a game ends as one never interrupted: IWRE; LBC, which clones
@@ -336,7 +338,8 @@ if(HOIL_BUILD_TESTS)
   add_test(NAME example_mujoco_bad_budget COMMAND hoil-mujoco --task Hopper --algo iwre --budget 1.5 --out ${CMAKE_CURRENT_BINARY_DIR}/unused)
   set_tests_properties(example_mujoco_bad_budget PROPERTIES PASS_REGULAR_EXPRESSION "query budget ratio 1.5 is outside \\(0, 1\\]")
   add_test(NAME example_mujoco_bad_weight_bound COMMAND hoil-mujoco --task Hopper --algo iw --weight-bound nan --out ${CMAKE_CURRENT_BINARY_DIR}/unused)
-  set_tests_properties(example_mujoco_bad_weight_bound PROPERTIES PASS_REGULAR_EXPRESSION "weight_bound nan must be positive and finite")
+  set_tests_properties(example_mujoco_bad_weight_bound PROPERTIES PASS_REGULAR_EXPRESSION "weight_bound nan must be positive and finite"
+                       FAIL_REGULAR_EXPRESSION "\\[1/4\\]")
   # A 0/1 switch refuses other numbers (CLI11 alone would read 2 as "on"), in hoil-mujoco and hoil-gail.
   add_test(NAME example_mujoco_bad_switch COMMAND hoil-mujoco --task Hopper --algo iwre --adopt-latent 2 --out ${CMAKE_CURRENT_BINARY_DIR}/unused)
   set_tests_properties(example_mujoco_bad_switch PROPERTIES PASS_REGULAR_EXPRESSION "--adopt-latent: 2 not in \\{0,1\\}")

@@ -272,7 +272,7 @@ int run_hoil(const Task& task, const AtariOptions& o) {
   settings.ppo.threads = o.threads;
   settings.ppo.communicator = o.group->communicator();
   settings.budget = process::QueryBudget::ratio(o.budget);
-  apply(o.learner, settings);
+  apply_learner_switches(o.learner, settings);
   settings.expert_pretraining.epochs = o.pretrain_epochs;
   // The H/O/N figures cost two CNN passes over a rollout's screens: only for each metrics
   // row's rollout (learner_metrics_columns).

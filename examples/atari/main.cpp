@@ -48,6 +48,7 @@
 
 #include "../pipeline.hpp"
 #include "../checkpoint_cli.hpp"
+#include "../learner_switch_options.hpp"
 #include "atari_ppo.hpp"
 #include "hoil_run.hpp"
 #include "options.hpp"

@@ -27,6 +27,7 @@
 #include <hoil/process/query_budget.hpp>
 
 #include "../checkpoint_cli.hpp"
+#include "../learner_switch_options.hpp"
 #include "options.hpp"
 
 namespace hoil::examples {

@@ -29,7 +29,7 @@ inline process::LearnerSettings learner_settings(const MujocoOptions& o) {
   s.ppo.threads = o.threads;
   s.ppo.communicator = o.group->communicator();
   s.budget = process::QueryBudget::ratio(o.budget);
-  apply(o.learner, s);
+  apply_learner_switches(o.learner, s);
   s.expert_pretraining.epochs = o.expert_pretraining_epochs;
   s.diagnostics_every = 0;  // the H/O/N figures of each metrics row's rollout only (learner_metrics_columns)
   return s;

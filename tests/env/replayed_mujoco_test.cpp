@@ -79,7 +79,8 @@ void replay_reaches_the_same_state() {
   const std::size_t ended = play(env, 300, 11);
   HOIL_CHECK_MSG(ended >= 3, "random actions should end several Hopper episodes in 300 steps");
   HOIL_CHECK(log->events.size() == 300 + ended + 1);
-  const bool ends_with_reset = log->events.back().reset;
+  // The replay stops after the last step, so the states compare only if no reset followed it.
+  HOIL_CHECK_MSG(!log->events.back().reset, "seed 11's 300th step should not end an episode");
 
   // First up to an episode's end: the next episode's reset stays in the log for the next call.
   const std::size_t first = steps_to_first_episode_end(*log);
@@ -89,7 +90,7 @@ void replay_reaches_the_same_state() {
   HOIL_CHECK_MSG(!log->events.empty() && log->events.front().reset, "the reset after the replayed steps must stay logged");
   HOIL_CHECK(replay.replay(300 - first));
   HOIL_CHECK(same_simulation(replay.data(), env.data()));
-  HOIL_CHECK(log->events.size() == (ends_with_reset ? 1u : 0u));
+  HOIL_CHECK(log->events.empty());
   HOIL_CHECK_MSG(!replay.replay(1), "a replay past the logged steps must report it");
 }
 
