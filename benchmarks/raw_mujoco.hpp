@@ -23,6 +23,21 @@ std::vector<float> random_actions(std::size_t count) {
   return actions;
 }
 
+// The simulation's part of an environment's restart and step, nothing else (no observation,
+// reward or checks): mj_resetData, the task's noise and mj_forward; the action's controls and
+// mj_step x the task's frame skip.
+template <typename Task>
+void restart_simulation(const mjModel& model, mjData& data, Rng& rng) {
+  mj_resetData(&model, &data);
+  Task::reset(model, data, rng);
+  mj_forward(&model, &data);
+}
+template <typename Task>
+void step_simulation(const mjModel& model, mjData& data, const float* action) {
+  for (std::size_t i = 0; i < Task::action_size; ++i) data.ctrl[i] = action[i];
+  for (int f = 0; f < Task::frame_skip; ++f) mj_step(&model, &data);
+}
+
 template <typename Task>
 class RawMujocoLoop {
 public:
@@ -32,10 +47,8 @@ public:
 
   // One environment step: the pool's next action, then frame_skip simulator steps.
   void step() {
-    mjData* data = owned_.get();
-    for (std::size_t i = 0; i < Task::action_size; ++i) data->ctrl[i] = actions_[next_ * Task::action_size + i];
-    for (int f = 0; f < Task::frame_skip; ++f) mj_step(model_.get(), data);
-    if (++elapsed_ == Task::time_limit || !Task::healthy(*data)) restart();
+    step_simulation<Task>(*model_, *owned_.get(), &actions_[next_ * Task::action_size]);
+    if (++elapsed_ == Task::time_limit || !Task::healthy(*owned_.get())) restart();
     next_ = (next_ + 1) % action_pool;
   }
 
@@ -43,10 +56,7 @@ public:
 
 private:
   void restart() {
-    mjData* data = owned_.get();
-    mj_resetData(model_.get(), data);
-    Task::reset(*model_, *data, rng_);
-    mj_forward(model_.get(), data);
+    restart_simulation<Task>(*model_, *owned_.get(), rng_);
     elapsed_ = 0;
   }
 

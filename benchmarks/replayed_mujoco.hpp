@@ -1,7 +1,8 @@
 // MuJoCo's share of a learner's time, on the learner's own states. LoggedEnvironment<Task> is a
 // MuJoCo task that logs what drives its simulation, each reset's seed and each step's action;
-// SimulationReplay<Task> simulates that log again with nothing else: the restarts (mj_resetData,
-// the task's noise, mj_forward) and mj_step x the frame skip, as the environment does them. The bare loop of raw_mujoco.hpp
+// SimulationReplay<Task> simulates that log again with nothing else: the restarts and steps of
+// the bare loop of raw_mujoco.hpp (restart_simulation, step_simulation), and the contact forces
+// where the task reads them, as the environment computes them. The bare loop
 // simulates random actions, whose states cost MuJoCo less than a policy's do (README,
 // "Benchmarks"); a replay costs what the learner's own simulation cost, so a learner's rate over
 // its replay's is the share of its time that is simulation.
@@ -15,6 +16,7 @@
 
 #include "hoil/core/random.hpp"
 #include "hoil/env/mujoco.hpp"
+#include "raw_mujoco.hpp"
 
 namespace hoil::bench {
 
@@ -27,6 +29,26 @@ struct SimulationLog {
     double x_after = 0;                                 // qpos[0] after a step, to check the replay by
   };
   std::vector<Event> events;
+};
+
+// A pointer to the log that a copy does not take: copying leaves it empty, moving hands it on.
+template <typename Log>
+class LogHandle {
+public:
+  LogHandle() = default;
+  explicit LogHandle(std::shared_ptr<Log> log) noexcept : log_(std::move(log)) {}
+  LogHandle(const LogHandle&) noexcept {}
+  LogHandle& operator=(const LogHandle&) noexcept {
+    log_.reset();
+    return *this;
+  }
+  LogHandle(LogHandle&&) noexcept = default;
+  LogHandle& operator=(LogHandle&&) noexcept = default;
+  ~LogHandle() = default;
+  [[nodiscard]] Log* get() const noexcept { return log_.get(); }
+
+private:
+  std::shared_ptr<Log> log_;
 };
 
 // The task's environment, logging onto `log` (none: logs nothing). Only one instance logs: a copy
@@ -44,25 +66,14 @@ public:
 
   LoggedEnvironment() = default;
   explicit LoggedEnvironment(std::shared_ptr<SimulationLog<Task>> log) : log_(std::move(log)) {}
-  LoggedEnvironment(const LoggedEnvironment& other) : base_(other.base_) {}
-  LoggedEnvironment& operator=(const LoggedEnvironment& other) {
-    if (this != &other) {
-      base_ = other.base_;
-      log_.reset();
-    }
-    return *this;
-  }
-  LoggedEnvironment(LoggedEnvironment&&) noexcept = default;
-  LoggedEnvironment& operator=(LoggedEnvironment&&) noexcept = default;
-  ~LoggedEnvironment() = default;
 
   void reset(std::uint64_t seed) {
     base_.reset(seed);
-    if (log_) log_->events.push_back({.reset = true, .seed = seed});
+    if (auto* log = log_.get()) log->events.push_back({.reset = true, .seed = seed});
   }
   StepResult step(const typename action_space::value_type& action) {
     const StepResult result = base_.step(action);
-    if (log_) log_->events.push_back({.action = action, .x_after = base_.data().qpos[0]});
+    if (auto* log = log_.get()) log->events.push_back({.action = action, .x_after = base_.data().qpos[0]});
     return result;
   }
   [[nodiscard]] const state_type& state() const noexcept { return base_.state(); }
@@ -72,7 +83,7 @@ public:
 
 private:
   Base base_;
-  std::shared_ptr<SimulationLog<Task>> log_;
+  LogHandle<SimulationLog<Task>> log_;
 };
 static_assert(check_heterogeneous_environment<LoggedEnvironment<mujoco::HopperTask>>());
 
@@ -93,15 +104,12 @@ public:
       if (next == events.size()) return false;
       const auto& event = events[next];
       if (event.reset) {
-        mj_resetData(model_.get(), data);
         rng_.reseed(event.seed);
-        Task::reset(*model_, *data, rng_);
-        mj_forward(model_.get(), data);
+        restart_simulation<Task>(*model_, *data, rng_);
         if constexpr (Task::needs_contact_forces) mj_rnePostConstraint(model_.get(), data);
         continue;
       }
-      for (std::size_t i = 0; i < Task::action_size; ++i) data->ctrl[i] = event.action[i];
-      for (int f = 0; f < Task::frame_skip; ++f) mj_step(model_.get(), data);
+      step_simulation<Task>(*model_, *data, event.action.data());
       if constexpr (Task::needs_contact_forces) mj_rnePostConstraint(model_.get(), data);
       if (data->qpos[0] != event.x_after) return false;
       ++done;

@@ -364,12 +364,13 @@ int run_hoil(const Task& task, const AtariOptions& o) {
           if (task.has_expert()) {
             const process::PreferredActions e = expert_on_rollout(task, learner.last_rollout_instances(), p->d2.instances());
             const double d2_agrees = process::preference_agreement(p->d2, e);
+            const double most_frequent = std::ranges::max(e.preferred);
             std::printf("      the expert's own action on those steps: D2 prefers it on %.1f%%, pi_2 takes it on %.1f%% (its most "
                         "frequent action's share %.1f%%); by action index, the expert takes %s%%\n",
-                        100 * d2_agrees, 100 * e.agreement, 100 * std::ranges::max(e.preferred), percents(e.preferred).c_str());
+                        100 * d2_agrees, 100 * e.agreement, 100 * most_frequent, percents(e.preferred).c_str());
             rollout_preferences["expert"] = {{"d2_agreement", d2_agrees},
                                              {"pi2_agreement", e.agreement},
-                                             {"most_frequent_action", std::ranges::max(e.preferred)},
+                                             {"most_frequent_action", most_frequent},
                                              {"share", e.preferred}};
           }
         } else {
