@@ -10,6 +10,7 @@
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
+#include <cstdint>
 #include <memory>
 #include <vector>
 
@@ -46,10 +47,11 @@ hoil::process::LearnerSettings iwre_settings(std::size_t diagnostics_every) {
 }
 
 // Stand-in data: what they hold does not change the work an iteration does (queries are capped
-// by the budget).
-IwreOnHopper iwre_on_hopper(const hoil::process::LearnerSettings& settings) {
+// by the budget). The learner's seed does change the states pi_2 visits, and with them what
+// MuJoCo's steps cost (contacts), so the ratios below are measured over several seeds.
+IwreOnHopper iwre_on_hopper(const hoil::process::LearnerSettings& settings, std::uint64_t seed = 1) {
   using Env = hoil::mujoco::Environment<hoil::mujoco::HopperTask>;
-  return IwreOnHopper(std::vector<Env>(1), hoil::test::random_hoil_data<Env>(1), settings, 1, 1'000'000);
+  return IwreOnHopper(std::vector<Env>(1), hoil::test::random_hoil_data<Env>(1), settings, seed, 1'000'000);
 }
 
 void BM_IwreHopper(benchmark::State& state) {
@@ -96,10 +98,11 @@ void time_iwre_against(benchmark::State& state, Learner& learner, std::size_t st
   state.counters["reference_steps_per_second"] = total_steps / timer.second_seconds();
 }
 
-// Against the bare simulator loop of BM_RawMjStep/Hopper (random actions).
+// Against the bare simulator loop of BM_RawMjStep/Hopper (random actions). Argument: the
+// learner's seed.
 void BM_IwreOverRawHopper(benchmark::State& state) {
   const hoil::process::LearnerSettings settings = iwre_settings(0);
-  IwreOnHopper learner = iwre_on_hopper(settings);
+  IwreOnHopper learner = iwre_on_hopper(settings, std::uint64_t(state.range(0)));
   hoil::bench::RawMujocoLoop<hoil::mujoco::HopperTask> raw;
   const std::size_t steps = settings.ppo.rollout_steps;
   time_iwre_against(state, learner, steps, [&] {
@@ -111,7 +114,7 @@ void BM_IwreOverRawHopper(benchmark::State& state) {
 
 // Against MuJoCo simulating IWRE's own states again (replayed_mujoco.hpp): the reference replays
 // the iteration before the one just timed, checked step by step against the logged x positions.
-// Its ratio is the share of IWRE's time that is simulation.
+// Its ratio is the share of IWRE's time that is simulation. Argument: the learner's seed.
 void BM_IwreOverReplayHopper(benchmark::State& state) {
   using Task = hoil::mujoco::HopperTask;
   using Env = hoil::bench::LoggedEnvironment<Task>;
@@ -119,8 +122,8 @@ void BM_IwreOverReplayHopper(benchmark::State& state) {
   const auto log = std::make_shared<hoil::bench::SimulationLog<Task>>();
   std::vector<Env> environments;
   environments.emplace_back(log);  // in place: a copy would log nothing
-  hoil::Learner<hoil::algo::IWRE, Env> learner(std::move(environments), hoil::test::random_hoil_data<Env>(1), settings, 1,
-                                                1'000'000);
+  hoil::Learner<hoil::algo::IWRE, Env> learner(std::move(environments), hoil::test::random_hoil_data<Env>(1), settings,
+                                                std::uint64_t(state.range(0)), 1'000'000);
   hoil::bench::SimulationReplay<Task> replay(log);
   const std::size_t steps = settings.ppo.rollout_steps;
   learner.iterate();  // the replay's first iteration
@@ -134,5 +137,7 @@ BENCHMARK(BM_PpoHopper)->Unit(benchmark::kMillisecond)->MinTime(3.0);
 // Argument: H/O/N figures every that many iterations (0: never; hoil-mujoco computes them only
 // for its metrics rows, about one iteration in 25, as BM_IwreOverRawHopper does).
 BENCHMARK(BM_IwreHopper)->Arg(1)->Arg(0)->Unit(benchmark::kMillisecond)->MinTime(3.0);
-BENCHMARK(BM_IwreOverRawHopper)->Unit(benchmark::kMillisecond)->MinTime(6.0);
-BENCHMARK(BM_IwreOverReplayHopper)->Unit(benchmark::kMillisecond)->MinTime(6.0);
+// Argument: the learner's seed. Seeds 1-5 of one build gave ratios from 0.826 to 0.855 against
+// the bare loop: the spread is the states', not the timer's, so read the median over the seeds.
+BENCHMARK(BM_IwreOverRawHopper)->DenseRange(1, 5)->Unit(benchmark::kMillisecond)->MinTime(6.0);
+BENCHMARK(BM_IwreOverReplayHopper)->DenseRange(1, 5)->Unit(benchmark::kMillisecond)->MinTime(6.0);

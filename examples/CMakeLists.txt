@@ -108,12 +108,12 @@ if(HOIL_BUILD_TESTS)
   set(atari_brief --game dodge --algo iwre --steps 4096 --episodes 2 --pretrain-epochs 1 --eval-every 4096 --eval-episodes 1)
   add_test(NAME example_atari_iwre_switches
            COMMAND hoil-atari ${atari_brief} --query-fill-budget 1 --adopt-latent 0 --weight-bound 5 --discriminator-every 3
-                   --discriminator-decay 0 --out ${atari_dir}/iwre_switches)
+                   --discriminator-decay 0 --d2-pretraining-epochs 2 --out ${atari_dir}/iwre_switches)
   add_test(NAME example_atari_iwre_adopt_latent COMMAND hoil-atari ${atari_brief} --adopt-latent 1 --out ${atari_dir}/iwre_adopt)
   set_tests_properties(example_atari_iwre_switches example_atari_iwre_adopt_latent PROPERTIES
                        PASS_REGULAR_EXPRESSION "done: iwre on dodge, final eval score" FIXTURES_SETUP atari_iwre_switches)
   add_test(NAME example_atari_iwre_switches_summary
-           COMMAND /usr/bin/python3 -c "import json, sys; a = json.load(open(sys.argv[1]))['settings']; b = json.load(open(sys.argv[2]))['settings']; k = ('query_fill_budget', 'adopt_latent_demonstrations', 'weight_bound'); print('switches', {x: a[x] for x in k}, a['discriminator'], 'adopt', {x: b[x] for x in k}, b['discriminator']); sys.exit(0 if a['query_fill_budget'] and not a['adopt_latent_demonstrations'] and a['weight_bound'] == 5 and a['discriminator']['discriminator_every'] == 3 and not a['discriminator']['decay_learning_rate'] and b['adopt_latent_demonstrations'] and not b['query_fill_budget'] and b['weight_bound'] == 20 and b['discriminator']['discriminator_every'] == 9 and b['discriminator']['decay_learning_rate'] else 1)"
+           COMMAND /usr/bin/python3 -c "import json, sys; a = json.load(open(sys.argv[1]))['settings']; b = json.load(open(sys.argv[2]))['settings']; k = ('query_fill_budget', 'adopt_latent_demonstrations', 'weight_bound'); print('switches', {x: a[x] for x in k}, a['discriminator'], 'adopt', {x: b[x] for x in k}, b['discriminator']); sys.exit(0 if a['query_fill_budget'] and not a['adopt_latent_demonstrations'] and a['weight_bound'] == 5 and a['discriminator']['discriminator_every'] == 3 and not a['discriminator']['decay_learning_rate'] and a['d2_pretraining_epochs'] == 2 and b['adopt_latent_demonstrations'] and not b['query_fill_budget'] and b['weight_bound'] == 20 and b['discriminator']['discriminator_every'] == 9 and b['discriminator']['decay_learning_rate'] and b['d2_pretraining_epochs'] == 0 else 1)"
                    ${atari_dir}/iwre_switches/summary.json ${atari_dir}/iwre_adopt/summary.json)
   set_tests_properties(example_atari_iwre_switches_summary PROPERTIES FIXTURES_REQUIRED atari_iwre_switches)
   add_test(NAME example_atari_bad_weight_bound COMMAND hoil-atari --game climb --algo iwre --weight-bound nan --out ${atari_dir}/unused)
@@ -337,6 +337,9 @@ if(HOIL_BUILD_TESTS)
   set_tests_properties(example_mujoco_unknown_algo PROPERTIES PASS_REGULAR_EXPRESSION "unknown algorithm 'dagger'; the algorithms are iwre, gail")
   add_test(NAME example_mujoco_bad_budget COMMAND hoil-mujoco --task Hopper --algo iwre --budget 1.5 --out ${CMAKE_CURRENT_BINARY_DIR}/unused)
   set_tests_properties(example_mujoco_bad_budget PROPERTIES PASS_REGULAR_EXPRESSION "query budget ratio 1.5 is outside \\(0, 1\\]")
+  # A negative count would wrap round to 2^64 - 1 passes as an unsigned number.
+  add_test(NAME example_mujoco_bad_d2_pretraining COMMAND hoil-mujoco --task Hopper --algo iwre --d2-pretraining-epochs -1 --out ${CMAKE_CURRENT_BINARY_DIR}/unused)
+  set_tests_properties(example_mujoco_bad_d2_pretraining PROPERTIES PASS_REGULAR_EXPRESSION "--d2-pretraining-epochs: Value -1 not in range 0 to 10000")
   add_test(NAME example_mujoco_bad_weight_bound COMMAND hoil-mujoco --task Hopper --algo iw --weight-bound nan --out ${CMAKE_CURRENT_BINARY_DIR}/unused)
   set_tests_properties(example_mujoco_bad_weight_bound PROPERTIES PASS_REGULAR_EXPRESSION "weight_bound nan must be positive and finite"
                        FAIL_REGULAR_EXPRESSION "\\[1/4\\]")

@@ -23,6 +23,10 @@ inline void add_learner_switches(CLI::App& app, LearnerSwitches& s) {
       ->capture_default_str();
   add_switch(app, "--discriminator-decay", s.discriminator_decay,
              "D2 and g2 (adversarial family) learn at a rate decayed linearly to zero over pi_2's steps (1) or at a constant one (0); pi_1's training, where there is one, keeps its own");
+  app.add_option("--d2-pretraining-epochs", s.d2_pretraining_epochs,
+                 "IWRE, GAIL, IW, GAIL-Rand, IW-Rand: passes of D2 (and IWRE's g2) over the initial data, standing in for pi_2's samples, before pi_2's cloning and training (0: none); the other algorithms have no such D2")
+      ->check(CLI::Range(0, 10000))
+      ->capture_default_str();
 }
 
 }  // namespace hoil::examples

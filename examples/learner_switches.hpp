@@ -1,7 +1,7 @@
 // The HOIL learners' switches that hoil-mujoco and hoil-atari both take: IWRE's query rule and
 // what its queried H samples teach D2, the importance weights' clip bound, and D2 and g2's
-// cadence and learning rate. Their defaults are LearnerSettings'; their command-line options are
-// in learner_switch_options.hpp.
+// cadence, learning rate and pretraining. Their defaults are LearnerSettings'; their
+// command-line options are in learner_switch_options.hpp.
 #pragma once
 
 #include <cstddef>
@@ -17,6 +17,7 @@ struct LearnerSwitches {
   double weight_bound = process::LearnerSettings{}.weight_bound;  // clip bound of alpha = exp(z1)
   std::size_t discriminator_every = process::DiscriminatorSettings{}.discriminator_every;  // PPO iterations per D2 (g2) pass
   bool discriminator_decay = process::DiscriminatorSettings{}.decay_learning_rate;  // D2 and g2's rate decays with pi_2's steps
+  std::size_t d2_pretraining_epochs = process::LearnerSettings{}.d2_pretraining_epochs;  // D2 (g2) on the initial data first
 };
 
 // Sets the switches in `settings`.
@@ -26,6 +27,7 @@ inline void apply_learner_switches(const LearnerSwitches& s, process::LearnerSet
   settings.weight_bound = s.weight_bound;
   settings.discriminator.discriminator_every = s.discriminator_every;
   settings.discriminator.decay_learning_rate = s.discriminator_decay;
+  settings.d2_pretraining_epochs = s.d2_pretraining_epochs;
 }
 
 // The learners' own check of the switches, before any training (CLI11's PositiveNumber lets NaN

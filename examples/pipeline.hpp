@@ -212,6 +212,7 @@ inline nlohmann::json learner_settings_json(const process::LearnerSettings& s) {
           {"coverage_lambda", s.rejection.lambda},
           {"expert_pretraining_epochs", s.expert_pretraining.epochs},
           {"policy_pretraining_epochs", s.policy_pretraining.epochs},
+          {"d2_pretraining_epochs", s.d2_pretraining_epochs},
           {"query_buffer", s.query_buffer},
           {"query_epochs", s.query_epochs},
           {"query_threshold", s.query_threshold},

@@ -5,6 +5,7 @@
 // figures asked after an iteration are those it would have reported.
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <string>
 #include <type_traits>
@@ -12,6 +13,7 @@
 
 #include "check.hpp"
 #include "hoil/algo/gail.hpp"
+#include "hoil/algo/iw.hpp"
 #include "hoil/algo/iwre.hpp"
 #include "process/toy_learner.hpp"
 #include "process/two_view_reach.hpp"
@@ -141,6 +143,50 @@ void regions_on_demand_match_every_iteration() {
   HOIL_CHECK_MSG(std::equal(pe.begin(), pe.end(), po.begin(), po.end()), name + ": asking for the figures changed pi_2");
 }
 
+// D2's pretraining (LearnerSettings::d2_pretraining_epochs) on a case whose answer is known:
+// pi_1's initial data are half expert-like episodes and half walking away, which D1 tells apart
+// on O_E. With the initial data weighted by D1 against themselves unweighted, IW's and IWRE's D2
+// learns to score the expert-like half's O_L instances above the other half's; GAIL's, with no
+// weights, stays near 1/2 on both and does not tell the halves apart; without pretraining D2
+// tells them apart only as its random start happens to.
+template <typename Algorithm>
+void d2_pretraining_learns_the_weights() {
+  const std::string name(Algorithm::name);
+  const auto toy = test::two_view_reach_data(5);
+  const Matrix<float>& initial = toy.data.initial_learner;
+  const auto d2_after = [&](std::size_t epochs, std::vector<float>& d2) {
+    process::LearnerSettings s = toy_settings();
+    s.d2_pretraining_epochs = epochs;
+    ToyLearner<Algorithm> learner(std::vector<Env>(1), toy.data, s, 3, 1000);
+    std::vector<float> g2;
+    learner.learner_side(initial, d2, g2);
+  };
+  // two_view_reach_data's initial episodes are 30 steps each, every other one walking away.
+  const auto expert_like = [](Eigen::Index column) { return (column / 30) % 2 == 0; };
+  const auto gap = [&](const std::vector<float>& d2) {
+    double good = 0, bad = 0;
+    for (Eigen::Index c = 0; c < initial.cols(); ++c) (expert_like(c) ? good : bad) += d2[std::size_t(c)];
+    return 2 * (good - bad) / double(initial.cols());
+  };
+  std::vector<float> untrained, pretrained;
+  d2_after(0, untrained);
+  d2_after(20, pretrained);
+  double farthest_from_half = 0;
+  for (const float d : pretrained) farthest_from_half = std::max(farthest_from_half, std::abs(double(d) - 0.5));
+  std::printf("%s: D2 expert-like minus walking-away half, %.3f untrained, %.3f after 20 epochs (farthest from 1/2: %.3f)\n",
+              name.c_str(), gap(untrained), gap(pretrained), farthest_from_half);
+  if constexpr (std::is_same_v<Algorithm, algo::GAIL>) {
+    HOIL_CHECK_MSG(farthest_from_half < 0.1, name + ": unweighted pretraining took D2 to " +
+                                                 std::to_string(0.5 + farthest_from_half) + " on the initial data");
+    HOIL_CHECK_MSG(std::abs(gap(pretrained)) < 0.1, name + ": unweighted pretraining scores the expert-like half " +
+                                                        std::to_string(gap(pretrained)) + " above the other");
+  } else {
+    HOIL_CHECK_MSG(gap(pretrained) > 0.3 && gap(pretrained) > gap(untrained) + 0.25,
+                   name + ": after pretraining D2 scores the expert-like half " + std::to_string(gap(pretrained)) +
+                       " above the other (untrained: " + std::to_string(gap(untrained)) + ")");
+  }
+}
+
 void refuses_bad_data() {
   auto toy = test::two_view_reach_data(7, 2);
   process::HoilData wrong = toy.data;
@@ -174,6 +220,9 @@ int main() {
     same_seed_same_result();
     decay_changes_d2();
     fill_budget_spends_the_budget();
+    d2_pretraining_learns_the_weights<algo::IWRE>();
+    d2_pretraining_learns_the_weights<algo::IW>();
+    d2_pretraining_learns_the_weights<algo::GAIL>();
     iwre_beats_gail();
   });
 }

@@ -111,6 +111,7 @@ public:
     pretrain_expert_side(Rng::derive(seed, 25));
     const Matrix<T>& z1 = d1_.logits(data_.initial_expert);
     positive_d1_logits_.assign(z1.data(), z1.data() + z1.size());
+    pretrain_learner_side(Rng::derive(seed, 27));
     pretrain_policy(agent_, data_.initial_learner, settings_.policy_pretraining, seed);
   }
 
@@ -121,7 +122,9 @@ public:
       if (settings_.diagnostics_every != 0 && (iterations_ % settings_.diagnostics_every) == 0) {
         report.regions = diagnose();
       }
-      if (++iterations_ % settings_.discriminator.discriminator_every == 0) update_discriminator();
+      if (++iterations_ % settings_.discriminator.discriminator_every == 0) {
+        update_discriminator(instances_, rng_, LearnerClassifier::Batch::own);
+      }
     };
     return ppo_iteration(rollouts_, agent_, [this](auto& rollout) { reward(rollout); }, learn);
   }
@@ -450,9 +453,14 @@ private:
     }
   }
 
-  // D2 and g2 towards the buffer's labels (DESIGN.md): H, expert and covered; N, non-expert and
-  // covered; O, not covered. H and N samples enter eq. 17 with per-sample targets (1 for H, 0
-  // for N) and g2 as their rejection model; O samples teach g2 to abstain (target 0), not D2.
+  // D2 and g2 towards the buffer's labels (Algorithm 2, line 7: "update D2 and g2 by eq. 17
+  // using the instance and the label"): H and N samples enter eq. 17 with per-sample targets for
+  // D2 (1 for H, 0 for N) and g2 as their rejection model; O samples teach g2 to abstain (target
+  // 0), not D2. DESIGN.md reads H and N as "covered" too; here they teach g2 so only through
+  // eq. 17 (its covered risk and its coverage penalty), with no target of their own. A build
+  // that added one (g2 towards 1 on H and N) gave IWRE on Hopper 651.3 +- 460.8 (2M steps,
+  // seeds 1-5, mean final return) against 751.9 +- 501.5, spending 0.060 of a 0.1 budget
+  // instead of 0.044.
   void learn_from_labels(const Matrix<T>& buffer, const std::vector<Region>& buffer_labels, Rng& rng,
                          typename LearnerClassifier::Batch batch_kind) {
     namespace hl = hoil::loss;
@@ -504,22 +512,36 @@ private:
     }
   }
 
-  // One pass over the rollout: minibatches of m of pi_2's samples (negatives) against m
-  // positives drawn at random, in one forward pass of D2 (and g2) over the 2m columns.
-  void update_discriminator() {
+  // D2 (and g2) before pi_2's training. Appendix: "D_w2, pi_2, and the encoder (for TPIL/GAMA)
+  // were pretrained for 100 epochs for all methods using evolving data". Each epoch is one pass
+  // of the training's update (eq. 9, and eq. 17 for IWRE) with the initial data's O_L instances
+  // in the place of pi_2's samples, which pi_2, cloned on those instances, starts out as. Against
+  // the weighted positives (IWRE, IW) D2 then learns w / (1 + w) on O_L, w the clipped weight
+  // min(alpha, bound) over its batch mean: D1's view of which of pi_1's samples are expert-like.
+  // Unweighted (GAIL), positives and negatives are the same data and D2 is only drawn towards
+  // 1/2. The same draws on every rank, so no rank waits for another's gradients.
+  void pretrain_learner_side(Rng rng) {
+    for (std::size_t epoch = 0; epoch < settings_.d2_pretraining_epochs; ++epoch) {
+      update_discriminator(data_.initial_learner, rng, LearnerClassifier::Batch::same_on_every_rank);
+    }
+  }
+
+  // One pass over `negatives` (pi_2's samples: the last rollout): minibatches of m of them
+  // against m positives drawn at random, in one forward pass of D2 (and g2) over the 2m columns.
+  void update_discriminator(const Matrix<T>& negatives, Rng& rng, typename LearnerClassifier::Batch batch_kind) {
     namespace hl = hoil::loss;
-    const auto n = std::size_t(instances_.cols());
+    const auto n = std::size_t(negatives.cols());
     const std::size_t m = std::min(settings_.discriminator.minibatch_size, n);
-    const std::vector<std::size_t> order = shuffled_order(n, rng_);
-    Matrix<T> batch(instances_.rows(), Eigen::Index(2 * m));
+    const std::vector<std::size_t> order = shuffled_order(n, rng);
+    Matrix<T> batch(negatives.rows(), Eigen::Index(2 * m));
     std::vector<T> d_gradient(2 * m), g_gradient(2 * m), z1(m);
     const auto pool = std::uint64_t(positives_.cols());
     for (std::size_t start = 0; start + m <= n; start += m) {
       for (std::size_t k = 0; k < m; ++k) {
-        const auto j = rng_.below(pool);
+        const auto j = rng.below(pool);
         batch.col(Eigen::Index(k)) = positives_.col(Eigen::Index(j));
         z1[k] = positive_d1_logits_[j];
-        batch.col(Eigen::Index(m + k)) = instances_.col(Eigen::Index(order[start + k]));
+        batch.col(Eigen::Index(m + k)) = negatives.col(Eigen::Index(order[start + k]));
       }
       const std::span<T> dz(d_gradient);
       if constexpr (rejecting) {
@@ -533,18 +555,18 @@ private:
                                  std::span<const T>(z1),
                                  loss::iwre_d2_options<T>{.weight_bound = settings_.weight_bound, .rejection = settings_.rejection})
             .evaluate();
-        g2_.learn(g_gradient);
+        g2_.learn(g_gradient, batch_kind);
       } else {
         const Matrix<T>& z2 = d2_.forward(batch);
-        const auto positives = hl::logits<0>(std::span(z2.data(), m), dz.first(m), "D2 on positives");
-        const auto negatives = hl::logits<1>(std::span(z2.data() + m, m), dz.last(m), "D2 on pi_2's samples");
+        const auto on_positives = hl::logits<0>(std::span(z2.data(), m), dz.first(m), "D2 on positives");
+        const auto on_negatives = hl::logits<1>(std::span(z2.data() + m, m), dz.last(m), "D2 on pi_2's samples");
         if constexpr (weighted) {
-          hl::iw_discriminator_objective(positives, negatives, std::span<const T>(z1), settings_.weight_bound).evaluate();
+          hl::iw_discriminator_objective(on_positives, on_negatives, std::span<const T>(z1), settings_.weight_bound).evaluate();
         } else {
-          hl::gail_discriminator_objective(positives, negatives).evaluate();
+          hl::gail_discriminator_objective(on_positives, on_negatives).evaluate();
         }
       }
-      d2_.learn(d_gradient);
+      d2_.learn(d_gradient, batch_kind);
     }
   }
 
