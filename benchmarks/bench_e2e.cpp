@@ -137,7 +137,7 @@ BENCHMARK(BM_PpoHopper)->Unit(benchmark::kMillisecond)->MinTime(3.0);
 // Argument: H/O/N figures every that many iterations (0: never; hoil-mujoco computes them only
 // for its metrics rows, about one iteration in 25, as BM_IwreOverRawHopper does).
 BENCHMARK(BM_IwreHopper)->Arg(1)->Arg(0)->Unit(benchmark::kMillisecond)->MinTime(3.0);
-// Argument: the learner's seed. Seeds 1-5 of one build gave ratios from 0.826 to 0.855 against
+// Argument: the learner's seed. Seeds 1-5 of one build gave ratios from 0.830 to 0.851 against
 // the bare loop: the spread is the states', not the timer's, so read the median over the seeds.
 BENCHMARK(BM_IwreOverRawHopper)->DenseRange(1, 5)->Unit(benchmark::kMillisecond)->MinTime(6.0);
 BENCHMARK(BM_IwreOverReplayHopper)->DenseRange(1, 5)->Unit(benchmark::kMillisecond)->MinTime(6.0);

@@ -147,8 +147,8 @@ void regions_on_demand_match_every_iteration() {
 // pi_1's initial data are half expert-like episodes and half walking away, which D1 tells apart
 // on O_E. With the initial data weighted by D1 against themselves unweighted, IW's and IWRE's D2
 // learns to score the expert-like half's O_L instances above the other half's; GAIL's, with no
-// weights, stays near 1/2 on both and does not tell the halves apart; without pretraining D2
-// tells them apart only as its random start happens to.
+// weights, is drawn nearer 1/2 than its random start and does not tell the halves apart;
+// without pretraining D2 tells them apart only as its random start happens to.
 template <typename Algorithm>
 void d2_pretraining_learns_the_weights() {
   const std::string name(Algorithm::name);
@@ -171,15 +171,25 @@ void d2_pretraining_learns_the_weights() {
   std::vector<float> untrained, pretrained;
   d2_after(0, untrained);
   d2_after(20, pretrained);
+  const auto from_half = [](const std::vector<float>& d2) {
+    double mean = 0;
+    for (const float d : d2) mean += std::abs(double(d) - 0.5) / double(d2.size());
+    return mean;
+  };
   double farthest_from_half = 0;
   for (const float d : pretrained) farthest_from_half = std::max(farthest_from_half, std::abs(double(d) - 0.5));
-  std::printf("%s: D2 expert-like minus walking-away half, %.3f untrained, %.3f after 20 epochs (farthest from 1/2: %.3f)\n",
-              name.c_str(), gap(untrained), gap(pretrained), farthest_from_half);
+  std::printf("%s: D2 expert-like minus walking-away half, %.3f untrained, %.3f after 20 epochs (farthest from 1/2: %.3f; "
+              "mean distance from 1/2 %.3f untrained, %.3f after)\n",
+              name.c_str(), gap(untrained), gap(pretrained), farthest_from_half, from_half(untrained), from_half(pretrained));
   if constexpr (std::is_same_v<Algorithm, algo::GAIL>) {
     HOIL_CHECK_MSG(farthest_from_half < 0.1, name + ": unweighted pretraining took D2 to " +
                                                  std::to_string(0.5 + farthest_from_half) + " on the initial data");
     HOIL_CHECK_MSG(std::abs(gap(pretrained)) < 0.1, name + ": unweighted pretraining scores the expert-like half " +
                                                         std::to_string(gap(pretrained)) + " above the other");
+    // That it ran at all: D2 ends nearer 1/2 than its random start.
+    HOIL_CHECK_MSG(from_half(pretrained) < 0.75 * from_half(untrained),
+                   name + ": after unweighted pretraining D2 is " + std::to_string(from_half(pretrained)) +
+                       " from 1/2 on average, against " + std::to_string(from_half(untrained)) + " untrained");
   } else {
     HOIL_CHECK_MSG(gap(pretrained) > 0.3 && gap(pretrained) > gap(untrained) + 0.25,
                    name + ": after pretraining D2 scores the expert-like half " + std::to_string(gap(pretrained)) +
