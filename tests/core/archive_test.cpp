@@ -54,6 +54,13 @@ void round_trip() {
   HOIL_CHECK(reader.text("note") == "seed 7");
   HOIL_CHECK(reader.values<float>("empty").empty());
   HOIL_CHECK(reader.contains("f") && !reader.contains("g"));
+  HOIL_CHECK(reader.names() == (std::vector<std::string>{"bytes", "d", "empty", "f", "i", "note", "u"}));
+  const auto f_bytes = reader.field_bytes("f"), note_bytes = reader.field_bytes("note");
+  const float f1 = -2.0f;
+  HOIL_CHECK(f_bytes.size() == 8 && std::memcmp(f_bytes.data() + 4, &f1, 4) == 0);
+  HOIL_CHECK(note_bytes.size() == 6 && std::memcmp(note_bytes.data(), "seed 7", 6) == 0);
+  HOIL_CHECK(reader.field_bytes("empty").empty());
+  HOIL_CHECK_THROWS(file_error, (void)reader.field_bytes("g"), "field 'g' is missing");
 
   HOIL_CHECK_THROWS(file_error, (void)reader.values<float>("g"), "field 'g' is missing");
   HOIL_CHECK_THROWS(file_error, (void)reader.values<double>("f"), "field 'f' holds float32, expected float64");

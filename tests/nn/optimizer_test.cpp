@@ -26,7 +26,16 @@ void adam_matches_hand_computation() {
 
   std::vector<long double> ep(p.begin(), p.end()), m(3, 0), v(3, 0);
   for (int t = 1; t <= 2; ++t) {
+    const std::vector<double> before = p;
     adam.step(p, g[t - 1]);
+    if (t == 1) {
+      // The first step moves each parameter with a non-zero gradient by almost exactly the
+      // learning rate, against the gradient's sign (m_hat / sqrt(v_hat) = g / |g|), and leaves
+      // the one whose gradient is zero where it was.
+      HOIL_CHECK_CLOSE(p[0] - before[0], -0.1, 1e-7, 0);
+      HOIL_CHECK_CLOSE(p[1] - before[1], 0.1, 1e-7, 0);
+      HOIL_CHECK(p[2] == before[2]);
+    }
     for (int i = 0; i < 3; ++i) {
       const long double gi = g[t - 1][i];
       m[i] = 0.9L * m[i] + 0.1L * gi;
@@ -37,7 +46,6 @@ void adam_matches_hand_computation() {
     }
     for (int i = 0; i < 3; ++i) HOIL_CHECK_CLOSE(p[i], static_cast<double>(ep[i]), 1e-12, 1e-14);
   }
-  // First step moves each parameter with a non-zero gradient by almost exactly the learning rate.
   HOIL_CHECK(adam.steps() == 2);
 }
 
@@ -61,6 +69,11 @@ void schedules() {
   HOIL_CHECK_CLOSE(p[0], -1.0, 1e-7, 0);
 }
 
+// GCC 12 at -O3 warns (-Warray-bounds) that Eigen's 512-bit packet loop in Sgd::step would read
+// past these 2-element vectors; with 2 elements that loop runs zero times (only the scalar tail
+// does), and the test is clean under AddressSanitizer. A false positive of this inlining only.
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Warray-bounds"
 void sgd_matches_hand_computation() {
   Sgd<double> sgd(2, {.learning_rate = 0.5, .momentum = 0.9});
   std::vector<double> p{1.0, 1.0};
@@ -71,6 +84,7 @@ void sgd_matches_hand_computation() {
   HOIL_CHECK_CLOSE(p[0], 0.5 - 0.95, 1e-14, 0);
   HOIL_CHECK_CLOSE(p[1], 2.0 + 0.9, 1e-14, 0);
 }
+#pragma GCC diagnostic pop
 
 void bad_input() {
   HOIL_CHECK_THROWS(invalid_argument, Adam<float>(3, {.learning_rate = -1.0}), "learning_rate > 0");

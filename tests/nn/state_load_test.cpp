@@ -1,6 +1,6 @@
 // What the loaders of parameters and training state refuse inside a file whose checksum is
 // valid (crafted, or saved from a run that diverged): NaN or infinite parameters, Adam moments
-// that are not finite or a negative second moment, normaliser statistics that are not finite,
+// that are not finite or a negative second moment, an SGD velocity that is not finite, normaliser statistics that are not finite,
 // a negative count, a negative sum of squares, or one without a count. Each refusal names the
 // file and the field, and leaves what was being loaded as it was.
 #include <unistd.h>
@@ -17,6 +17,7 @@
 #include "hoil/nn/adam.hpp"
 #include "hoil/nn/mlp.hpp"
 #include "hoil/nn/serialize.hpp"
+#include "hoil/nn/sgd.hpp"
 #include "hoil/rl/running_normalizer.hpp"
 
 namespace {
@@ -81,6 +82,35 @@ void network_and_adam() {
   expect_refused(network_file("negative-v.hoil", good, good, bad), "field 'optimizer/v' [5] is -1; expected >= 0");
 }
 
+// Regression: SGD's velocity was read without the finiteness check, and a NaN in it made the
+// next step's parameters NaN.
+void sgd() {
+  const auto sgd_file = [](const std::string& name, std::vector<double> velocity) {
+    ArchiveWriter writer;  // the layout Sgd<double>::save_state writes
+    writer.add_text("optimizer/kind", "Sgd/float64");
+    writer.add_scalar<std::uint64_t>("optimizer/steps", 3);
+    writer.add<double>("optimizer/velocity", velocity);
+    const fs::path file = scratch(name);
+    writer.write(file);
+    return file;
+  };
+  {
+    nn::Sgd<double> loaded(2, {.learning_rate = 0.5, .momentum = 0.9});
+    loaded.load_state(ArchiveReader(sgd_file("sgd-good.hoil", {1, -1})), "optimizer/");
+    std::vector<double> p{0, 0};
+    loaded.step(p, std::vector<double>{0, 0});  // u = 0.9 (1, -1)
+    HOIL_CHECK_CLOSE(p[0], -0.45, 1e-15, 0);
+  }
+  for (const double bad : {std::nan(""), inf}) {
+    nn::Sgd<double> target(2, {.learning_rate = 0.5, .momentum = 0.9});
+    const fs::path file = sgd_file("sgd-bad.hoil", {0, bad});
+    HOIL_CHECK_THROWS(file_error, target.load_state(ArchiveReader(file), "optimizer/"), "field 'optimizer/velocity' [1] is");
+    std::vector<double> p{0, 0};
+    target.step(p, std::vector<double>{1, 1});
+    HOIL_CHECK_MSG(p[0] == -0.5 && p[1] == -0.5, "a refused SGD load changed the optimiser's velocity");
+  }
+}
+
 fs::path normalizer_file(const std::string& name, double count, std::vector<double> mean, std::vector<double> m2) {
   ArchiveWriter writer;
   writer.add_scalar<double>("normalizer/count", count);
@@ -124,6 +154,7 @@ void normalizer() {
 int main() {
   const int status = hoil::test::run("state_load_test", [] {
     network_and_adam();
+    sgd();
     normalizer();
   });
   fs::remove_all(scratch("x").parent_path());

@@ -130,6 +130,12 @@ inline void check_ppo(const parallel::Communicator& group) {
     if (i == 0) first_reward = it.mean_reward;
     HOIL_CHECK_MSG(it.env_steps == std::uint64_t(i + 1) * 128 * copies * std::uint64_t(group.size()),
                    on_rank(group, "the report's env_steps are not every rank's"));
+    // The learning rate decays linearly to zero over the run's steps, whatever the number of ranks.
+    const double expected_rate = 3e-3 * (1 - double(i + 1) / iterations);
+    HOIL_CHECK_MSG(std::abs(it.learning_rate - expected_rate) < 1e-9,
+                   on_rank(group, "after iteration " + std::to_string(i + 1) + " of " + std::to_string(iterations) +
+                                      " PPO's learning rate is " + std::to_string(it.learning_rate) + ", not " +
+                                      std::to_string(expected_rate)));
   }
   // Both collectives run on every rank whatever the first finds (no short-circuit).
   const bool same_policy = same_on_every_rank(group, std::span<const float>(agent.policy().parameters()));
@@ -182,6 +188,37 @@ inline void check_fair_grants(const parallel::Communicator& group) {
   }
   HOIL_CHECK_MSG(total == std::min<std::uint64_t>(10, wanted), on_rank(group, "the grants add up to " + std::to_string(total)));
   HOIL_CHECK_MSG(channel.queries() + own == total, on_rank(group, "the channel does not count the other ranks' grants"));
+}
+
+// When the ranks ask for more than the shared budget holds, each queries its best share: rank r
+// has 8 samples that pass IWRE's rule, the highest D2 * g2 the last four, and a budget of 10
+// shared by every rank. Regression: each rank queried the first of its 8 in batch order.
+inline void check_granted_queries_keep_preference(const parallel::Communicator& group) {
+  process::CoexistenceChannel<Box<2>> channel(process::QueryBudget::absolute(10));
+  channel.share_budget(group);
+  const std::vector<float> d2{0.51F, 0.52F, 0.53F, 0.54F, 0.97F, 0.98F, 0.99F, 0.995F}, g2(8, 0.9F);
+  Rng rng(1);
+  std::vector<std::size_t> chosen;
+  process::select_granted(process::RejectionQuery{}, {.discriminator = d2, .coverage = g2}, d2.size(), channel, rng, chosen);
+  const std::size_t share = 10 / std::size_t(group.size()) + (std::size_t(group.rank()) < 10 % std::size_t(group.size()) ? 1 : 0);
+  HOIL_CHECK_MSG(chosen.size() == std::min<std::size_t>(8, share),
+                 on_rank(group, "queries " + std::to_string(chosen.size()) + " of a share of " + std::to_string(share)));
+  for (std::size_t k = 0; k < chosen.size(); ++k) {
+    HOIL_CHECK_MSG(chosen[k] == 7 - k, on_rank(group, "query " + std::to_string(k) + " is sample " + std::to_string(chosen[k]) +
+                                                          ", not the one with the " + std::to_string(k + 1) +
+                                                          "th highest D2 * g2"));
+  }
+  // Random queries within a grant are the first of the same draws.
+  process::CoexistenceChannel<Box<2>> random_channel(process::QueryBudget::absolute(4));
+  random_channel.share_budget(group);
+  const std::vector<float> any(16, 0.5F);
+  Rng draws(3 + std::uint64_t(group.rank())), same(3 + std::uint64_t(group.rank()));
+  std::vector<std::size_t> random_chosen, expected;
+  process::select_granted(process::RandomQuery{.probability = 0.5}, {.discriminator = any, .coverage = {}}, any.size(),
+                          random_channel, draws, random_chosen);
+  process::RandomQuery{.probability = 0.5}.select({.discriminator = any, .coverage = {}}, random_chosen.size(), same, expected);
+  HOIL_CHECK_MSG(!random_chosen.empty() && random_chosen == expected,
+                 on_rank(group, "random queries within a grant are not the first of its draws"));
 }
 
 // GAIL on one view (the trainer of pi_1, and hoil-gail) over several ranks: from a walking-to-goal

@@ -11,6 +11,7 @@ int main() {
       hoil::test::ThreadGroup(ranks).run(hoil::test::check_collectives);
       hoil::test::ThreadGroup(ranks).run(hoil::test::check_gradient_average);
       hoil::test::ThreadGroup(ranks).run(hoil::test::check_fair_grants);
+      hoil::test::ThreadGroup(ranks).run(hoil::test::check_granted_queries_keep_preference);
     }
     hoil::test::ThreadGroup(2).run(hoil::test::check_ppo);
     hoil::test::ThreadGroup(2).run(hoil::test::check_gail);

@@ -58,6 +58,8 @@ void behaviour_cloning(const test::TwoViewReachData& toy) {
   HOIL_CHECK_MSG(losses.size() == s.policy_pretraining.epochs,
                  "BC finished after " + std::to_string(losses.size()) + " epochs, not " +
                      std::to_string(s.policy_pretraining.epochs));
+  // Regression: an epoch past the last made a checkpoint its own load refused.
+  HOIL_CHECK_THROWS(invalid_argument, learner.iterate(), "BC learner: iterate() after its");
   // By at least a tenth: the loss of imitating pi_1's two behaviours at once has a floor.
   HOIL_CHECK_MSG(losses.back() < 0.9 * losses.front(), "BC's loss did not fall: " + std::to_string(losses.front()) +
                                                            " -> " + std::to_string(losses.back()));

@@ -3,6 +3,7 @@
 // follows the rule on samples it never saw, far above chance, also from data in chunks; act() is the head's mode of the
 // network on the scaled inputs, the same in passes (one, or several on a screen-sized input) as column by
 // column; bad instances are refused.
+#include <algorithm>
 #include <cstdint>
 #include <cstdio>
 #include <limits>
@@ -103,6 +104,16 @@ void bad_instances_are_refused() {
   Matrix<float> actions;
   HOIL_CHECK_THROWS(invalid_argument, policy.act(Matrix<float>(3, 2), actions), "ClonedPolicy::act: observation rows");
   HOIL_CHECK_THROWS(invalid_argument, Policy(1, 0.0f), "input_scale must be positive");
+  // Regression: an action outside the head's indices was read and written past the logits, and
+  // a fractional one truncated; both are refused before any step.
+  for (const float bad : {3.0f, -1.0f, 1.5f, 100000.0f}) {
+    Matrix<float> labelled = instances(8, 0.0, 6);
+    labelled(Eigen::Index(features), 5) = bad;
+    Policy target(1, 1.0f);
+    const std::vector<float> before(target.network().parameters().begin(), target.network().parameters().end());
+    HOIL_CHECK_THROWS(invalid_argument, target.clone(labelled, 1), "of pair 5 is not an action index in [0, 3)");
+    HOIL_CHECK_MSG(std::ranges::equal(before, target.network().parameters()), "a refused cloning changed the policy");
+  }
 }
 
 }  // namespace

@@ -15,6 +15,7 @@
 #include "hoil/algo/gail.hpp"
 #include "hoil/algo/iw.hpp"
 #include "hoil/algo/iwre.hpp"
+#include "hoil/algo/tpil.hpp"
 #include "process/toy_learner.hpp"
 #include "process/two_view_reach.hpp"
 
@@ -218,6 +219,33 @@ void refuses_bad_data() {
   unbounded.weight_bound = 0;
   HOIL_CHECK_THROWS(invalid_argument, (ToyLearner<algo::IWRE>(std::vector<Env>(1), toy.data, unbounded, 1, 1000)),
                     "weight_bound 0 must be positive and finite");
+  // Regression: a minibatch of 0 divided by zero in D1's pretraining (SIGFPE), for IWRE and its
+  // contenders; only TPIL refused it.
+  process::LearnerSettings no_minibatch = toy_settings();
+  no_minibatch.expert_pretraining.minibatch_size = 0;
+  HOIL_CHECK_THROWS(invalid_argument, (ToyLearner<algo::IWRE>(std::vector<Env>(1), toy.data, no_minibatch, 1, 1000)),
+                    "expert_pretraining minibatch_size and learning_rate must be positive");
+  HOIL_CHECK_THROWS(invalid_argument, (ToyLearner<algo::TPIL>(std::vector<Env>(1), toy.data, no_minibatch, 1, 1000)),
+                    "expert_pretraining minibatch_size and learning_rate must be positive");
+}
+
+// Regression: D1 and g1 learnt at the discriminator's rate, and expert_pretraining.learning_rate
+// was read nowhere.
+void expert_pretraining_takes_its_learning_rate() {
+  const auto toy = test::two_view_reach_data(7, 2);
+  const auto d1_and_g1 = [&](double expert_rate, double discriminator_rate) {
+    process::LearnerSettings s = toy_settings();
+    s.expert_pretraining.learning_rate = expert_rate;
+    s.discriminator.learning_rate = discriminator_rate;
+    ToyLearner<algo::IWRE> learner(std::vector<Env>(1), toy.data, s, 1, 1000);
+    std::vector<float> d1, g1;
+    learner.expert_side(toy.data.initial_expert, d1, g1);
+    d1.insert(d1.end(), g1.begin(), g1.end());
+    return d1;
+  };
+  const std::vector<float> base = d1_and_g1(3e-3, 3e-3);
+  HOIL_CHECK_MSG(d1_and_g1(3e-2, 3e-3) != base, "D1 and g1 do not depend on expert_pretraining.learning_rate");
+  HOIL_CHECK_MSG(d1_and_g1(3e-3, 3e-2) == base, "D1 and g1 depend on discriminator.learning_rate");
 }
 
 }  // namespace
@@ -225,6 +253,7 @@ void refuses_bad_data() {
 int main() {
   return test::run("process_learner", [] {
     refuses_bad_data();
+    expert_pretraining_takes_its_learning_rate();
     regions_on_demand_match_every_iteration<algo::IWRE>();
     regions_on_demand_match_every_iteration<algo::GAIL>();
     same_seed_same_result();

@@ -15,6 +15,7 @@
 #include <fstream>
 #include <iterator>
 #include <limits>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -63,21 +64,18 @@ void load(Agent& agent, const fs::path& path) {
   agent.load_state(ArchiveReader(path), "agent/");
 }
 
-// Everything observable of an agent's state, as the bytes of its checkpoint without the clock.
+// Everything observable of an agent's state: every field of its checkpoint but the clock
+// (networks, optimisers, statistics, generators, episode bookkeeping, counters, environments).
 template <typename Agent>
 std::string fingerprint(const Agent& agent) {
   const fs::path path = scratch() / "fingerprint";
   save(agent, path);
   const ArchiveReader reader(path);
   std::string out;
-  for (const char* field : {"agent/policy/parameters", "agent/value/parameters", "agent/policy_optimizer/m",
-                            "agent/value_optimizer/v"}) {
-    const auto values = reader.values<float>(field);
-    out.append(reinterpret_cast<const char*>(values.data()), values.size() * sizeof(float));
-  }
-  for (const char* field : {"agent/rng", "agent/copy_rng/0", "agent/env_steps"}) {
-    const auto values = reader.values<std::uint64_t>(field);
-    out.append(reinterpret_cast<const char*>(values.data()), values.size() * sizeof(std::uint64_t));
+  for (const std::string& field : reader.names()) {
+    if (field == "agent/wall_seconds") continue;
+    const std::span<const std::byte> bytes = reader.field_bytes(field);
+    out.append(field).append(1, '\0').append(reinterpret_cast<const char*>(bytes.data()), bytes.size());
   }
   return out;
 }
@@ -157,6 +155,12 @@ void refuses_bad_checkpoints() {
   HOIL_CHECK_THROWS(file_error, load(wider, path), "agent/policy/signature");
   HopperPpo<16> more_copies(std::vector<HopperEnv>(3), small, 3, 100'000);
   HOIL_CHECK_THROWS(file_error, load(more_copies, path), "agent/copy_rng/");
+  // A file whose first fields fit (networks, optimisers, statistics) and a later one does not:
+  // nothing of it is taken.
+  more_copies.iterate();
+  const fs::path three_copies = scratch() / "three-copies.checkpoint";
+  save(more_copies, three_copies);
+  HOIL_CHECK_THROWS(file_error, load(target, three_copies), "agent/");
   HOIL_CHECK(fingerprint(target) == untouched);
   // The right file still loads into the agent that refused the others.
   load(target, path);

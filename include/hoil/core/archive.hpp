@@ -199,6 +199,19 @@ public:
   [[nodiscard]] const std::filesystem::path& path() const noexcept { return path_; }
   [[nodiscard]] bool contains(std::string_view name) const { return entries_.contains(name); }
 
+  // The fields' names, in lexicographic order, and the stored bytes of one whatever its type:
+  // for tools that list archives or compare them field by field.
+  [[nodiscard]] std::vector<std::string> names() const {
+    std::vector<std::string> out;
+    for (const auto& entry : entries_) out.push_back(entry.first);
+    return out;
+  }
+  [[nodiscard]] std::span<const std::byte> field_bytes(std::string_view name) const {
+    const auto it = entries_.find(name);
+    if (it == entries_.end()) fail_field(name, "is missing");
+    return {bytes_.data() + it->second.offset, it->second.count * detail::dtype_size(it->second.type)};
+  }
+
   // The values of field `name`; throws if it is missing, of another type, or (when given) not
   // `expected_count` long.
   template <typename T>

@@ -28,7 +28,9 @@ concept has_select = requires(Q& strategy, const QueryScores& scores, std::size_
 }  // namespace detail
 
 // `select` replaces `chosen` with the indices (into the batch) of the samples to query, at most
-// `budget` of them.
+// `budget` of them. From the same generator state, a smaller budget selects those the strategy
+// prefers among what a larger one selects, and as many of them as the budget allows
+// (process::select_granted relies on it when ranks share a budget).
 template <typename Q>
 concept QueryStrategy = detail::has_select<Q>;
 

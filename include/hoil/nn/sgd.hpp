@@ -60,7 +60,7 @@ public:
     const std::string p(prefix);
     reader.expect_text(p + "kind", kind());
     auto steps = reader.scalar<std::uint64_t>(p + "steps");
-    auto velocity = reader.values<T>(p + "velocity", velocity_.size());
+    auto velocity = reader.finite_values<T>(p + "velocity", velocity_.size());
     steps_ = steps;
     velocity_ = std::move(velocity);
   }

@@ -138,18 +138,10 @@ private:
 
   template <typename Rollout>
   void reward(Rollout& rollout) {
-    instances_.resize(Eigen::Index(observation_size + action_rows), rollout.observations.cols());
-    instances_.topRows(Eigen::Index(observation_size)) = rollout.observations.template cast<T>();
     // D sees the action the environment executed (Gaussian samples are clipped when stepping).
-    const T clip = T(executed_action_clip<Head>(agent_.settings()));
-    instances_.bottomRows(Eigen::Index(action_rows)) = rollout.actions.array().max(-clip).min(clip).matrix();
+    rollout_instances(rollout, executed_action_clip<Head>(agent_.settings()), instances_);
     input_normalizer_.normalize(instances_, normalized_);
-    const Matrix<T>& z = discriminator_.forward(normalized_);
-    for (Eigen::Index i = 0; i < z.cols(); ++i) {
-      const T zi = z(0, i);  // softplus(z), stably
-      rollout.rewards[std::size_t(i)] = zi > 0 ? zi + std::log1p(std::exp(-zi)) : std::log1p(std::exp(zi));
-    }
-    reward_normalizer_.normalize(rollout.rewards, agent_.settings().communicator);
+    softplus_rewards(discriminator_.forward(normalized_), rollout.rewards, reward_normalizer_, agent_.settings().communicator);
   }
 
   // One pass over the last rollout's instances (still in instances_).

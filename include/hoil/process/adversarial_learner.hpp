@@ -97,8 +97,8 @@ public:
         rollouts_(environments.size(), querying ? settings_.budget : QueryBudget::none()),
         agent_(rollouts_.attach(std::move(environments)), settings_.ppo, seed, total_env_steps),
         query_(make_query(settings_)),
-        d1_(Rng::derive(seed, 20).next(), settings_.discriminator.learning_rate, expert_reference(data_)),
-        g1_(Rng::derive(seed, 21).next(), settings_.discriminator.learning_rate, d1_.input_statistics()),
+        d1_(Rng::derive(seed, 20).next(), settings_.expert_pretraining.learning_rate, expert_reference(data_)),
+        g1_(Rng::derive(seed, 21).next(), settings_.expert_pretraining.learning_rate, d1_.input_statistics()),
         d2_(Rng::derive(seed, 22).next(), settings_.discriminator.learning_rate, data_.initial_learner),
         g2_(Rng::derive(seed, 23).next(), settings_.discriminator.learning_rate, d2_.input_statistics()),
         rng_(Rng::derive(seed, 24 + 1000 * std::uint64_t(settings_.ppo.communicator.rank()))),
@@ -311,8 +311,7 @@ private:
     namespace hl = hoil::loss;
     const auto& s = settings_.expert_pretraining;
     const auto demos = std::uint64_t(data_.demonstrations.cols()), initial = std::uint64_t(data_.initial_expert.cols());
-    const std::size_t m = std::min<std::size_t>(s.minibatch_size, std::min(demos, initial));
-    const std::size_t steps = s.epochs * std::max<std::size_t>(1, std::max(demos, initial) / m);
+    const auto [m, steps] = expert_side_draws(s.epochs, s.minibatch_size, demos, initial);
     Matrix<T> batch(Eigen::Index(expert_size + action_rows), Eigen::Index(2 * m));
     std::vector<T> d_gradient(2 * m), g_gradient(2 * m);
     for (std::size_t step = 0; step < steps; ++step) {
@@ -355,8 +354,7 @@ private:
     const QueryScores scores{.discriminator = d2_probability_,
                              .coverage = rejecting ? std::span<const float>(g2_probability_) : std::span<const float>()};
     auto& channel = rollouts_.channel();
-    query_.select(scores, std::size_t(std::min<std::uint64_t>(channel.remaining(), instances_.cols())), rng_, chosen_);
-    chosen_.resize(channel.grant(chosen_.size()));
+    select_granted(query_, scores, std::size_t(instances_.cols()), channel, rng_, chosen_);
     if (!chosen_.empty()) {
       const std::size_t answered = query_instances(rollouts_, std::span<const std::size_t>(chosen_),
                                                    MatrixRef<T>(instances_.bottomRows(Eigen::Index(action_rows))), queried_);

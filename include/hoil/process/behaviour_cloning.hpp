@@ -54,6 +54,7 @@ public:
     require_size("BehaviourCloning: action rows", std::size_t(actions.rows()), Head::action_rows);
     const auto n = std::size_t(observations.cols());
     if (n == 0) throw invalid_argument("BehaviourCloning: no training pairs");
+    if constexpr (!continuous) require_action_indices(actions);
     const std::size_t m = std::min(settings_.minibatch_size, n);
     std::vector<std::size_t> order(n);
     std::iota(order.begin(), order.end(), std::size_t(0));
@@ -100,6 +101,18 @@ private:
       throw invalid_argument("BehaviourCloning: minibatch_size and learning_rate must be positive");
     }
     return s;
+  }
+
+  // A categorical head's targets index its logits: each must be a whole number in range, checked
+  // before any step (an index outside them read and wrote past the logits).
+  static void require_action_indices(const MatrixRef<T>& actions) {
+    for (Eigen::Index j = 0; j < actions.cols(); ++j) {
+      const T action = actions(0, j);
+      if (!(action >= 0 && action < T(Head::output_size)) || action != std::floor(action)) {
+        throw invalid_argument(hoil::detail::concat("BehaviourCloning: target action ", action, " of pair ", j,
+                                                    " is not an action index in [0, ", Head::output_size, ")"));
+      }
+    }
   }
 
   // Mean over the batch of the per-sample loss; `gradient` = its derivative w.r.t. `out`.

@@ -56,6 +56,10 @@ public:
   // env_steps, episodes and mean_reward stay 0 (no environment, no reward) and regions stay
   // empty (no discriminators).
   LearnerIteration iterate() {
+    if (finished()) {
+      throw invalid_argument(hoil::detail::concat("BC learner: iterate() after its ", settings_.policy_pretraining.epochs,
+                                                  " epochs (policy_pretraining.epochs) are done"));
+    }
     const auto start = std::chrono::steady_clock::now();
     LearnerIteration report;
     report.ppo.policy_loss = cloning_.train(agent_, 1);

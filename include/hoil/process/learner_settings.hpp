@@ -47,9 +47,11 @@ struct LearnerSettings {
   QueryBudget budget = QueryBudget::ratio(0.1);
   double weight_bound = loss::default_weight_bound;
   loss::rejection_options<float> rejection{};  // c = 0.8, lambda = 1 (appendix)
-  // D1 and g1 on O_E, demonstrations against initial data. The paper gives no epoch count for
-  // them; 20 passes fit a 100-100 discriminator to 20 + 20 trajectories without driving every
-  // weight to the clip bound, and take a few seconds.
+  // D1 and g1 on O_E, demonstrations against initial data; they learn in this pretraining only,
+  // at this learning rate. The paper gives no epoch count for them; 20 passes fit a 100-100
+  // discriminator to 20 + 20 trajectories without driving every weight to the clip bound, and
+  // take a few seconds. TPIL's encoder takes these epochs and minibatches too, but keeps one
+  // optimiser, at discriminator.learning_rate, for its pretraining and its training.
   SupervisedSettings expert_pretraining{.epochs = 20, .minibatch_size = 256, .learning_rate = 3e-4};
   // pi_2 by behaviour cloning on the initial data's O_L view (appendix: 100 epochs, all methods).
   SupervisedSettings policy_pretraining{};

@@ -14,6 +14,10 @@ namespace hoil::process {
   if (d.minibatch_size == 0 || d.discriminator_every == 0 || !(d.learning_rate > 0)) {
     throw invalid_argument("HOIL learner: discriminator minibatch_size, discriminator_every and learning_rate must be positive");
   }
+  if (s.expert_pretraining.minibatch_size == 0 || !(s.expert_pretraining.learning_rate > 0)) {
+    throw invalid_argument("HOIL learner: expert_pretraining minibatch_size and learning_rate must be positive (D1 and "
+                           "g1, or TPIL's encoder, on the demonstrations against the initial data)");
+  }
   if (s.query_buffer == 0 || s.query_epochs == 0) {
     throw invalid_argument("HOIL learner: query_buffer and query_epochs must be positive");
   }

@@ -27,6 +27,19 @@ inline void shuffle(std::vector<std::size_t>& order, Rng& rng) {
   return order;
 }
 
+// The draws by which D1 and g1 (and TPIL's encoder) learn the demonstrations against the initial
+// data: `steps` minibatches of `size` columns drawn with replacement from each set, `size` the
+// smaller of minibatch_size and either set's count, and an epoch as many minibatches as the
+// larger set fills (at least one). minibatch_size must be positive (checked_learner_settings).
+struct ExpertSideDraws {
+  std::size_t size = 0, steps = 0;
+};
+[[nodiscard]] inline ExpertSideDraws expert_side_draws(std::size_t epochs, std::size_t minibatch_size, std::size_t demos,
+                                                       std::size_t initial) noexcept {
+  const std::size_t m = std::min(minibatch_size, std::min(demos, initial));
+  return {.size = m, .steps = epochs * std::max<std::size_t>(1, std::max(demos, initial) / m)};
+}
+
 // `epochs` passes over paired views (column k of `first` and of `second` are one sample), each
 // pass a new shuffle of the last: step(first's minibatch, second's minibatch) for every
 // minibatch of min(minibatch_size, samples) pairs.

@@ -35,7 +35,6 @@ public:
 
   [[nodiscard]] bool is_ratio() const noexcept { return fraction_ != 0.0; }
   [[nodiscard]] double fraction() const noexcept { return fraction_; }
-  [[nodiscard]] std::uint64_t count() const noexcept { return count_; }
 
   [[nodiscard]] std::string describe() const {
     return is_ratio() ? hoil::detail::concat("ratio ", fraction_, " of pi_2's samples")

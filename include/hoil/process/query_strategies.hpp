@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cstddef>
+#include <cstdint>
 #include <span>
 #include <vector>
 
@@ -81,6 +82,29 @@ struct RejectionQuery {
     }
   }
 };
+
+// This rank's queries of a batch of `samples`: what `strategy` selects within the channel's
+// remaining budget, of which the channel grants this rank a share (collective when the budget is
+// shared among ranks). When the other ranks leave it less than it selected, it selects again
+// within its grant from the same draws, so that the strategy's own preference decides which
+// samples go (RejectionQuery: the highest D2 * g2), not their place in the batch. Alone, the
+// grant is always what was selected.
+template <QueryStrategy Strategy, typename Channel>
+void select_granted(const Strategy& strategy, const QueryScores& scores, std::size_t samples, Channel& channel,
+                    Rng& rng, std::vector<std::size_t>& chosen) {
+  const Rng draws = rng;
+  strategy.select(scores, std::size_t(std::min<std::uint64_t>(channel.remaining(), samples)), rng, chosen);
+  if (const std::size_t granted = channel.grant(chosen.size()); granted < chosen.size()) {
+    rng = draws;
+    strategy.select(scores, granted, rng, chosen);
+    // The other ranks count this rank's grant as queried.
+    if (chosen.size() != granted) {
+      throw invalid_argument(hoil::detail::concat("hoil::process::select_granted: the query strategy selected ",
+                                                  chosen.size(), " samples within a budget of ", granted,
+                                                  " from draws that gave more within a larger one"));
+    }
+  }
+}
 
 static_assert(check_query_strategy<NeverQuery>() && check_query_strategy<RandomQuery>() &&
               check_query_strategy<ThresholdQuery>() && check_query_strategy<RejectionQuery>());

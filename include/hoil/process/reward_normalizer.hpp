@@ -2,7 +2,7 @@
 // The paper does not say how; we use the running minimum and maximum of every reward seen so
 // far, r' = (r - min) / (max - min): monotone, so it keeps the order of the rewards within and
 // across batches, needs no scale assumption, and is 0.5 while all rewards seen are equal. The
-// bounds only widen, so a reward's normalised value can only move towards the middle over time.
+// bounds only widen, so the normalised gap between two rewards can only shrink over time.
 #pragma once
 
 #include <algorithm>

@@ -159,9 +159,6 @@ public:
 
 private:
   static LearnerSettings checked(const LearnerSettings& settings) {
-    if (settings.expert_pretraining.minibatch_size == 0) {
-      throw invalid_argument("TPIL learner: expert_pretraining.minibatch_size must be positive (the encoder's pretraining)");
-    }
     require_single_process(settings.ppo, "TPIL learner");
     return checked_learner_settings(settings);
   }
@@ -171,8 +168,7 @@ private:
   void pretrain_model(Rng rng) {
     const auto& s = settings_.expert_pretraining;
     const auto demos = std::uint64_t(data_.demonstrations.cols()), initial = std::uint64_t(data_.initial_expert.cols());
-    const std::size_t m = std::min<std::size_t>(s.minibatch_size, std::min(demos, initial));
-    const std::size_t steps = s.epochs * std::max<std::size_t>(1, std::max(demos, initial) / m);
+    const auto [m, steps] = expert_side_draws(s.epochs, s.minibatch_size, demos, initial);
     Matrix<T> expert(data_.initial_expert.rows(), Eigen::Index(2 * m)), learner(data_.initial_learner.rows(), Eigen::Index(m));
     for (std::size_t step = 0; step < steps; ++step) {
       for (std::size_t k = 0; k < m; ++k) {

@@ -162,7 +162,9 @@ public:
       environments_[n].reset(copy_rngs_[n].next());
     }
     step_results_.resize(environments_.size());
-    final_observations_.resize(static_cast<Eigen::Index>(features), static_cast<Eigen::Index>(environments_.size()));
+    // Zero, not indeterminate: the final-value pass reads every copy's column, and uses the
+    // values of the copies an episode was truncated in only.
+    final_observations_.setZero(static_cast<Eigen::Index>(features), static_cast<Eigen::Index>(environments_.size()));
     const auto total = Eigen::Index(settings_.rollout_steps * environments_.size());
     raw_observations_.resize(Eigen::Index(features), total);
     actions_.resize(Eigen::Index(Head::action_rows), total);
@@ -367,10 +369,13 @@ private:
     return communicator.rank() == 0 ? seed : Rng::derive(seed, 1'000'000 + std::uint64_t(communicator.rank())).next();
   }
 
+  // The optimisers' steps over the run: every rank's samples count towards the run's steps, but
+  // an update steps once per minibatch of this rank's own rollout (the ranks average gradients).
   Schedule schedule(std::uint64_t total_env_steps) const {
-    const std::uint64_t rollout = settings_.rollout_steps * environments_.size() * std::uint64_t(settings_.communicator.size());
+    const std::uint64_t own_rollout = settings_.rollout_steps * environments_.size();
+    const std::uint64_t rollout = own_rollout * std::uint64_t(settings_.communicator.size());
     const std::uint64_t iterations = std::max<std::uint64_t>(1, (total_env_steps + rollout - 1) / rollout);
-    const std::uint64_t minibatches = std::max<std::uint64_t>(1, rollout / settings_.minibatch_size);
+    const std::uint64_t minibatches = std::max<std::uint64_t>(1, own_rollout / settings_.minibatch_size);
     return {.total_steps = iterations * settings_.epochs * minibatches,
             .final_fraction = settings_.decay_learning_rate ? 0.0 : 1.0};
   }
