@@ -117,10 +117,10 @@ if(HOIL_BUILD_TESTS)
                    ${atari_dir}/iwre_switches/summary.json ${atari_dir}/iwre_adopt/summary.json)
   set_tests_properties(example_atari_iwre_switches_summary PROPERTIES FIXTURES_REQUIRED atari_iwre_switches)
   add_test(NAME example_atari_bad_weight_bound COMMAND hoil-atari --game climb --algo iwre --weight-bound nan --out ${atari_dir}/unused)
-  set_tests_properties(example_atari_bad_weight_bound PROPERTIES PASS_REGULAR_EXPRESSION "weight_bound nan must be positive and finite"
+  set_tests_properties(example_atari_bad_weight_bound PROPERTIES PASS_REGULAR_EXPRESSION "--weight-bound: expects a finite number, got 'nan'"
                        FAIL_REGULAR_EXPRESSION "\\[1/3\\]")
   add_test(NAME example_atari_bad_switch COMMAND hoil-atari --game climb --algo iwre --query-fill-budget 2 --out ${atari_dir}/unused)
-  set_tests_properties(example_atari_bad_switch PROPERTIES PASS_REGULAR_EXPRESSION "--query-fill-budget: 2 not in \\{0,1\\}")
+  set_tests_properties(example_atari_bad_switch PROPERTIES PASS_REGULAR_EXPRESSION "--query-fill-budget: expects 0 \\(off\\) or 1 \\(on\\), got '2'")
   # Killed and resumed, a HOIL run on a game ends as one never interrupted: IWRE; LBC, which clones
   # the same teacher again from --data-seed; TPIL, with its encoder's CNN and query buffer in the
   # checkpoint.
@@ -325,7 +325,7 @@ if(HOIL_BUILD_TESTS)
   add_test(NAME example_mujoco_other_expert_evaluations
            COMMAND hoil-mujoco ${mujoco_brief} --expert-eval-episodes 3 --algo gail --out ${mujoco_dir}/x)
   set_tests_properties(example_mujoco_other_expert_evaluations PROPERTIES FIXTURES_REQUIRED mujoco_reacher
-                       PASS_REGULAR_EXPRESSION "was prepared with .*\"expert_evaluations\":{\"episodes\":10,.*this run needs .*\"expert_evaluations\":{\"episodes\":3,")
+                       PASS_REGULAR_EXPRESSION "was prepared with other settings \\(the folder vs this run\\):\n  expert_evaluations.episodes: 10 vs 3")
   add_test(NAME example_mujoco_foreign_demos
            COMMAND ${CMAKE_COMMAND} -E copy ${mujoco_dir}/demos.h5 ${CMAKE_CURRENT_BINARY_DIR}/example_mujoco_swimmer/demos.h5)
   set_tests_properties(example_mujoco_foreign_demos PROPERTIES FIXTURES_REQUIRED mujoco_reacher FIXTURES_SETUP foreign_demos)
@@ -339,16 +339,16 @@ if(HOIL_BUILD_TESTS)
   set_tests_properties(example_mujoco_bad_budget PROPERTIES PASS_REGULAR_EXPRESSION "query budget ratio 1.5 is outside \\(0, 1\\]")
   # A negative count would wrap round to 2^64 - 1 passes as an unsigned number.
   add_test(NAME example_mujoco_bad_d2_pretraining COMMAND hoil-mujoco --task Hopper --algo iwre --d2-pretraining-epochs -1 --out ${CMAKE_CURRENT_BINARY_DIR}/unused)
-  set_tests_properties(example_mujoco_bad_d2_pretraining PROPERTIES PASS_REGULAR_EXPRESSION "--d2-pretraining-epochs: Value -1 not in range 0 to 10000")
+  set_tests_properties(example_mujoco_bad_d2_pretraining PROPERTIES PASS_REGULAR_EXPRESSION "--d2-pretraining-epochs: expects a whole number from 0 to 18446744073709551615, got '-1'")
   add_test(NAME example_mujoco_bad_weight_bound COMMAND hoil-mujoco --task Hopper --algo iw --weight-bound nan --out ${CMAKE_CURRENT_BINARY_DIR}/unused)
-  set_tests_properties(example_mujoco_bad_weight_bound PROPERTIES PASS_REGULAR_EXPRESSION "weight_bound nan must be positive and finite"
+  set_tests_properties(example_mujoco_bad_weight_bound PROPERTIES PASS_REGULAR_EXPRESSION "--weight-bound: expects a finite number, got 'nan'"
                        FAIL_REGULAR_EXPRESSION "\\[1/4\\]")
-  # A 0/1 switch refuses other numbers (CLI11 alone would read 2 as "on"), in hoil-mujoco and hoil-gail.
+  # A 0/1 switch refuses other numbers (CLI11 alone would read 2 as "on"; cli_values.hpp), in hoil-mujoco and hoil-gail.
   add_test(NAME example_mujoco_bad_switch COMMAND hoil-mujoco --task Hopper --algo iwre --adopt-latent 2 --out ${CMAKE_CURRENT_BINARY_DIR}/unused)
-  set_tests_properties(example_mujoco_bad_switch PROPERTIES PASS_REGULAR_EXPRESSION "--adopt-latent: 2 not in \\{0,1\\}")
+  set_tests_properties(example_mujoco_bad_switch PROPERTIES PASS_REGULAR_EXPRESSION "--adopt-latent: expects 0 \\(off\\) or 1 \\(on\\), got '2'")
   add_test(NAME example_gail_bad_switch COMMAND hoil-gail --task Hopper --demos ${CMAKE_CURRENT_BINARY_DIR}/unused.h5
                                                 --discriminator-decay 2 --out ${CMAKE_CURRENT_BINARY_DIR}/unused)
-  set_tests_properties(example_gail_bad_switch PROPERTIES PASS_REGULAR_EXPRESSION "--discriminator-decay: 2 not in \\{0,1\\}")
+  set_tests_properties(example_gail_bad_switch PROPERTIES PASS_REGULAR_EXPRESSION "--discriminator-decay: expects 0 \\(off\\) or 1 \\(on\\), got '2'")
 endif()
 if(HOIL_BUILD_TESTS)
   # The reproduction runner and its plots (examples/sweep; Debian's Python with python3-matplotlib):
@@ -577,4 +577,54 @@ if(HOIL_BUILD_TESTS)
              COMMAND ${CMAKE_COMMAND} -E echo "example_sweep_mpi skipped: no Open MPI mpiexec (HOIL_MPIEXEC is '${HOIL_MPIEXEC}')")
     set_tests_properties(example_sweep_mpi_skipped PROPERTIES SKIP_REGULAR_EXPRESSION "skipped: no Open MPI")
   endif()
+endif()
+
+if(HOIL_BUILD_TESTS)
+  # Command-line values a program reads without loss or not at all (cli_values.hpp), and output
+  # folders it never puts over a finished run (output_folder.hpp): each refused with exit status
+  # 2 and its reason before anything is computed or created.
+  set(refused ${CMAKE_CURRENT_BINARY_DIR}/example_refused)
+  function(hoil_refused_without_output name program out args expect)
+    add_test(NAME ${name}
+             COMMAND ${CMAKE_COMMAND} -DPROGRAM=$<TARGET_FILE:${program}> -DOUT=${out} "-DARGS=${args}" "-DEXPECT=${expect}"
+                     -P ${CMAKE_CURRENT_SOURCE_DIR}/refused_without_output.cmake)
+  endfunction()
+  set(expert_brief --task Reacher --steps 64)
+  hoil_refusal_test(example_cli_negative_seed "--seed: expects a whole number from 0 to 18446744073709551615, got '-1'"
+                    hoil-expert ${expert_brief} --seed -1 --out ${refused}/seed)
+  hoil_refusal_test(example_cli_overflowing_steps "--steps: expects a whole number from 0 to 18446744073709551615"
+                    hoil-expert --task Reacher --steps 99999999999999999999999 --out ${refused}/steps)
+  hoil_refusal_test(example_cli_zero_steps "--steps: expects a number above 0, got '0'"
+                    hoil-expert --task Reacher --steps 0 --out ${refused}/zero)
+  hoil_refusal_test(example_cli_threads "--threads: expects 1 to 256 threads, got '100000'"
+                    hoil-expert ${expert_brief} --threads 100000 --out ${refused}/threads)
+  hoil_refusal_test(example_cli_on_off "--normalize-rewards: expects 0 \\(off\\) or 1 \\(on\\), got '2'"
+                    hoil-expert ${expert_brief} --normalize-rewards 2 --out ${refused}/switch)
+  hoil_refusal_test(example_cli_nan "--data-memory: expects a finite number, got 'nan'"
+                    hoil-atari --game bricks --algo iwre --data-memory nan --out ${refused}/nan)
+  hoil_refusal_test(example_cli_option_as_value "--algo: got '--budget', which is an option: give --algo its value first"
+                    hoil-mujoco --task Reacher --algo --budget 0.1 --out ${refused}/value)
+  hoil_refused_without_output(example_cli_out_in_cached_expert hoil-mujoco ${refused}/work/expert
+                              "--task;Reacher;--algo;iwre;--work;${refused}/work"
+                              "is inside the work folder's expert/, which caches that policy")
+  hoil_refusal_test(example_cli_out_under_a_file "--out '.*fresh_outputs.cmake/run': cannot make it a folder"
+                    hoil-expert ${expert_brief} --out ${CMAKE_CURRENT_SOURCE_DIR}/fresh_outputs.cmake/run)
+  # A finished run's folder, and a dataset that exists, are not written over.
+  hoil_refusal_test(example_cli_finished_run "holds a finished run \\(its summary.json\\): choose another --out"
+                    hoil-expert --task Reacher --steps 4096 --eval-every 4096 --eval-episodes 2 --out ${expert_dir})
+  set_tests_properties(example_cli_finished_run example_cli_finished_run_status PROPERTIES FIXTURES_REQUIRED reacher_expert)
+  hoil_refusal_test(example_cli_existing_dataset "--out '.*demos.h5' exists: choose another name"
+                    hoil-collect --task Reacher --policy ${expert_dir}/policy --episodes 1 --out ${expert_dir}/demos.h5)
+  set_tests_properties(example_cli_existing_dataset example_cli_existing_dataset_status PROPERTIES FIXTURES_REQUIRED reacher_demos)
+endif()
+
+if(HOIL_BUILD_TESTS)
+  # Every example test starts from no example_* folder of an earlier ctest run
+  # (fresh_outputs.cmake): a finished run's folder is refused as a new run's --out.
+  add_test(NAME example_outputs_fresh
+           COMMAND ${CMAKE_COMMAND} -DDIR=${CMAKE_CURRENT_BINARY_DIR} -P ${CMAKE_CURRENT_SOURCE_DIR}/fresh_outputs.cmake)
+  set_tests_properties(example_outputs_fresh PROPERTIES FIXTURES_SETUP example_outputs_fresh)
+  get_property(example_tests DIRECTORY PROPERTY TESTS)
+  list(REMOVE_ITEM example_tests example_outputs_fresh)
+  set_property(TEST ${example_tests} APPEND PROPERTY FIXTURES_REQUIRED example_outputs_fresh)
 endif()

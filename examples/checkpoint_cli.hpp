@@ -8,6 +8,7 @@
 
 #include <hoil/core/error.hpp>
 
+#include "output_folder.hpp"
 #include "training_loop.hpp"
 
 namespace hoil::examples {
@@ -20,7 +21,9 @@ inline void add_checkpoint_options(CLI::App& app, CheckpointOptions& checkpoint,
 }
 
 // --out DIR, or --resume DIR (or both, naming one folder). A fresh run into a folder holding a
-// checkpoint would overwrite an unfinished run: refused.
+// checkpoint would overwrite an unfinished run, and one into a folder holding summary.json a
+// finished run: both refused. The caller makes the folder (ensure_folder) once the command
+// line's other checks have passed, before the run's expensive setup.
 inline void resolve_output_folder(std::filesystem::path& out, const std::filesystem::path& resume,
                                   CheckpointOptions& checkpoint) {
   if (!resume.empty()) {
@@ -35,7 +38,10 @@ inline void resolve_output_folder(std::filesystem::path& out, const std::filesys
     checkpoint.resume = true;
   }
   if (out.empty()) throw invalid_argument("--out DIR is required (or --resume DIR)");
-  if (!checkpoint.resume) refuse_unfinished_run(out / "checkpoint");  // before the run's expensive setup
+  if (!checkpoint.resume) {
+    refuse_unfinished_run(out / "checkpoint");
+    refuse_finished_run(out);
+  }
 }
 
 }  // namespace hoil::examples

@@ -8,6 +8,7 @@
 #include <CLI/CLI.hpp>
 
 #include <cstdio>
+#include <exception>
 #include <filesystem>
 #include <numeric>
 #include <string>
@@ -16,6 +17,8 @@
 #include <hoil/data.hpp>
 #include <hoil/env/mujoco.hpp>
 
+#include "cli_values.hpp"
+#include "output_folder.hpp"
 #include "pipeline.hpp"
 #include "ppo_defaults.hpp"
 
@@ -33,6 +36,7 @@ struct Options {
 template <typename Task>
 int collect(const Options& o, const std::string& command_line) {
   using Env = hoil::mujoco::Environment<Task>;
+  hoil::examples::refuse_existing_output(o.out);  // before the episodes are recorded
   const auto agent = hoil::examples::load_expert<Task>(o.policy);
   hoil::Rng action_rng = hoil::Rng::derive(o.seed, 1);
   std::vector<double> returns;
@@ -40,7 +44,6 @@ int collect(const Options& o, const std::string& command_line) {
       [&](const Env& env) { return agent->act(env.full_view(env.state()), !o.stochastic, action_rng); }, o.episodes,
       o.seed, "PPO expert from " + o.policy.string() + (o.stochastic ? " (sampled)" : " (deterministic)"), command_line,
       returns);
-  if (o.out.has_parent_path()) std::filesystem::create_directories(o.out.parent_path());
   hoil::data::write_dataset(o.out, dataset);
   const double mean = std::accumulate(returns.begin(), returns.end(), 0.0) / double(returns.size());
   std::printf("wrote %s: %zu episodes of %s, mean return %.1f\n", o.out.c_str(), o.episodes,
@@ -55,16 +58,17 @@ int main(int argc, char** argv) {
   CLI::App app{"Roll out a saved policy and write a demonstration dataset (HDF5, Minari layout)."};
   app.add_option("--task", o.task, "Hopper, Walker2d, Swimmer, Reacher or Humanoid")->required();
   app.add_option("--policy", o.policy, "a policy file written by hoil-expert")->required();
-  app.add_option("--episodes", o.episodes, "episodes to record")->check(CLI::PositiveNumber);
+  app.add_option("--episodes", o.episodes, "episodes to record")->check(hoil::examples::positive);
   app.add_option("--seed", o.seed, "random seed (episode resets, sampled actions)");
   app.add_flag("--stochastic", o.stochastic, "sample actions instead of taking the policy's mean");
   app.add_option("--out", o.out, "output file (.h5)")->required();
+  hoil::examples::check_values(app);
   CLI11_PARSE(app, argc, argv);
   std::string command_line;
   for (int i = 0; i < argc; ++i) command_line += (i ? " " : "") + std::string(argv[i]);
   try {
     return hoil::mujoco::with_task(o.task, [&](auto task) { return collect<typename decltype(task)::type>(o, command_line); });
-  } catch (const hoil::error& e) {
+  } catch (const std::exception& e) {  // hoil::error, and the file system's or the allocator's refusals
     std::fprintf(stderr, "hoil-collect: %s\n", e.what());
     return 2;
   }

@@ -21,6 +21,8 @@
 #include <utility>
 #include <vector>
 
+#include "cli_values.hpp"
+
 namespace {
 
 namespace fs = std::filesystem;
@@ -214,6 +216,7 @@ int main(int argc, char** argv) {
   app.add_option("folders", roots, "folders searched for runs (their summary.json)")->required()->check(CLI::ExistingDirectory);
   app.add_option("--csv", csv, "write the table as CSV here");
   app.add_option("--plot", plot, "write the learning curves as SVG here");
+  hoil::examples::check_values(app);
   CLI11_PARSE(app, argc, argv);
   try {
     const std::vector<Run> runs = find_runs(roots);

@@ -40,7 +40,9 @@
 #include "atari/atari_ppo.hpp"
 #include "atari/play.hpp"
 #include "atari/tasks.hpp"
+#include "cli_values.hpp"
 #include "memory_limit.hpp"
+#include "output_folder.hpp"
 #include "ppo_defaults.hpp"
 #include "training_loop.hpp"
 
@@ -106,7 +108,7 @@ DaggerResult train_dagger(Student& student, Env env, const Options& o, Label&& l
   }
   hoil::process::BehaviourCloning<Student> cloning({}, hoil::Rng::derive(o.seed, 2).next());
   Aggregate<Input, typename Student::T, features, action_rows> aggregate;
-  std::filesystem::create_directories(o.out);
+  hoil::examples::ensure_folder(o.out, "--out");
   std::ofstream metrics(o.out / "metrics.csv");
   metrics << "iteration,pairs,loss,eval_return_mean,eval_return_std,wall_seconds\n";
   hoil::Rng resets = hoil::Rng::derive(o.seed, 3), unused(0);
@@ -161,7 +163,7 @@ void write_summary(const Options& o, const DaggerResult& r, const hoil::examples
       {"best_return_mean", r.best.mean},
       {"best_iteration", r.best_iteration},
       {"command_line", command_line}};
-  std::ofstream(o.out / "summary.json") << summary.dump(2) << '\n';
+  hoil::examples::write_json(o.out / "summary.json", summary);
   std::printf("done: student %.1f (best %.1f at iteration %zu), expert %.1f; wrote %s/{metrics.csv,summary.json,policy}\n",
               r.last.mean, r.best.mean, r.best_iteration, expert.mean, o.out.c_str());
 }
@@ -230,14 +232,15 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   app.add_option("--iterations", o.iterations, "DAgger iterations after the first cloning")->capture_default_str();
   app.add_option("--steps-per-iteration", o.steps_per_iteration, "environment steps labelled per iteration")
-      ->check(CLI::PositiveNumber)
+      ->check(hoil::examples::positive)
       ->capture_default_str();
   app.add_option("--epochs", o.epochs, "passes over all the pairs so far after each iteration")
-      ->check(CLI::PositiveNumber)
+      ->check(hoil::examples::positive)
       ->capture_default_str();
   app.add_option("--seed", o.seed, "random seed (student, shuffling, resets; evaluation episodes)");
-  app.add_option("--eval-episodes", o.eval_episodes, "episodes (whole games) per evaluation")->check(CLI::PositiveNumber);
+  app.add_option("--eval-episodes", o.eval_episodes, "episodes (whole games) per evaluation")->check(hoil::examples::positive);
   app.add_option("--out", o.out, "output folder")->required();
+  hoil::examples::check_values(app);
   CLI11_PARSE(app, argc, argv);
   std::string command_line;
   for (int i = 0; i < argc; ++i) command_line += (i ? " " : "") + std::string(argv[i]);

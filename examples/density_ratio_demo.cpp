@@ -13,6 +13,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <exception>
 #include <filesystem>
 #include <fstream>
 #include <span>
@@ -23,6 +24,9 @@
 #include <hoil/nn/adam.hpp>
 #include <hoil/nn/mlp.hpp>
 #include <hoil/nn/serialize.hpp>
+
+#include "cli_values.hpp"
+#include "output_folder.hpp"
 
 namespace {
 
@@ -90,7 +94,7 @@ Evaluation evaluate(Discriminator& d, const Problem& p, hoil::Rng& rng, std::siz
 }
 
 int run(const Settings& s) {
-  std::filesystem::create_directories(s.out);
+  hoil::examples::ensure_folder(s.out, "--out");
   const Problem problem = make_problem(s);
   Discriminator d(s.seed);
   hoil::nn::Adam<float, hoil::nn::LinearDecay> adam(Discriminator::parameter_count, {.learning_rate = s.learning_rate},
@@ -160,18 +164,19 @@ int run(const Settings& s) {
 int main(int argc, char** argv) {
   Settings s;
   CLI::App app{"Train a discriminator as IWRE trains D1, and compare exp(logit) with the true density ratio."};
-  app.add_option("--steps", s.steps, "Adam steps")->check(CLI::PositiveNumber);
+  app.add_option("--steps", s.steps, "Adam steps")->check(hoil::examples::positive);
   app.add_option("--seed", s.seed, "random seed");
-  app.add_option("--batch", s.batch, "samples per class per step")->check(CLI::PositiveNumber);
+  app.add_option("--batch", s.batch, "samples per class per step")->check(hoil::examples::positive);
   app.add_option("--learning-rate", s.learning_rate, "Adam's initial learning rate (decays linearly to 10%)")
-      ->check(CLI::PositiveNumber);
+      ->check(hoil::examples::positive);
   app.add_option("--separation", s.separation, "distance of the class means in standard deviations")
-      ->check(CLI::PositiveNumber);
+      ->check(hoil::examples::positive);
   app.add_option("--out", s.out, "output folder (metrics.csv, discriminator.hoil)");
+  hoil::examples::check_values(app);
   CLI11_PARSE(app, argc, argv);
   try {
     return run(s);
-  } catch (const hoil::error& e) {
+  } catch (const std::exception& e) {  // hoil::error, and the file system's or the allocator's refusals
     std::fprintf(stderr, "hoil-density-ratio-demo: %s\n", e.what());
     return 2;
   }

@@ -15,12 +15,14 @@
 #include <CLI/CLI.hpp>
 
 #include <cstdio>
+#include <exception>
 #include <filesystem>
 #include <string>
 
 #include <hoil/env/mujoco/tasks.hpp>
 
 #include "checkpoint_cli.hpp"
+#include "cli_values.hpp"
 #include "expert_training.hpp"
 #include "process_group.hpp"
 
@@ -31,18 +33,19 @@ int run(int argc, char** argv, const hoil::examples::ProcessGroup& group) {
   std::string task;
   CLI::App app{"Train an expert with PPO on a MuJoCo task's full observation."};
   app.add_option("--task", task, "Hopper, Walker2d, Swimmer, Reacher or Humanoid")->required();
-  app.add_option("--steps", o.steps, "environment steps")->check(CLI::PositiveNumber);
+  app.add_option("--steps", o.steps, "environment steps")->check(hoil::examples::positive);
   app.add_option("--seed", o.seed, "random seed");
-  app.add_option("--copies", o.copies, "environment copies per rollout")->check(CLI::PositiveNumber);
+  app.add_option("--copies", o.copies, "environment copies per rollout")->check(hoil::examples::positive);
   app.add_option("--threads", o.threads, "threads stepping the copies (results do not depend on it)")
-      ->check(CLI::PositiveNumber);
-  app.add_option("--eval-every", o.eval_every, "environment steps between evaluations")->check(CLI::PositiveNumber);
-  app.add_option("--eval-episodes", o.eval_episodes, "episodes per evaluation")->check(CLI::PositiveNumber);
+      ->check(hoil::examples::thread_count);
+  app.add_option("--eval-every", o.eval_every, "environment steps between evaluations")->check(hoil::examples::positive);
+  app.add_option("--eval-episodes", o.eval_episodes, "episodes per evaluation")->check(hoil::examples::positive);
   app.add_option("--normalize-rewards", o.normalize_rewards,
                  "1: scale rewards by the running std of the discounted return, 0: do not (default: the task's)");
   app.add_option("--out", o.out, "output folder");
   std::filesystem::path resume;
   hoil::examples::add_checkpoint_options(app, o.checkpoint, resume);
+  hoil::examples::check_values(app);
   CLI11_PARSE(app, argc, argv);
   try {
     hoil::examples::resolve_output_folder(o.out, resume, o.checkpoint);
@@ -53,7 +56,7 @@ int run(int argc, char** argv, const hoil::examples::ProcessGroup& group) {
   } catch (const hoil::examples::Interrupted& e) {
     std::fprintf(stderr, "hoil-expert: %s\n", e.what());
     return 130;
-  } catch (const hoil::error& e) {
+  } catch (const std::exception& e) {  // hoil::error, and the file system's or the allocator's refusals
     std::fprintf(stderr, "hoil-expert: %s\n", e.what());
     return 2;
   }

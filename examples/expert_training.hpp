@@ -19,6 +19,7 @@
 #include <hoil/core/single_view.hpp>
 #include <hoil/env/mujoco.hpp>
 
+#include "output_folder.hpp"
 #include "pipeline.hpp"
 #include "ppo_defaults.hpp"
 
@@ -73,7 +74,7 @@ TrainingResult train_expert(const ExpertRun& o) {
       {"threads", o.threads},
       {"ranks", o.communicator.size()},
       {"ppo", ppo_settings_json(settings)}});
-  std::ofstream(o.out / "summary.json") << summary.dump(2) << '\n';
+  write_json(o.out / "summary.json", summary);
   std::printf("done: final eval return %.1f +- %.1f, best %.1f +- %.1f at %llu steps, %.0f steps/s;\n"
               "wrote %s/{policy (best),policy_final,metrics.csv,summary.json}\n",
               r.last.mean, r.last.std, r.best.mean, r.best.std, static_cast<unsigned long long>(r.best_env_steps),

@@ -17,6 +17,7 @@
 #include <CLI/CLI.hpp>
 
 #include <cstdio>
+#include <exception>
 #include <filesystem>
 #include <string>
 
@@ -26,6 +27,7 @@
 
 #include "checkpoint_cli.hpp"
 #include "cli_switch.hpp"
+#include "cli_values.hpp"
 #include "gail_training.hpp"
 #include "process_group.hpp"
 
@@ -58,15 +60,15 @@ int run_gail(int argc, char** argv, const hoil::examples::ProcessGroup& group) {
   app.add_option("--demos", o.demos, "demonstrations written by hoil-collect")->required();
   app.add_option("--view", o.run.view, "expert (O_E, as pi_1 is trained), learner (O_L) or full")
       ->check(CLI::IsMember({"expert", "learner", "full"}));
-  app.add_option("--episodes", o.episodes, "demonstration episodes to use (the paper: 20)")->check(CLI::PositiveNumber);
-  app.add_option("--steps", o.run.steps, "environment steps")->check(CLI::PositiveNumber);
+  app.add_option("--episodes", o.episodes, "demonstration episodes to use (the paper: 20)")->check(hoil::examples::positive);
+  app.add_option("--steps", o.run.steps, "environment steps")->check(hoil::examples::positive);
   app.add_option("--seed", o.run.seed, "random seed");
-  app.add_option("--eval-every", o.run.eval_every, "environment steps between evaluations")->check(CLI::PositiveNumber);
-  app.add_option("--eval-episodes", o.run.eval_episodes, "episodes per evaluation")->check(CLI::PositiveNumber);
+  app.add_option("--eval-every", o.run.eval_every, "environment steps between evaluations")->check(hoil::examples::positive);
+  app.add_option("--eval-episodes", o.run.eval_episodes, "episodes per evaluation")->check(hoil::examples::positive);
   app.add_option("--discriminator-every", o.run.discriminator.discriminator_every,
                  "PPO iterations per pass of D over the rollout (hoil-mujoco's learners default to " +
                      std::to_string(hoil::process::DiscriminatorSettings{}.discriminator_every) + ")")
-      ->check(CLI::PositiveNumber)
+      ->check(hoil::examples::positive)
       ->capture_default_str();
   hoil::examples::add_switch(app, "--discriminator-decay", o.run.discriminator.decay_learning_rate,
                              std::string("D learns at a rate decayed linearly to zero over the run (1) or at a constant one (0); ") +
@@ -75,6 +77,7 @@ int run_gail(int argc, char** argv, const hoil::examples::ProcessGroup& group) {
   app.add_option("--out", o.run.out, "output folder");
   std::filesystem::path resume;
   hoil::examples::add_checkpoint_options(app, o.run.checkpoint, resume);
+  hoil::examples::check_values(app);
   CLI11_PARSE(app, argc, argv);
   using View = hoil::data::View;
   try {
@@ -90,7 +93,7 @@ int run_gail(int argc, char** argv, const hoil::examples::ProcessGroup& group) {
   } catch (const hoil::examples::Interrupted& e) {
     std::fprintf(stderr, "hoil-gail: %s\n", e.what());
     return 130;
-  } catch (const hoil::error& e) {
+  } catch (const std::exception& e) {  // hoil::error, and the file system's or the allocator's refusals
     std::fprintf(stderr, "hoil-gail: %s\n", e.what());
     return 2;
   }

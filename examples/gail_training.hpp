@@ -18,6 +18,7 @@
 #include <hoil/core/single_view.hpp>
 #include <hoil/env/mujoco.hpp>
 
+#include "output_folder.hpp"
 #include "pipeline.hpp"
 #include "ppo_defaults.hpp"
 
@@ -57,7 +58,7 @@ TrainingResult train_gail(const GailRun& o, const Matrix<float>& positives) {
   ppo.communicator = o.communicator;
   Learner learner(std::vector<Env>(1), positives, ppo, o.discriminator, o.seed, o.steps);
   auto& agent = learner.agent();
-  std::filesystem::create_directories(o.out);
+  ensure_folder(o.out, "--out");
   double mean_reward = std::nan("");
   const Evaluations evaluations{.every = o.eval_every, .episodes = o.eval_episodes, .seed = evaluation_seed(o.seed)};
   nlohmann::json run_settings = {{"task", Task::name},
@@ -96,7 +97,7 @@ TrainingResult train_gail(const GailRun& o, const Matrix<float>& positives) {
                                   {"final_return_std", r.last.std},
                                   {"best_eval_return_mean", r.best.mean},
                                   {"policy", o.keep_best ? "best evaluated" : "final"}};
-  std::ofstream(o.out / "summary.json") << summary.dump(2) << '\n';
+  write_json(o.out / "summary.json", summary);
   std::filesystem::remove(o.out / "checkpoint");  // the run is complete: nothing left to resume
   std::printf("done: final eval return %.1f +- %.1f (best %.1f); wrote %s\n", r.last.mean, r.last.std, r.best.mean,
               o.out.c_str());

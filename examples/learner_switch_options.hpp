@@ -5,6 +5,7 @@
 #include <CLI/CLI.hpp>
 
 #include "cli_switch.hpp"
+#include "cli_values.hpp"
 #include "learner_switches.hpp"
 
 namespace hoil::examples {
@@ -15,11 +16,11 @@ inline void add_learner_switches(CLI::App& app, LearnerSwitches& s) {
   add_switch(app, "--query-fill-budget", s.query_fill_budget,
              "IWRE: every rollout queries what the budget allows, highest D2*g2 first (1), or only samples with D2 and g2 above 0.5 (0, default)");
   app.add_option("--weight-bound", s.weight_bound, "IW, IWRE, IW-Rand: clip bound of the importance weights alpha = exp(z1)")
-      ->check(CLI::PositiveNumber)
+      ->check(hoil::examples::positive)
       ->capture_default_str();
   app.add_option("--discriminator-every", s.discriminator_every,
                  "PPO iterations per pass of the learner's discriminators (D2 and g2; TPIL's and GAMA's models) over the rollout; pi_1's training, where there is one, keeps its own")
-      ->check(CLI::PositiveNumber)
+      ->check(hoil::examples::positive)
       ->capture_default_str();
   add_switch(app, "--discriminator-decay", s.discriminator_decay,
              "D2 and g2 (adversarial family) learn at a rate decayed linearly to zero over pi_2's steps (1) or at a constant one (0); pi_1's training, where there is one, keeps its own");

@@ -30,8 +30,9 @@ inline void apply_learner_switches(const LearnerSwitches& s, process::LearnerSet
   settings.d2_pretraining_epochs = s.d2_pretraining_epochs;
 }
 
-// The learners' own check of the switches, before any training (CLI11's PositiveNumber lets NaN
-// through); throws invalid_argument naming the bad setting.
+// The learners' own check of the switches, before any training (the command line refuses most
+// bad values first, cli_values.hpp; this is the rule the library keeps); throws invalid_argument
+// naming the bad setting.
 inline void check_learner_switches(const LearnerSwitches& s) {
   process::LearnerSettings settings;
   apply_learner_switches(s, settings);

@@ -30,6 +30,7 @@
 #include <hoil/process/hoil_data.hpp>
 #include <hoil/process/learner_settings.hpp>
 
+#include "output_folder.hpp"
 #include "ppo_defaults.hpp"
 #include "training_loop.hpp"
 
@@ -84,7 +85,7 @@ template <typename Agent, typename Evaluate>
 TrainingResult train_ppo(Agent& agent, std::uint64_t steps, const Evaluations& evaluations, Evaluate&& evaluate,
                          const std::filesystem::path& out, const CheckpointOptions& checkpoint,
                          const nlohmann::json& settings) {
-  std::filesystem::create_directories(out);
+  ensure_folder(out, "--out");
   double train_return = std::nan("");
   const TrainingLoop loop{.env_steps = [&] { return agent.env_steps(); },
                           .iterate =

@@ -145,6 +145,18 @@ inline std::string settings_differences(const nlohmann::json& saved, const nlohm
   return out;
 }
 
+// A checkpoint continues only the run whose settings it records (every key alike): refused
+// otherwise, with the keys on which they differ.
+inline void refuse_other_settings(const ArchiveReader& checkpoint, const nlohmann::json& settings) {
+  const nlohmann::json saved = nlohmann::json::parse(checkpoint.text("run/settings"), nullptr, false);
+  if (saved.is_discarded()) checkpoint.fail_field("run/settings", "is not JSON");
+  if (saved != settings) {
+    throw invalid_argument("'" + checkpoint.path().string() +
+                           "' was written by a run with other settings (checkpoint vs this command line):" +
+                           settings_differences(saved, settings));
+  }
+}
+
 // Runs `iterate` until `env_steps()` reaches `steps` (or `finished()`), evaluating before the
 // first iteration, every `evaluations.every` steps and at the end. Each evaluation becomes a row
 // of the metrics file: env_steps, wall_seconds, eval_return_mean, eval_return_std, then
@@ -252,14 +264,7 @@ private:
 
   void resume(State& state, const std::filesystem::path& metrics) const {
     const ArchiveReader reader(checkpoints.file);
-    const std::string saved_text = reader.text("run/settings");
-    const nlohmann::json saved = nlohmann::json::parse(saved_text, nullptr, false);
-    if (saved.is_discarded()) reader.fail_field("run/settings", "is not JSON");
-    if (saved != checkpoints.settings) {
-      throw invalid_argument("'" + checkpoints.file.string() +
-                             "' was written by a run with other settings (checkpoint vs this command line):" +
-                             settings_differences(saved, checkpoints.settings));
-    }
+    refuse_other_settings(reader, checkpoints.settings);
     const auto statistics = reader.values<double>("loop/statistics", 4);
     const auto counters = reader.values<std::uint64_t>("loop/counters", 3);
     const double seconds = reader.finite_values<double>("loop/seconds", 1).front();

@@ -35,6 +35,7 @@
 #include <hoil/process/hoil_data.hpp>
 
 #include "../memory_limit.hpp"
+#include "../output_folder.hpp"
 #include "../pipeline.hpp"
 #include "atari_ppo.hpp"
 #include "options.hpp"
@@ -231,7 +232,7 @@ template <typename Algorithm, typename Task>
 int run_hoil(const Task& task, const AtariOptions& o) {
   using Env = typename Task::Env;
   using Networks = process::AtariNetworks<Env>;
-  std::filesystem::create_directories(o.out);
+  ensure_folder(o.out, "--out");
   const auto start = std::chrono::steady_clock::now();
   const auto seconds = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(); };
 
@@ -415,7 +416,7 @@ int run_hoil(const Task& task, const AtariOptions& o) {
                             {"score_mean", teacher->score.mean},
                             {"score_std", teacher->score.std}};
     }
-    std::ofstream(o.out / "summary.json") << summary.dump(2) << '\n';
+    write_json(o.out / "summary.json", summary);
     std::filesystem::remove(o.out / "checkpoint");  // the run is complete: nothing left to resume
     std::printf("done: %s on %s, final eval score %.1f +- %.1f (expert %.1f, pi_1 %.1f, ratio %s), best %.1f at %llu "
                 "steps, %llu queries, %.0f s;\nwrote %s/{policy (best),policy_final,metrics.csv,summary.json}\n",

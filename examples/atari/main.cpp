@@ -36,6 +36,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <exception>
 #include <filesystem>
 #include <fstream>
 #include <limits>
@@ -48,7 +49,9 @@
 
 #include "../pipeline.hpp"
 #include "../checkpoint_cli.hpp"
+#include "../cli_values.hpp"
 #include "../learner_switch_options.hpp"
+#include "../output_folder.hpp"
 #include "atari_ppo.hpp"
 #include "hoil_run.hpp"
 #include "options.hpp"
@@ -65,7 +68,7 @@ using namespace hoil::examples;
 
 template <typename Task>
 int run_expert(const Task& task, const AtariOptions& o) {
-  std::filesystem::create_directories(o.out);
+  ensure_folder(o.out, "--out");
   const auto start = std::chrono::steady_clock::now();
   const Played expert = play_expert(task, o.eval_episodes, o.seed);
   const double expert_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
@@ -94,7 +97,7 @@ int run_expert(const Task& task, const AtariOptions& o) {
                   {"expert_steps_per_second", double(expert_steps) / expert_seconds},
                   {"environment", environment_settings(task.whole_games().settings())},
                   {"command_line", o.command_line}});
-  std::ofstream(o.out / "summary.json") << summary.dump(2) << '\n';
+  write_json(o.out / "summary.json", summary);
   std::printf("%s: expert %.1f +- %.1f, random %.1f +- %.1f over %zu games; wrote %s/{scores.csv,summary.json}\n",
               task.name().c_str(), e.mean, e.std, r.mean, r.std, o.eval_episodes, o.out.c_str());
   return 0;
@@ -103,7 +106,7 @@ int run_expert(const Task& task, const AtariOptions& o) {
 template <typename Task>
 int run_play(const Task& task, const AtariOptions& o) {
   const auto policy = load_ram_policy(task, o.policy);
-  std::filesystem::create_directories(o.out);
+  ensure_folder(o.out, "--out");
   const std::uint64_t seed = evaluation_seed(o.seed);
   std::ofstream trace(o.out / "trace.csv");
   trace << "step,action,reward,lives";
@@ -154,7 +157,7 @@ int run_play(const Task& task, const AtariOptions& o) {
                   {"environment", environment_settings(task.whole_games().settings())},
                   {"command_line", o.command_line}});
   if (task.has_expert()) summary["expert_score_mean"] = statistics(play_expert(task, o.eval_episodes, seed).scores).mean;
-  std::ofstream(o.out / "summary.json") << summary.dump(2) << '\n';
+  write_json(o.out / "summary.json", summary);
   std::printf("%s: the policy %s scores %.1f +- %.1f over %zu games; wrote %s/{scores.csv,trace.csv,summary.json%s}\n",
               task.name().c_str(), o.policy.c_str(), score.mean, score.std, o.eval_episodes, o.out.c_str(),
               o.frames > 0 ? ",frames/" : "");
@@ -208,7 +211,7 @@ int run_ppo(const Task& task, const AtariOptions& o) {
       {"environment", environment_settings(arcade::AtariSettings{})},
       {"ppo", ppo_settings_json(settings)},
       {"command_line", o.command_line}});
-  std::ofstream(o.out / "summary.json") << summary.dump(2) << '\n';
+  write_json(o.out / "summary.json", summary);
   char against[64] = " (no expert given)";
   if (task.has_expert()) {
     std::snprintf(against, sizeof against, " (expert %.1f, ratio %s)", expert.mean, score_ratio(r.last.mean, expert.mean).c_str());
@@ -257,29 +260,30 @@ int run(int argc, char** argv, const ProcessGroup& group) {
   app.add_option("--frames", o.frames, "with --algo play: also write the screens after the first game's first N steps "
                  "(DIR/frames/00001.pgm on)");
   app.add_option("--seed", o.seed, "random seed");
-  app.add_option("--steps", o.steps, "the learner's environment steps")->check(CLI::PositiveNumber);
+  app.add_option("--steps", o.steps, "the learner's environment steps")->check(hoil::examples::positive);
   app.add_option("--budget", o.budget, "query budget as a ratio of pi_2's samples, in (0, 1]");
   app.add_option("--data-seed", o.data_seed, "seed of the demonstrations and the initial data");
-  app.add_option("--episodes", o.episodes, "demonstration and initial-data episodes (lives)")->check(CLI::PositiveNumber);
+  app.add_option("--episodes", o.episodes, "demonstration and initial-data episodes (lives)")->check(hoil::examples::positive);
   app.add_option("--pi1-epsilon", o.pi1_epsilon, "pi_1: how often the expert acts at random, in [0, 1]");
-  app.add_option("--pretrain-epochs", o.pretrain_epochs, "epochs of D1 and g1 (TPIL: its encoder) on the screens")->check(CLI::PositiveNumber);
+  app.add_option("--pretrain-epochs", o.pretrain_epochs, "epochs of D1 and g1 (TPIL: its encoder) on the screens")->check(hoil::examples::positive);
   app.add_option("--teacher-steps", o.teacher_steps, "lbc: steps of pi_1's play on the screen that LBC's teacher is cloned from")
-      ->check(CLI::PositiveNumber);
+      ->check(hoil::examples::positive);
   app.add_option("--teacher-epochs", o.teacher_epochs, "lbc: epochs of the teacher's cloning over each chunk of 4096 steps")
-      ->check(CLI::PositiveNumber);
+      ->check(hoil::examples::positive);
   app.add_option("--teacher-minibatch", o.teacher_minibatch, "lbc: minibatch of the teacher's cloning")
-      ->check(CLI::PositiveNumber);
+      ->check(hoil::examples::positive);
   app.add_option("--data-memory", o.data_memory_gb,
                  "GB the demonstrations and initial data may take (default: the memory available now)")
-      ->check(CLI::NonNegativeNumber);
-  app.add_option("--eval-every", o.eval_every, "environment steps between evaluations")->check(CLI::PositiveNumber);
-  app.add_option("--eval-episodes", o.eval_episodes, "whole games per evaluation")->check(CLI::PositiveNumber);
+      ->check(hoil::examples::non_negative);
+  app.add_option("--eval-every", o.eval_every, "environment steps between evaluations")->check(hoil::examples::positive);
+  app.add_option("--eval-episodes", o.eval_episodes, "whole games per evaluation")->check(hoil::examples::positive);
   app.add_option("--threads", o.threads, "threads stepping the 8 copies; with two or more, D1 and g1 also learn and infer at once (results do not depend on it)")
-      ->check(CLI::PositiveNumber);
+      ->check(hoil::examples::thread_count);
   add_learner_switches(app, o.learner);
   app.add_option("--out", o.out, "output folder");
   std::filesystem::path resume;
   add_checkpoint_options(app, o.checkpoint, resume);
+  hoil::examples::check_values(app);
   CLI11_PARSE(app, argc, argv);
   if (list_games) {
     for (const auto name : arcade::game_names) std::printf("%s\n", std::string(name).c_str());
@@ -328,7 +332,7 @@ int run(int argc, char** argv, const ProcessGroup& group) {
   } catch (const Interrupted& e) {
     std::fprintf(stderr, "hoil-atari: %s\n", e.what());
     return 130;
-  } catch (const hoil::error& e) {
+  } catch (const std::exception& e) {  // hoil::error, and the file system's or the allocator's refusals
     std::fprintf(stderr, "hoil-atari: %s\n", e.what());
     return 2;
   }

@@ -20,6 +20,7 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <exception>
 #include <string>
 
 #include <hoil/algorithms.hpp>
@@ -27,6 +28,7 @@
 #include <hoil/process/query_budget.hpp>
 
 #include "../checkpoint_cli.hpp"
+#include "../cli_values.hpp"
 #include "../learner_switch_options.hpp"
 #include "options.hpp"
 
@@ -50,44 +52,55 @@ int run(int argc, char** argv, const hoil::examples::ProcessGroup& group) {
   app.add_option("--task", o.task, "Hopper, Walker2d, Swimmer, Reacher or Humanoid")->required();
   app.add_option("--algo", o.algo, "one of " + algorithms)->required();
   app.add_option("--seed", o.seed, "pi_2's random seed");
-  app.add_option("--steps", o.steps, "pi_2's environment steps")->check(CLI::PositiveNumber);
+  app.add_option("--steps", o.steps, "pi_2's environment steps")->check(hoil::examples::positive);
   app.add_option("--budget", o.budget, "query budget as a ratio of pi_2's samples, in (0, 1]");
   app.add_option("--out", o.out, "this run's output folder");
   app.add_option("--work", o.work, "folder caching the expert, pi_1 and the datasets (default: --out)");
   app.add_option("--data-seed", o.data_seed, "seed of the expert, pi_1 and the datasets");
   app.add_option("--expert-steps", o.expert_steps, "expert PPO steps (default: the task's)");
   app.add_option("--pi1-steps", o.pi1_steps, "pi_1's GAIL steps (default: a quarter of --steps)");
-  app.add_option("--episodes", o.episodes, "demonstration and initial-data episodes")->check(CLI::PositiveNumber);
-  app.add_option("--eval-every", o.eval_every, "environment steps between evaluations")->check(CLI::PositiveNumber);
-  app.add_option("--eval-episodes", o.eval_episodes, "episodes per evaluation")->check(CLI::PositiveNumber);
+  app.add_option("--episodes", o.episodes, "demonstration and initial-data episodes")->check(hoil::examples::positive);
+  app.add_option("--eval-every", o.eval_every, "environment steps between evaluations")->check(hoil::examples::positive);
+  app.add_option("--eval-episodes", o.eval_episodes, "episodes per evaluation")->check(hoil::examples::positive);
   app.add_option("--expert-eval-every", o.expert_eval_every,
                  "the expert's environment steps between evaluations (it keeps the best evaluated policy)")
-      ->check(CLI::PositiveNumber)
+      ->check(hoil::examples::positive)
       ->capture_default_str();
   app.add_option("--expert-eval-episodes", o.expert_eval_episodes, "episodes per evaluation of the expert")
-      ->check(CLI::PositiveNumber)
+      ->check(hoil::examples::positive)
       ->capture_default_str();
   app.add_option("--occupancy-episodes", o.occupancy_episodes,
                  "episodes of the final pi_2 recorded with every view into DIR/occupancy.h5 (0: none)")
-      ->check(CLI::NonNegativeNumber);
-  app.add_option("--threads", o.threads, "threads stepping environment copies; with two or more, D1 and g1 also learn and infer at once (results do not depend on it)")->check(CLI::PositiveNumber);
+      ->check(hoil::examples::non_negative);
+  app.add_option("--threads", o.threads, "threads stepping environment copies; with two or more, D1 and g1 also learn and infer at once (results do not depend on it)")->check(hoil::examples::thread_count);
   add_learner_switches(app, o.learner);
   app.add_option("--expert-pretraining-epochs", o.expert_pretraining_epochs,
                  "passes of D1 and g1 (TPIL: of its encoder) over the demonstrations and the initial data")
-      ->check(CLI::PositiveNumber)
+      ->check(hoil::examples::positive)
       ->capture_default_str();
   std::filesystem::path resume;
   add_checkpoint_options(app, o.checkpoint, resume);
+  hoil::examples::check_values(app);
   CLI11_PARSE(app, argc, argv);
   for (int i = 0; i < argc; ++i) o.command_line += (i ? " " : "") + std::string(argv[i]);
   try {
     resolve_output_folder(o.out, resume, o.checkpoint);
     if (o.work.empty()) o.work = o.out;
+    // The work folder's cached expert and pi_1 would be overwritten by this run's policy.
+    for (const char* cached : {"expert", "pi1"}) {
+      const auto inside = std::filesystem::weakly_canonical(o.out).lexically_relative(std::filesystem::weakly_canonical(o.work / cached));
+      if (!inside.empty() && *inside.begin() != "..") {
+        throw hoil::invalid_argument("--out '" + o.out.string() + "' is inside the work folder's " + cached +
+                               "/, which caches that policy: choose another --out");
+      }
+    }
     o.out = group.own_folder(o.out);
     // Every name and range before any training.
     hoil::with_algorithm(o.algo, [](auto) {});
     (void)hoil::process::QueryBudget::ratio(o.budget);
     check_learner_switches(o.learner);
+    ensure_folder(o.out, "--out");
+    ensure_folder(o.work, "--work");
     return hoil::mujoco::with_task(o.task, [&](auto task) {
       using Task = typename decltype(task)::type;
       if constexpr (std::is_same_v<Task, hoil::mujoco::HopperTask>) return run_hopper(o);
@@ -99,7 +112,7 @@ int run(int argc, char** argv, const hoil::examples::ProcessGroup& group) {
   } catch (const Interrupted& e) {
     std::fprintf(stderr, "hoil-mujoco: %s\n", e.what());
     return 130;
-  } catch (const hoil::error& e) {
+  } catch (const std::exception& e) {  // hoil::error, and the file system's or the allocator's refusals
     std::fprintf(stderr, "hoil-mujoco: %s\n", e.what());
     return 2;
   }

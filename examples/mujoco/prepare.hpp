@@ -22,6 +22,7 @@
 
 #include "../expert_training.hpp"
 #include "../gail_training.hpp"
+#include "../output_folder.hpp"
 #include "../pipeline.hpp"
 #include "../ppo_defaults.hpp"
 #include "options.hpp"
@@ -42,24 +43,41 @@ inline double mean_return(const data::Dataset& d) {
   return total / double(d.episodes.size());
 }
 
+// The work folder's record of the settings that made its cached files (prepare.json): checked
+// against `wanted` when it is there. A folder with cached files and no record cannot say what
+// made them: refused.
 inline void check_work_folder(const MujocoOptions& o, const nlohmann::json& wanted) {
   const std::filesystem::path record = o.work / "prepare.json";
-  if (std::filesystem::exists(record)) {
-    nlohmann::json found;
-    try {
-      std::ifstream(record) >> found;
-    } catch (const nlohmann::json::exception& e) {
-      throw invalid_argument(hoil::detail::concat("'", record.string(), "' is not readable JSON (", e.what(),
-                                                  "); remove the work folder or choose another with --work"));
-    }
-    if (found != wanted) {
-      throw invalid_argument(hoil::detail::concat("work folder '", o.work.string(), "' was prepared with ", found.dump(),
-                                                  ", this run needs ", wanted.dump(), "; choose another --work folder"));
+  if (!std::filesystem::exists(record)) {
+    for (const char* cached : {"demos.h5", "initial.h5", "expert", "pi1"}) {
+      if (std::filesystem::exists(o.work / cached)) {
+        throw invalid_argument(hoil::detail::concat("work folder '", o.work.string(), "' holds ", cached,
+                                                    " but no prepare.json to say what made it; choose another --work "
+                                                    "folder, or remove that one"));
+      }
     }
     return;
   }
-  std::filesystem::create_directories(o.work);
-  std::ofstream(record) << wanted.dump(2) << '\n';
+  nlohmann::json found;
+  try {
+    std::ifstream(record) >> found;
+  } catch (const nlohmann::json::exception& e) {
+    throw invalid_argument(hoil::detail::concat("'", record.string(), "' is not readable JSON (", e.what(),
+                                                "); remove the work folder or choose another with --work"));
+  }
+  if (found != wanted) {
+    throw invalid_argument(hoil::detail::concat("work folder '", o.work.string(),
+                                                "' was prepared with other settings (the folder vs this run):",
+                                                settings_differences(found, wanted), "\nchoose another --work folder"));
+  }
+}
+
+// Records `wanted` as the work folder's settings, once its cached files have passed their checks.
+inline void record_work_folder(const MujocoOptions& o, const nlohmann::json& wanted) {
+  const std::filesystem::path record = o.work / "prepare.json";
+  if (std::filesystem::exists(record)) return;
+  ensure_folder(o.work, "--work");
+  write_json(record, wanted);
 }
 
 template <typename Task>
@@ -91,19 +109,22 @@ Prepared prepare(const MujocoOptions& o) {
   using View = data::View;
   const std::uint64_t expert_steps = o.expert_steps != 0 ? o.expert_steps : expert_steps_for(o.task);
   const std::uint64_t pi1_steps = o.pi1_steps != 0 ? o.pi1_steps : std::max<std::uint64_t>(o.steps / 4, 2048);
-  detail::check_work_folder(o, {{"task", Task::name},
+  const nlohmann::json work_settings = {{"task", Task::name},
                                 {"data_seed", o.data_seed},
                                 {"expert_steps", expert_steps},
                                 {"expert_reward_scaling", ppo_defaults(Task::name).normalize_rewards},
                                 {"expert_evaluations", expert_evaluations_json(o)},
                                 {"pi1_steps", pi1_steps},
                                 {"pi1_discriminator", discriminator_settings_json(single_view_gail_discriminator())},
-                                {"episodes", o.episodes}});
+                                {"episodes", o.episodes}};
+  detail::check_work_folder(o, work_settings);
 
-  // Cached datasets are checked (task, views, shapes, seal) before anything trains.
+  // Cached datasets are checked (task, views, shapes, seal) before anything trains, and before
+  // the folder's record is written: a refused run leaves the folder as it was.
   const std::filesystem::path demos_path = o.work / "demos.h5", initial_path = o.work / "initial.h5";
   if (std::filesystem::exists(demos_path)) (void)detail::read_cached<Task>(demos_path, {View::expert});
   if (std::filesystem::exists(initial_path)) (void)detail::read_cached<Task>(initial_path, {View::expert, View::learner});
+  detail::record_work_folder(o, work_settings);
 
   // The expert.
   const std::filesystem::path expert_dir = o.work / "expert";

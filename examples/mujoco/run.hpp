@@ -16,6 +16,7 @@
 #include <hoil/algorithms.hpp>
 #include <hoil/env/mujoco.hpp>
 
+#include "../output_folder.hpp"
 #include "../pipeline.hpp"
 #include "../ppo_defaults.hpp"
 #include "options.hpp"
@@ -104,20 +105,9 @@ OccupancyFigures record_occupancy(LearnerType& learner, const MujocoOptions& o) 
   return figures;
 }
 
+// What a checkpoint of this run records of its settings, and a resume must match.
 template <typename Task, typename Algorithm>
-int run_learner(const MujocoOptions& o, const Prepared& prepared) {
-  using Env = mujoco::Environment<Task>;
-  const process::LearnerSettings settings = learner_settings(o);
-  const int ranks = settings.ppo.communicator.size();
-  std::printf("%s on %s: O_E %zu features, O_L %zu, %llu steps, seed %llu, budget %s%s\n",
-              std::string(Algorithm::name).c_str(), std::string(Task::name).c_str(), Env::expert_space::flat_size(),
-              Env::learner_space::flat_size(), static_cast<unsigned long long>(o.steps),
-              static_cast<unsigned long long>(o.seed), settings.budget.describe().c_str(),
-              ranks > 1 ? hoil::detail::concat(", rank ", settings.ppo.communicator.rank(), " of ", ranks).c_str() : "");
-  Learner<Algorithm, Env> learner(std::vector<Env>(1), prepared.data, settings, o.seed, o.steps);
-
-  std::filesystem::create_directories(o.out);
-  const Evaluations evaluations{.every = o.eval_every, .episodes = o.eval_episodes, .seed = 2'000'000};
+nlohmann::json run_settings_json(const MujocoOptions& o, const process::LearnerSettings& settings) {
   nlohmann::json run_settings = {{"task", Task::name},
                                  {"algo", Algorithm::name},
                                  {"seed", o.seed},
@@ -132,7 +122,25 @@ int run_learner(const MujocoOptions& o, const Prepared& prepared) {
                                  {"eval_episodes", o.eval_episodes},
                                  {"settings", learner_settings_json(settings)}};
   run_settings["settings"]["ppo"].erase("threads");  // results do not depend on it
-  if (ranks > 1) run_settings["ranks"] = ranks;     // absent: one process
+  if (const int ranks = settings.ppo.communicator.size(); ranks > 1) run_settings["ranks"] = ranks;     // absent: one process
+  return run_settings;
+}
+
+template <typename Task, typename Algorithm>
+int run_learner(const MujocoOptions& o, const Prepared& prepared) {
+  using Env = mujoco::Environment<Task>;
+  const process::LearnerSettings settings = learner_settings(o);
+  const int ranks = settings.ppo.communicator.size();
+  std::printf("%s on %s: O_E %zu features, O_L %zu, %llu steps, seed %llu, budget %s%s\n",
+              std::string(Algorithm::name).c_str(), std::string(Task::name).c_str(), Env::expert_space::flat_size(),
+              Env::learner_space::flat_size(), static_cast<unsigned long long>(o.steps),
+              static_cast<unsigned long long>(o.seed), settings.budget.describe().c_str(),
+              ranks > 1 ? hoil::detail::concat(", rank ", settings.ppo.communicator.rank(), " of ", ranks).c_str() : "");
+  Learner<Algorithm, Env> learner(std::vector<Env>(1), prepared.data, settings, o.seed, o.steps);
+
+  ensure_folder(o.out, "--out");
+  const Evaluations evaluations{.every = o.eval_every, .episodes = o.eval_episodes, .seed = 2'000'000};
+  const nlohmann::json run_settings = run_settings_json<Task, Algorithm>(o, settings);
   const TrainingLoop loop{
       .env_steps = [&] { return learner.env_steps(); },
       .iterate = [&] { learner.iterate(); },
@@ -161,7 +169,7 @@ int run_learner(const MujocoOptions& o, const Prepared& prepared) {
     summary["occupancy_length_mean"] = occupancy->length_mean;
     if (occupancy->forward_speed_mean) summary["occupancy_forward_speed_mean"] = *occupancy->forward_speed_mean;
   }
-  std::ofstream(o.out / "summary.json") << summary.dump(2) << '\n';
+  write_json(o.out / "summary.json", summary);
   std::filesystem::remove(o.out / "checkpoint");  // the run is complete: nothing left to resume
   std::printf("done: %s on %s, final eval return %.1f +- %.1f (expert %.1f, pi_1 %.1f), %llu queries, %.0f s; wrote %s\n",
               std::string(Algorithm::name).c_str(), std::string(Task::name).c_str(), r.last.mean, r.last.std,
@@ -174,11 +182,19 @@ int run_learner(const MujocoOptions& o, const Prepared& prepared) {
 template <typename Task>
 int run_task(const MujocoOptions& o) {
   // Rank 0 prepares (or checks) the work folder; the other ranks then read what it holds.
-  std::optional<Prepared> prepared;
-  if (o.group->leader()) prepared = prepare<Task>(o);
-  o.group->communicator().barrier();
-  if (!prepared) prepared = prepare<Task>(o);
-  return with_algorithm(o.algo, [&](auto algorithm) { return run_learner<Task, typename decltype(algorithm)::type>(o, *prepared); });
+  return with_algorithm(o.algo, [&](auto algorithm) {
+    using Algorithm = typename decltype(algorithm)::type;
+    // A resume with other settings is refused before the work folder is prepared (which may
+    // train an expert and pi_1), not after.
+    if (o.checkpoint.resume) {
+      refuse_other_settings(ArchiveReader(o.out / "checkpoint"), run_settings_json<Task, Algorithm>(o, learner_settings(o)));
+    }
+    std::optional<Prepared> prepared;
+    if (o.group->leader()) prepared = prepare<Task>(o);
+    o.group->communicator().barrier();
+    if (!prepared) prepared = prepare<Task>(o);
+    return run_learner<Task, Algorithm>(o, *prepared);
+  });
 }
 
 }  // namespace hoil::examples
