@@ -14,6 +14,11 @@ bash scripts/install-deps.sh
 cmake -S . -B build/release -DCMAKE_BUILD_TYPE=Release -DCMAKE_CXX_FLAGS="-march=native"
 cmake --build build/release -j "$jobs" --target hoil-mujoco hoil-compare
 for algo in iwre gail; do
+  # hoil-mujoco refuses to write over a finished run: run the demo again, and it keeps what it has.
+  if [[ -f out/demo/hopper/$algo-1/summary.json ]]; then
+    echo "demo: out/demo/hopper/$algo-1 has finished already; kept (remove it to train it again)"
+    continue
+  fi
   build/release/examples/hoil-mujoco --task Hopper --algo "$algo" --seed 1 --out "out/demo/hopper/$algo-1" \
     --work out/demo/hopper
 done
