@@ -331,8 +331,12 @@ if(HOIL_BUILD_TESTS)
   set_tests_properties(example_mujoco_foreign_demos PROPERTIES FIXTURES_REQUIRED mujoco_reacher FIXTURES_SETUP foreign_demos)
   add_test(NAME example_mujoco_refuses_foreign_demos
            COMMAND hoil-mujoco --task Swimmer --algo iwre --steps 4096 --out ${CMAKE_CURRENT_BINARY_DIR}/example_mujoco_swimmer)
+  # Without the prepare.json of the folder it came from, nothing says what made it: refused as it
+  # stands (a foreign dataset beside a record of this task is refused by its views' sizes,
+  # tests/data/round_trip_test.cpp).
   set_tests_properties(example_mujoco_refuses_foreign_demos PROPERTIES FIXTURES_REQUIRED foreign_demos
-                       PASS_REGULAR_EXPRESSION "hoil-mujoco: .*demos.h5" FAIL_REGULAR_EXPRESSION "\\[1/4\\]")
+                       PASS_REGULAR_EXPRESSION "hoil-mujoco: work folder '.*example_mujoco_swimmer' holds demos.h5 but no prepare.json"
+                       FAIL_REGULAR_EXPRESSION "\\[1/4\\]")
   add_test(NAME example_mujoco_unknown_algo COMMAND hoil-mujoco --task Hopper --algo dagger --out ${CMAKE_CURRENT_BINARY_DIR}/unused)
   set_tests_properties(example_mujoco_unknown_algo PROPERTIES PASS_REGULAR_EXPRESSION "unknown algorithm 'dagger'; the algorithms are iwre, gail")
   add_test(NAME example_mujoco_bad_budget COMMAND hoil-mujoco --task Hopper --algo iwre --budget 1.5 --out ${CMAKE_CURRENT_BINARY_DIR}/unused)
@@ -604,6 +608,16 @@ if(HOIL_BUILD_TESTS)
                     hoil-atari --game bricks --algo iwre --data-memory nan --out ${refused}/nan)
   hoil_refusal_test(example_cli_option_as_value "--algo: got '--budget', which is an option: give --algo its value first"
                     hoil-mujoco --task Reacher --algo --budget 0.1 --out ${refused}/value)
+  hoil_refusal_test(example_cli_short_option_as_value "--out: got '-h', which is an option: give --out its value first"
+                    hoil-expert ${expert_brief} --out -h)
+  # A count is read in decimal (CLI11 alone reads 010 as octal 8).
+  add_test(NAME example_cli_decimal_seed
+           COMMAND hoil-expert --task Reacher --steps 64 --eval-every 64 --eval-episodes 1 --seed 010 --out ${refused}/decimal)
+  add_test(NAME example_cli_decimal_seed_recorded
+           COMMAND /usr/bin/python3 -c "import json, sys; s = json.load(open(sys.argv[1])); print('seed', s['seed']); sys.exit(0 if s['seed'] == 10 else 1)"
+                   ${refused}/decimal/summary.json)
+  set_tests_properties(example_cli_decimal_seed PROPERTIES FIXTURES_SETUP decimal_seed)
+  set_tests_properties(example_cli_decimal_seed_recorded PROPERTIES FIXTURES_REQUIRED decimal_seed)
   hoil_refused_without_output(example_cli_out_in_cached_expert hoil-mujoco ${refused}/work/expert
                               "--task;Reacher;--algo;iwre;--work;${refused}/work"
                               "is inside the work folder's expert/, which caches that policy")

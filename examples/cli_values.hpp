@@ -1,12 +1,13 @@
 // What the examples' command lines accept as a value, beyond CLI11's own conversion: CLI11 reads
 // "-1" and "1e30" into an unsigned option as 2^64 - 1 (the same run for three different seeds),
 // lets NaN past a range check, reads any number into an on/off option, and takes the next option
-// ("--out --stochastic") as a value. `check_values(app)`, after every option is added, makes each
+// ("--out --stochastic") as a value, and reads "010" as octal. `check_values(app)`, after every option is added, makes each
 // such value an error that names the option and says what it expects.
 #pragma once
 
 #include <CLI/CLI.hpp>
 
+#include <cctype>
 #include <cerrno>
 #include <cmath>
 #include <cstdlib>
@@ -17,15 +18,19 @@ namespace hoil::examples {
 
 namespace detail {
 
-// A whole number that fits in 64 bits, with a sign only when `signed_type`.
-inline std::string whole_number(const std::string& value, bool signed_type) {
+// A whole number in decimal that fits in 64 bits, with a sign only when `signed_type`; `value`
+// becomes its plain decimal form, since CLI11 reads "010" as octal 8.
+inline std::string whole_number(std::string& value, bool signed_type) {
   const bool sign = signed_type && !value.empty() && (value[0] == '-' || value[0] == '+');
   const std::string digits = value.substr(sign ? 1 : 0);
   if (!digits.empty() && digits.find_first_not_of("0123456789") == std::string::npos) {
     errno = 0;
-    if (signed_type) (void)std::strtoll(value.c_str(), nullptr, 10);
-    else (void)std::strtoull(value.c_str(), nullptr, 10);
-    if (errno != ERANGE) return {};
+    const std::string decimal = signed_type ? std::to_string(std::strtoll(value.c_str(), nullptr, 10))
+                                            : std::to_string(std::strtoull(value.c_str(), nullptr, 10));
+    if (errno != ERANGE) {
+      value = decimal;
+      return {};
+    }
   }
   return signed_type ? "expects a whole number, got '" + value + "'"
                      : "expects a whole number from 0 to 18446744073709551615, got '" + value + "'";
@@ -81,11 +86,12 @@ inline void check_values(CLI::App& app) {
           },
           "", "0 or 1"));
     }
+    // "--out" or "-h", not "-1".
     const std::string name = option->get_name();
     option->transform(CLI::Validator(
         [name](std::string& value) {
-          return value.starts_with("--") ? "got '" + value + "', which is an option: give " + name + " its value first"
-                                         : std::string();
+          const bool option_like = value.size() >= 2 && value[0] == '-' && (value[1] == '-' || std::isalpha(value[1]));
+          return option_like ? "got '" + value + "', which is an option: give " + name + " its value first" : std::string();
         },
         "", "not an option"));
   }

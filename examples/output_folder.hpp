@@ -56,8 +56,9 @@ inline void write_json(const std::filesystem::path& file, const nlohmann::json& 
   std::error_code ec;
   std::filesystem::rename(temporary, file, ec);
   if (ec) {
+    const std::string reason = ec.message();
     std::filesystem::remove(temporary, ec);
-    throw file_error("cannot write '" + file.string() + "' (" + ec.message() + ")");
+    throw file_error("cannot write '" + file.string() + "' (" + reason + ")");
   }
 }
 

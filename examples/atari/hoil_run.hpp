@@ -228,10 +228,51 @@ TeacherFigures clone_teacher(const Task& task, process::HoilData& data, const At
   return figures;
 }
 
+// The learner's settings on the arcade games.
+inline process::LearnerSettings atari_learner_settings(const AtariOptions& o) {
+  process::LearnerSettings settings;
+  settings.ppo = atari_ppo_defaults();
+  settings.ppo.normalize_rewards = false;  // the learners' rewards are normalised into [0, 1] (appendix)
+  settings.ppo.threads = o.threads;
+  settings.ppo.communicator = o.group->communicator();
+  settings.budget = process::QueryBudget::ratio(o.budget);
+  apply_learner_switches(o.learner, settings);
+  settings.expert_pretraining.epochs = o.pretrain_epochs;
+  // The H/O/N figures cost two CNN passes over a rollout's screens: only for each metrics
+  // row's rollout (learner_metrics_columns).
+  settings.diagnostics_every = 0;
+  return settings;
+}
+
+// What a checkpoint of this run records of its settings, and a resume must match.
+template <typename Algorithm, typename Task>
+nlohmann::json atari_run_settings(const Task& task, const AtariOptions& o, const process::LearnerSettings& settings) {
+  nlohmann::json run_settings = task.describe();
+  run_settings.update({{"algo", Algorithm::name},
+                       {"seed", o.seed},
+                       {"steps", o.steps},
+                       {"data_seed", o.data_seed},
+                       {"episodes", o.episodes},
+                       {"pi1_epsilon", o.pi1_epsilon},
+                       {"eval_every", o.eval_every},
+                       {"eval_episodes", o.eval_episodes},
+                       {"settings", learner_settings_json(settings)}});
+  if constexpr (std::is_same_v<Algorithm, algo::LBC>) {
+    run_settings["teacher"] = {{"steps", o.teacher_steps}, {"epochs", o.teacher_epochs}, {"minibatch", o.teacher_minibatch}};
+  }
+  run_settings["settings"]["ppo"].erase("threads");  // results do not depend on it
+  if (const int ranks = settings.ppo.communicator.size(); ranks > 1) run_settings["ranks"] = ranks;  // absent: one process
+  return run_settings;
+}
+
 template <typename Algorithm, typename Task>
 int run_hoil(const Task& task, const AtariOptions& o) {
   using Env = typename Task::Env;
   using Networks = process::AtariNetworks<Env>;
+  const process::LearnerSettings settings = atari_learner_settings(o);
+  const nlohmann::json run_settings = atari_run_settings<Algorithm>(task, o, settings);
+  // A resume with other settings is refused before the data are made and D1 and g1 pretrained.
+  if (o.checkpoint.resume) refuse_other_settings(ArchiveReader(o.out / "checkpoint"), run_settings);
   ensure_folder(o.out, "--out");
   const auto start = std::chrono::steady_clock::now();
   const auto seconds = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(); };
@@ -267,17 +308,6 @@ int run_hoil(const Task& task, const AtariOptions& o) {
     std::fflush(stdout);
   }
 
-  process::LearnerSettings settings;
-  settings.ppo = atari_ppo_defaults();
-  settings.ppo.normalize_rewards = false;  // the learners' rewards are normalised into [0, 1] (appendix)
-  settings.ppo.threads = o.threads;
-  settings.ppo.communicator = o.group->communicator();
-  settings.budget = process::QueryBudget::ratio(o.budget);
-  apply_learner_switches(o.learner, settings);
-  settings.expert_pretraining.epochs = o.pretrain_epochs;
-  // The H/O/N figures cost two CNN passes over a rollout's screens: only for each metrics
-  // row's rollout (learner_metrics_columns).
-  settings.diagnostics_every = 0;
   {
     using Learner = hoil::Learner<Algorithm, Env, Networks>;
     // A look at what D1 learned: its mean probability on the first samples of each set.
@@ -318,22 +348,6 @@ int run_hoil(const Task& task, const AtariOptions& o) {
                 task.name().c_str(), static_cast<unsigned long long>(o.steps),
                 static_cast<unsigned long long>(o.seed), o.budget);
     std::fflush(stdout);
-    nlohmann::json run_settings = task.describe();
-    run_settings.update({{"algo", Algorithm::name},
-                         {"seed", o.seed},
-                         {"steps", o.steps},
-                         {"data_seed", o.data_seed},
-                         {"episodes", o.episodes},
-                         {"pi1_epsilon", o.pi1_epsilon},
-                         {"eval_every", o.eval_every},
-                         {"eval_episodes", o.eval_episodes},
-                         {"settings", learner_settings_json(settings)}});
-    if (teacher) {
-      run_settings["teacher"] = {{"steps", o.teacher_steps}, {"epochs", o.teacher_epochs}, {"minibatch", o.teacher_minibatch}};
-    }
-    run_settings["settings"]["ppo"].erase("threads");  // results do not depend on it
-    const int ranks = settings.ppo.communicator.size();
-    if (ranks > 1) run_settings["ranks"] = ranks;  // absent: one process
     const TrainingLoop loop{.env_steps = [&] { return learner.env_steps(); },
                             .iterate = [&] { learner.iterate(); },
                             .evaluate = [&] { return learner.evaluate(task.whole_games(), evaluations.episodes, evaluations.seed); },
@@ -398,7 +412,7 @@ int run_hoil(const Task& task, const AtariOptions& o) {
         {"demonstrations", {{"episodes", o.episodes}, {"steps", demo_steps}, {"return_per_life", demo.mean}}},
         {"initial_data", {{"episodes", o.episodes}, {"steps", initial_steps}, {"return_per_life", initial.mean}}},
         {"copies", atari_copies},
-        {"ranks", ranks},
+        {"ranks", settings.ppo.communicator.size()},
         {"seconds_in_collectives", o.group->seconds_in_collectives()},
         {"settings", learner_settings_json(settings)},
         {"environment", environment_settings(arcade::AtariSettings{})},

@@ -313,13 +313,19 @@ int run(int argc, char** argv, const ProcessGroup& group) {
     if (!(o.pi1_epsilon >= 0 && o.pi1_epsilon <= 1)) {
       throw invalid_argument(hoil::detail::concat("--pi1-epsilon ", o.pi1_epsilon, " is outside [0, 1]"));
     }
-    if (o.algo != "expert" && o.algo != "ppo" && o.algo != "play") {
-      with_algorithm(o.algo, [](auto) {});  // an unknown name gets the list of algorithms
-      if (std::ranges::find(AtariAlgorithms::names, std::string_view(o.algo)) == AtariAlgorithms::names.end()) {
-        throw invalid_argument(hoil::detail::concat("--algo ", o.algo, " is not available on the arcade games; "
-                                                    "hoil-atari runs expert, ppo, iwre, gail, iw, gail-rand, iw-rand, tpil, bc and lbc, and plays a policy with play "
-                                                    "(GAMA is omitted on Atari, as in the paper)"));
+    if (o.algo != "expert" && o.algo != "ppo" && o.algo != "play" &&
+        std::ranges::find(AtariAlgorithms::names, std::string_view(o.algo)) == AtariAlgorithms::names.end()) {
+      bool elsewhere = true;  // one of hoil's algorithms that the arcade games do not run (GAMA)
+      try {
+        with_algorithm(o.algo, [](auto) {});
+      } catch (const invalid_argument&) {
+        elsewhere = false;
       }
+      throw invalid_argument(hoil::detail::concat(elsewhere ? "--algo " + o.algo + " is not available on the arcade games"
+                                                            : "unknown algorithm '" + o.algo + "'",
+                                                  "; hoil-atari runs expert, ppo, iwre, gail, iw, gail-rand, iw-rand, tpil, "
+                                                  "bc and lbc, and plays a policy with play (GAMA is omitted on Atari, as in "
+                                                  "the paper)"));
     }
     const auto run_task = [&](const auto& task) {
       if (o.algo == "expert") return run_expert(task, o);

@@ -99,8 +99,6 @@ int run(int argc, char** argv, const hoil::examples::ProcessGroup& group) {
     hoil::with_algorithm(o.algo, [](auto) {});
     (void)hoil::process::QueryBudget::ratio(o.budget);
     check_learner_switches(o.learner);
-    ensure_folder(o.out, "--out");
-    ensure_folder(o.work, "--work");
     return hoil::mujoco::with_task(o.task, [&](auto task) {
       using Task = typename decltype(task)::type;
       if constexpr (std::is_same_v<Task, hoil::mujoco::HopperTask>) return run_hopper(o);

@@ -124,6 +124,7 @@ Prepared prepare(const MujocoOptions& o) {
   const std::filesystem::path demos_path = o.work / "demos.h5", initial_path = o.work / "initial.h5";
   if (std::filesystem::exists(demos_path)) (void)detail::read_cached<Task>(demos_path, {View::expert});
   if (std::filesystem::exists(initial_path)) (void)detail::read_cached<Task>(initial_path, {View::expert, View::learner});
+  ensure_folder(o.out, "--out");  // the run's own folder too, before the expert and pi_1 train
   detail::record_work_folder(o, work_settings);
 
   // The expert.

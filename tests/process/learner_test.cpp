@@ -226,7 +226,7 @@ void refuses_bad_data() {
   HOIL_CHECK_THROWS(invalid_argument, (ToyLearner<algo::IWRE>(std::vector<Env>(1), toy.data, no_minibatch, 1, 1000)),
                     "expert_pretraining minibatch_size and learning_rate must be positive");
   HOIL_CHECK_THROWS(invalid_argument, (ToyLearner<algo::TPIL>(std::vector<Env>(1), toy.data, no_minibatch, 1, 1000)),
-                    "expert_pretraining minibatch_size and learning_rate must be positive");
+                    "expert_pretraining minibatch_size must be positive (TPIL's encoder");
 }
 
 // Regression: D1 and g1 learnt at the discriminator's rate, and expert_pretraining.learning_rate

@@ -92,7 +92,7 @@ public:
   // `total_env_steps` sizes the learning-rate schedule and finished().
   AdversarialLearner(std::vector<Env> environments, HoilData data, const LearnerSettings& settings, std::uint64_t seed,
                      std::uint64_t total_env_steps)
-      : settings_(checked_learner_settings(settings)),
+      : settings_((check_expert_pretraining(settings, true), checked_learner_settings(settings))),
         data_(validated(std::move(data), expert_size, learner_size, action_rows)),
         rollouts_(environments.size(), querying ? settings_.budget : QueryBudget::none()),
         agent_(rollouts_.attach(std::move(environments)), settings_.ppo, seed, total_env_steps),

@@ -14,10 +14,6 @@ namespace hoil::process {
   if (d.minibatch_size == 0 || d.discriminator_every == 0 || !(d.learning_rate > 0)) {
     throw invalid_argument("HOIL learner: discriminator minibatch_size, discriminator_every and learning_rate must be positive");
   }
-  if (s.expert_pretraining.minibatch_size == 0 || !(s.expert_pretraining.learning_rate > 0)) {
-    throw invalid_argument("HOIL learner: expert_pretraining minibatch_size and learning_rate must be positive (D1 and "
-                           "g1, or TPIL's encoder, on the demonstrations against the initial data)");
-  }
   if (s.query_buffer == 0 || s.query_epochs == 0) {
     throw invalid_argument("HOIL learner: query_buffer and query_epochs must be positive");
   }
@@ -28,6 +24,17 @@ namespace hoil::process {
     throw invalid_argument(hoil::detail::concat("HOIL learner: weight_bound ", s.weight_bound, " must be positive and finite"));
   }
   return s;
+}
+
+// The pretraining on the demonstrations against the initial data (expert_side_draws): D1 and g1
+// take its minibatches and learning rate (`with_rate`), TPIL's encoder its minibatches only.
+inline void check_expert_pretraining(const LearnerSettings& s, bool with_rate) {
+  if (s.expert_pretraining.minibatch_size == 0 || (with_rate && !(s.expert_pretraining.learning_rate > 0))) {
+    throw invalid_argument(with_rate ? "HOIL learner: expert_pretraining minibatch_size and learning_rate must be "
+                                       "positive (D1 and g1 on the demonstrations against the initial data)"
+                                     : "HOIL learner: expert_pretraining minibatch_size must be positive (TPIL's "
+                                       "encoder on the demonstrations against the initial data)");
+  }
 }
 
 // The learners whose own models (TPIL's encoder, GAMA's psi, LBC's and BC's supervised steps) do

@@ -30,7 +30,7 @@ inline void shuffle(std::vector<std::size_t>& order, Rng& rng) {
 // The draws by which D1 and g1 (and TPIL's encoder) learn the demonstrations against the initial
 // data: `steps` minibatches of `size` columns drawn with replacement from each set, `size` the
 // smaller of minibatch_size and either set's count, and an epoch as many minibatches as the
-// larger set fills (at least one). minibatch_size must be positive (checked_learner_settings).
+// larger set fills (at least one). minibatch_size must be positive (check_expert_pretraining).
 struct ExpertSideDraws {
   std::size_t size = 0, steps = 0;
 };

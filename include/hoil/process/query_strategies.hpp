@@ -6,6 +6,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <span>
+#include <type_traits>
 #include <vector>
 
 #include "hoil/core/error.hpp"
@@ -89,15 +90,18 @@ struct RejectionQuery {
 // within its grant from the same draws, so that the strategy's own preference decides which
 // samples go (RejectionQuery: the highest D2 * g2), not their place in the batch. Alone, the
 // grant is always what was selected.
-template <QueryStrategy Strategy, typename Channel>
-void select_granted(const Strategy& strategy, const QueryScores& scores, std::size_t samples, Channel& channel,
+template <typename Strategy, typename Channel>
+  requires QueryStrategy<std::remove_cvref_t<Strategy>>
+void select_granted(Strategy&& strategy, const QueryScores& scores, std::size_t samples, Channel& channel,
                     Rng& rng, std::vector<std::size_t>& chosen) {
   const Rng draws = rng;
   strategy.select(scores, std::size_t(std::min<std::uint64_t>(channel.remaining(), samples)), rng, chosen);
   if (const std::size_t granted = channel.grant(chosen.size()); granted < chosen.size()) {
     rng = draws;
     strategy.select(scores, granted, rng, chosen);
-    // The other ranks count this rank's grant as queried.
+    // The other ranks count this rank's grant as queried. Only a strategy without the concept's
+    // property gets here (the built-in ones all have it), and it fails this rank alone: under
+    // MPI, a failed rank aborts the others (examples/process_group.hpp).
     if (chosen.size() != granted) {
       throw invalid_argument(hoil::detail::concat("hoil::process::select_granted: the query strategy selected ",
                                                   chosen.size(), " samples within a budget of ", granted,

@@ -160,6 +160,7 @@ public:
 private:
   static LearnerSettings checked(const LearnerSettings& settings) {
     require_single_process(settings.ppo, "TPIL learner");
+    check_expert_pretraining(settings, false);
     return checked_learner_settings(settings);
   }
 
