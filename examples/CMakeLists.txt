@@ -623,6 +623,14 @@ if(HOIL_BUILD_TESTS)
                               "is inside the work folder's expert/, which caches that policy")
   hoil_refusal_test(example_cli_out_under_a_file "--out '.*fresh_outputs.cmake/run': cannot make it a folder"
                     hoil-expert ${expert_brief} --out ${CMAKE_CURRENT_SOURCE_DIR}/fresh_outputs.cmake/run)
+  # hoil-compare names the file and the field it cannot read.
+  add_test(NAME example_compare_foreign_summary_made
+           COMMAND /usr/bin/python3 -c "import json, os, sys; os.makedirs(sys.argv[1], exist_ok=True); json.dump({'task': 'Hopper', 'algo': 'iwre', 'final_return_mean': 'high'}, open(sys.argv[1] + '/summary.json', 'w'))"
+                   ${refused}/compare/run)
+  set_tests_properties(example_compare_foreign_summary_made PROPERTIES FIXTURES_SETUP foreign_summary)
+  hoil_refusal_test(example_compare_foreign_summary "hoil-compare: '.*run/summary.json': field 'final_return_mean' is missing or not a number"
+                    hoil-compare ${refused}/compare)
+  set_tests_properties(example_compare_foreign_summary example_compare_foreign_summary_status PROPERTIES FIXTURES_REQUIRED foreign_summary)
   # A finished run's folder, and a dataset that exists, are not written over.
   hoil_refusal_test(example_cli_finished_run "holds a finished run \\(its summary.json\\): choose another --out"
                     hoil-expert --task Reacher --steps 4096 --eval-every 4096 --eval-episodes 2 --out ${expert_dir})

@@ -33,20 +33,51 @@ struct Run {
   std::vector<std::pair<double, double>> curve;  // (env_steps, eval_return_mean)
 };
 
+// A field of a file read whole as a number, or an error naming the file, the place and the text.
+double number_in(const fs::path& file, const std::string& where, const std::string& text) {
+  std::size_t used = 0;
+  double value = 0;
+  try {
+    value = std::stod(text, &used);
+  } catch (const std::exception&) {
+    used = 0;
+  }
+  if (used == 0 || used != text.size()) {
+    throw std::runtime_error("'" + file.string() + "': " + where + " is '" + text + "', not a number");
+  }
+  return value;
+}
+
 std::vector<std::pair<double, double>> read_curve(const fs::path& csv_path) {
   std::vector<std::pair<double, double>> curve;
   std::ifstream in(csv_path);
   std::string line;
   if (!std::getline(in, line)) return curve;
-  while (std::getline(in, line)) {
+  for (int row = 2; std::getline(in, line); ++row) {
     std::stringstream fields(line);
     std::string steps, seconds, mean;
     if (std::getline(fields, steps, ',') && std::getline(fields, seconds, ',') && std::getline(fields, mean, ',') &&
         !mean.empty()) {
-      curve.emplace_back(std::stod(steps), std::stod(mean));
+      const std::string at = "line " + std::to_string(row);
+      curve.emplace_back(number_in(csv_path, at + ", env_steps", steps), number_in(csv_path, at + ", eval_return_mean", mean));
     }
   }
   return curve;
+}
+
+// The fields the table reads of a learner run's summary.json, each of its type, or an error
+// naming the file and the field.
+void check_summary(const fs::path& file, const nlohmann::json& summary) {
+  for (const char* field : {"task", "algo"}) {
+    if (!summary.contains(field) || !summary[field].is_string()) {
+      throw std::runtime_error("'" + file.string() + "': field '" + field + "' is missing or not text");
+    }
+  }
+  for (const char* field : {"final_return_mean", "query_ratio", "wall_seconds", "expert_return_mean", "pi1_return_mean"}) {
+    if (!summary.contains(field) || !summary[field].is_number()) {
+      throw std::runtime_error("'" + file.string() + "': field '" + field + "' is missing or not a number");
+    }
+  }
 }
 
 std::vector<Run> find_runs(const std::vector<fs::path>& roots) {
@@ -62,6 +93,7 @@ std::vector<Run> find_runs(const std::vector<fs::path>& roots) {
         throw std::runtime_error("'" + entry.path().string() + "' is not readable JSON: " + e.what());
       }
       if (!run.summary.contains("algo")) continue;  // an expert's or pi_1's summary, not a learner run
+      check_summary(entry.path(), run.summary);
       run.curve = read_curve(run.folder / "metrics.csv");
       runs.push_back(std::move(run));
     }
@@ -136,6 +168,8 @@ void write_csv(const std::vector<Row>& rows, const fs::path& path) {
         << ',' << r.final_return.std << ',' << (r.expert > 0 ? std::to_string(r.final_return.mean / r.expert) : "") << ',' << r.query_ratio.mean << ','
         << r.wall.mean << '\n';
   }
+  out.flush();
+  if (!out) throw std::runtime_error("cannot write '" + path.string() + "'");
 }
 
 // One panel per task: each run's curve, coloured by algorithm; expert and pi_1 as dashed lines.
@@ -205,6 +239,8 @@ void write_plot(const std::vector<Run>& runs, const std::vector<Row>& rows, cons
     }
   }
   svg << "</svg>\n";
+  svg.flush();
+  if (!svg) throw std::runtime_error("cannot write '" + path.string() + "'");
 }
 
 }  // namespace

@@ -48,6 +48,10 @@ int run(const Options& o, hoil::data::View view) {
     throw hoil::invalid_argument(hoil::detail::concat("'", o.demos.string(), "' holds demonstrations of ",
                                                       demos.metadata.task, ", not ", Task::name));
   }
+  if (demos.episodes.size() < o.episodes) {
+    throw hoil::invalid_argument(hoil::detail::concat("--episodes ", o.episodes, ": '", o.demos.string(), "' holds ",
+                                                      demos.episodes.size(), " episodes"));
+  }
   demos = hoil::data::first_episodes(std::move(demos), o.episodes);
   hoil::examples::train_gail<Task, Side>(o.run, hoil::process::instances(demos, view));
   return 0;
