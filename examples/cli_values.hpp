@@ -1,8 +1,9 @@
-// What the examples' command lines accept as a value, beyond CLI11's own conversion: CLI11 reads
-// "-1" and "1e30" into an unsigned option as 2^64 - 1 (the same run for three different seeds),
-// lets NaN past a range check, reads any number into an on/off option, and takes the next option
-// ("--out --stochastic") as a value, and reads "010" as octal. `check_values(app)`, after every option is added, makes each
-// such value an error that names the option and says what it expects.
+// What the examples' command lines accept as a value, beyond CLI11's own conversion. CLI11 reads
+// "-1" and "99999999999999999999" into an unsigned option as 2^64 - 1 (the same run for three
+// different seeds) and "010" as octal 8, lets NaN past a range check, reads any number into an
+// on/off option, and takes the next option ("--out --stochastic") as a value. check_values(app),
+// once every option is added, makes each such value an error that names the option and says
+// what it expects.
 #pragma once
 
 #include <CLI/CLI.hpp>
@@ -90,7 +91,7 @@ inline void check_values(CLI::App& app) {
     const std::string name = option->get_name();
     option->transform(CLI::Validator(
         [name](std::string& value) {
-          const bool option_like = value.size() >= 2 && value[0] == '-' && (value[1] == '-' || std::isalpha(value[1]));
+          const bool option_like = value.size() >= 2 && value[0] == '-' && (value[1] == '-' || std::isalpha(static_cast<unsigned char>(value[1])));
           return option_like ? "got '" + value + "', which is an option: give " + name + " its value first" : std::string();
         },
         "", "not an option"));
