@@ -33,6 +33,12 @@ void determinism() {
   s0_again.next();
   HOIL_CHECK(s0.next() == s0_again.next());
 
+  // Rank 0 of a data-parallel run draws from the run's seed; another rank's streams are apart
+  // from the run's own by index (regression: rank 5's stream 24 + 5000 was stream 5024).
+  HOIL_CHECK(hoil::rank_seed(7, 0) == 7);
+  HOIL_CHECK(Rng::derive(hoil::rank_seed(7, 5), 24).next() != Rng::derive(7, 5024).next());
+  HOIL_CHECK(hoil::rank_seed(7, 1) != hoil::rank_seed(7, 2) && hoil::rank_seed(7, 1) != 7);
+
   // State save and restore continues the same sequence, including the cached normal.
   Rng r(9);
   r.normal();

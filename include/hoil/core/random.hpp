@@ -99,4 +99,13 @@ private:
   bool has_spare_normal_ = false;
 };
 
+// The seed from which rank `rank` of a data-parallel run draws its own streams (its environment
+// copies, its minibatches): the run's seed on rank 0, so that one rank is a run without ranks,
+// and one derived from it on the others. Streams by index from the rank's seed never meet the
+// run's own indices (a rank's stream 24 + 1000 * rank was the query buffer's shared stream
+// 5000 + iteration at rank 5's 24th iteration).
+[[nodiscard]] inline std::uint64_t rank_seed(std::uint64_t seed, std::uint64_t rank) noexcept {
+  return rank == 0 ? seed : Rng::derive(seed, 1'000'000 + rank).next();
+}
+
 }  // namespace hoil

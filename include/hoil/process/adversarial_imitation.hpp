@@ -68,7 +68,7 @@ public:
         discriminator_(Rng::derive(seed, 10).next()),
         optimizer_(Discriminator::parameter_count, {.learning_rate = settings_.learning_rate}),
         input_normalizer_(observation_size + action_rows),
-        rng_(Rng::derive(seed, 11 + 1000 * std::uint64_t(ppo.communicator.rank()))),
+        rng_(Rng::derive(rank_seed(seed, std::uint64_t(ppo.communicator.rank())), 11)),
         total_env_steps_(total_env_steps) {
     input_normalizer_.update(positives_);
   }

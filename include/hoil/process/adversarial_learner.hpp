@@ -101,7 +101,7 @@ public:
         g1_(Rng::derive(seed, 21).next(), settings_.expert_pretraining.learning_rate, d1_.input_statistics()),
         d2_(Rng::derive(seed, 22).next(), settings_.discriminator.learning_rate, data_.initial_learner),
         g2_(Rng::derive(seed, 23).next(), settings_.discriminator.learning_rate, d2_.input_statistics()),
-        rng_(Rng::derive(seed, 24 + 1000 * std::uint64_t(settings_.ppo.communicator.rank()))),
+        rng_(Rng::derive(rank_seed(seed, std::uint64_t(settings_.ppo.communicator.rank())), 24)),
         seed_(seed),
         total_env_steps_(total_env_steps),
         positives_(data_.initial_learner) {

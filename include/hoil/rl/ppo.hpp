@@ -147,7 +147,7 @@ public:
         value_(Rng::derive(seed, 2).next()),
         head_(make_head(settings_)),
         normalizer_(features),
-        rng_(Rng::derive(rank_seed(seed, settings_.communicator), 3)),
+        rng_(Rng::derive(hoil::rank_seed(seed, std::uint64_t(settings_.communicator.rank())), 3)),
         policy_optimizer_(PolicyNet::parameter_count, {.learning_rate = settings_.learning_rate}, schedule(total_env_steps)),
         head_optimizer_(std::max<std::size_t>(1, head_.parameters().size()), {.learning_rate = settings_.learning_rate},
                         schedule(total_env_steps)),
@@ -158,7 +158,7 @@ public:
     settings_.communicator.require_same(seed, "the seed");
     settings_.communicator.require_same(environments_.size() * settings_.rollout_steps, "the rollout size");
     for (std::size_t n = 0; n < environments_.size(); ++n) {
-      copy_rngs_.push_back(Rng::derive(rank_seed(seed, settings_.communicator), 100 + n));
+      copy_rngs_.push_back(Rng::derive(hoil::rank_seed(seed, std::uint64_t(settings_.communicator.rank())), 100 + n));
       environments_[n].reset(copy_rngs_[n].next());
     }
     step_results_.resize(environments_.size());
@@ -364,10 +364,6 @@ private:
     return s;
   }
 
-  // Rank 0 keeps the seed's own streams; the others derive theirs from it.
-  static std::uint64_t rank_seed(std::uint64_t seed, const parallel::Communicator& communicator) noexcept {
-    return communicator.rank() == 0 ? seed : Rng::derive(seed, 1'000'000 + std::uint64_t(communicator.rank())).next();
-  }
 
   // The optimisers' steps over the run: every rank's samples count towards the run's steps, but
   // an update steps once per minibatch of this rank's own rollout (the ranks average gradients).
