@@ -385,6 +385,13 @@ if(HOIL_BUILD_TESTS)
   # The recorded episodes' mean length and forward speed: (100 + 300) / 2 and (0.5 + 1.5) / 2.
   set_tests_properties(example_plot_sample_std PROPERTIES PASS_REGULAR_EXPRESSION
                        "\\| Swimmer \\| iwre \\| 0.1 \\| 2 \\| 20.0 ± 14.1 \\| .* \\| 200 \\| 1.00 \\|")
+  # A refusal with exit status 2 whose message matches `expect`, made before `out` exists
+  # (refused_without_output.cmake); `args` a ;-list.
+  function(hoil_refused_without_output name program out args expect)
+    add_test(NAME ${name}
+             COMMAND ${CMAKE_COMMAND} -DPROGRAM=$<TARGET_FILE:${program}> -DOUT=${out} "-DARGS=${args}" "-DEXPECT=${expect}"
+                     -P ${CMAKE_CURRENT_SOURCE_DIR}/refused_without_output.cmake)
+  endfunction()
   # A refusal: the message (PASS_REGULAR_EXPRESSION ignores the exit status) and, as NAME_status,
   # a non-zero exit status.
   function(hoil_refusal_test name message)
@@ -485,16 +492,13 @@ if(HOIL_BUILD_TESTS)
                    ${expert_dir}/dagger)
   set_tests_properties(example_dagger_reacher_outputs PROPERTIES FIXTURES_REQUIRED reacher_dagger)
   # A policy of another task's network is refused before the output folder exists.
-  add_test(NAME example_dagger_foreign_policy
-           COMMAND ${CMAKE_COMMAND} -DPROGRAM=$<TARGET_FILE:hoil-dagger> -DOUT=${expert_dir}/dagger_foreign
-                   "-DARGS=--task;Swimmer;--policy;${expert_dir}/policy" "-DEXPECT=saved from another architecture"
-                   -P ${CMAKE_CURRENT_SOURCE_DIR}/refused_without_output.cmake)
+  hoil_refused_without_output(example_dagger_foreign_policy hoil-dagger ${expert_dir}/dagger_foreign
+                              "--task;Swimmer;--policy;${expert_dir}/policy" "saved from another architecture")
   set_tests_properties(example_dagger_foreign_policy PROPERTIES FIXTURES_REQUIRED reacher_expert)
   # So is a run whose labelled pairs would not fit in memory.
-  add_test(NAME example_dagger_too_large
-           COMMAND ${CMAKE_COMMAND} -DPROGRAM=$<TARGET_FILE:hoil-dagger> -DOUT=${expert_dir}/dagger_too_large
-                   "-DARGS=--game;dodge;--iterations;1000000000;--steps-per-iteration;1000000000" "-DEXPECT=would keep .* GB\\); the machine has"
-                   -P ${CMAKE_CURRENT_SOURCE_DIR}/refused_without_output.cmake)
+  hoil_refused_without_output(example_dagger_too_large hoil-dagger ${expert_dir}/dagger_too_large
+                              "--game;dodge;--iterations;1000000000;--steps-per-iteration;1000000000"
+                              "would keep .* GB\\); the machine has")
   hoil_refusal_test(example_dagger_unknown_view "--view: sideways not in"
                     hoil-dagger --task Reacher --policy ${expert_dir}/policy --view sideways --out ${expert_dir}/unused)
   hoil_refusal_test(example_dagger_task_without_policy "hoil-dagger: --task needs --policy"
@@ -588,11 +592,6 @@ if(HOIL_BUILD_TESTS)
   # folders it never puts over a finished run (output_folder.hpp): each refused with exit status
   # 2 and its reason before anything is computed or created.
   set(refused ${CMAKE_CURRENT_BINARY_DIR}/example_refused)
-  function(hoil_refused_without_output name program out args expect)
-    add_test(NAME ${name}
-             COMMAND ${CMAKE_COMMAND} -DPROGRAM=$<TARGET_FILE:${program}> -DOUT=${out} "-DARGS=${args}" "-DEXPECT=${expect}"
-                     -P ${CMAKE_CURRENT_SOURCE_DIR}/refused_without_output.cmake)
-  endfunction()
   set(expert_brief --task Reacher --steps 64)
   hoil_refusal_test(example_cli_negative_seed "--seed: expects a whole number from 0 to 18446744073709551615, got '-1'"
                     hoil-expert ${expert_brief} --seed -1 --out ${refused}/seed)

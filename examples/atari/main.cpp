@@ -315,12 +315,8 @@ int run(int argc, char** argv, const ProcessGroup& group) {
     }
     if (o.algo != "expert" && o.algo != "ppo" && o.algo != "play" &&
         std::ranges::find(AtariAlgorithms::names, std::string_view(o.algo)) == AtariAlgorithms::names.end()) {
-      bool elsewhere = true;  // one of hoil's algorithms that the arcade games do not run (GAMA)
-      try {
-        with_algorithm(o.algo, [](auto) {});
-      } catch (const invalid_argument&) {
-        elsewhere = false;
-      }
+      // One of hoil's algorithms that the arcade games do not run (GAMA), or no algorithm at all.
+      const bool elsewhere = std::ranges::find(algorithm_names, std::string_view(o.algo)) != algorithm_names.end();
       throw invalid_argument(hoil::detail::concat(elsewhere ? "--algo " + o.algo + " is not available on the arcade games"
                                                             : "unknown algorithm '" + o.algo + "'",
                                                   "; hoil-atari runs expert, ppo, iwre, gail, iw, gail-rand, iw-rand, tpil, "

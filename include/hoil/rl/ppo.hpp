@@ -157,8 +157,9 @@ public:
         discounted_returns_(environments_.size(), 0.0) {
     settings_.communicator.require_same(seed, "the seed");
     settings_.communicator.require_same(environments_.size() * settings_.rollout_steps, "the rollout size");
+    const std::uint64_t own_seed = hoil::rank_seed(seed, std::uint64_t(settings_.communicator.rank()));
     for (std::size_t n = 0; n < environments_.size(); ++n) {
-      copy_rngs_.push_back(Rng::derive(hoil::rank_seed(seed, std::uint64_t(settings_.communicator.rank())), 100 + n));
+      copy_rngs_.push_back(Rng::derive(own_seed, 100 + n));
       environments_[n].reset(copy_rngs_[n].next());
     }
     step_results_.resize(environments_.size());
@@ -363,7 +364,6 @@ private:
     }
     return s;
   }
-
 
   // The optimisers' steps over the run: every rank's samples count towards the run's steps, but
   // an update steps once per minibatch of this rank's own rollout (the ranks average gradients).
