@@ -90,6 +90,30 @@ void reach_goal() {
   HOIL_CHECK(!std::ranges::equal(a.policy().parameters(), c.policy().parameters()));
 }
 
+// Before the first step of an update, the policy is the one that acted, so every ratio
+// pi_new / pi_old is 1, although the observation statistics moved during the rollout (most of all
+// in the first one, which starts from none): the update must see the inputs the rollout acted on.
+// One epoch of one minibatch measures the ratios before its only step; later epochs after steps.
+void ratio_starts_at_one() {
+  using Agent = rl::Ppo<test::ReachGoal, nn::Mlp<float, nn::Tanh, 2, 32, 32, 1>, Net, rl::GaussianHead<float, 1>>;
+  rl::PpoSettings one_minibatch = small;
+  one_minibatch.epochs = 1;
+  one_minibatch.minibatch_size = small.rollout_steps * 4;
+  Agent agent(std::vector<test::ReachGoal>(4), one_minibatch, 1, 3 * 512);
+  for (int i = 0; i < 3; ++i) {
+    const rl::PpoIteration report = agent.iterate();
+    std::printf("one minibatch, iteration %d: approx KL %.3g, clip fraction %.3g\n", i + 1, report.approx_kl,
+                report.clip_fraction);
+    HOIL_CHECK_MSG(std::abs(report.approx_kl) < 1e-9 && report.clip_fraction == 0,
+                   "iteration " + std::to_string(i + 1) + ": the ratios before the first step are not 1 (approx KL " +
+                       std::to_string(report.approx_kl) + ", clip fraction " + std::to_string(report.clip_fraction) + ")");
+  }
+  Agent several(std::vector<test::ReachGoal>(4), small, 1, 3 * 512);
+  const rl::PpoIteration report = several.iterate();
+  std::printf("4 epochs of 8 minibatches: approx KL %.3g, clip fraction %.3g\n", report.approx_kl, report.clip_fraction);
+  HOIL_CHECK_MSG(report.approx_kl > 1e-7, "after steps, the policy moved: approx KL " + std::to_string(report.approx_kl));
+}
+
 void corridor() {
   using Agent = rl::Ppo<test::Corridor, nn::Mlp<float, nn::Tanh, 2, 32, 32, 2>, Net, rl::CategoricalHead<float, 2>>;
   Agent agent(std::vector<test::Corridor>(4), {.rollout_steps = 128, .minibatch_size = 64, .epochs = 4, .gamma = 0.95,
@@ -109,6 +133,7 @@ void corridor() {
 int main() {
   return hoil::test::run("ppo_learning_test", [] {
     reach_goal();
+    ratio_starts_at_one();
     corridor();
   });
 }

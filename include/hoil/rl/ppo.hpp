@@ -92,6 +92,11 @@ struct PpoIteration {
   double mean_reward = 0;  // of the rewards PPO trained on (after any reward model), this rank's
   double policy_loss = 0;  // the whole PPO loss, averaged over minibatches
   double gradient_norm = 0;  // before clipping, averaged
+  // Over every sample of every minibatch, measured before its minibatch's step (SB3's
+  // diagnostics): the share whose ratio r = pi_new / pi_old left [1 - clip, 1 + clip], and the
+  // mean of (r - 1) - log r, an estimate of KL(pi_old || pi_new). In the first minibatch r is 1.
+  double clip_fraction = 0;
+  double approx_kl = 0;
   double learning_rate = 0;
 };
 
@@ -168,6 +173,7 @@ public:
     final_observations_.setZero(static_cast<Eigen::Index>(features), static_cast<Eigen::Index>(environments_.size()));
     const auto total = Eigen::Index(settings_.rollout_steps * environments_.size());
     raw_observations_.resize(Eigen::Index(features), total);
+    if (normalizing()) network_inputs_.resize(Eigen::Index(features), total);
     actions_.resize(Eigen::Index(Head::action_rows), total);
     for (auto* v : {&rewards_, &values_, &log_probs_, &truncation_values_, &advantages_, &returns_}) {
       v->assign(std::size_t(total), T(0));
@@ -435,6 +441,7 @@ private:
       require_finite_outputs(v, "value network", t);
       const auto first = Eigen::Index(t * copies);
       raw_observations_.middleCols(first, Eigen::Index(copies)) = step_observations;
+      if (normalizing()) network_inputs_.middleCols(first, Eigen::Index(copies)) = input;
       actions_.middleCols(first, Eigen::Index(copies)) = step_actions;
       // Each copy steps (and, at an episode's end, keeps its final observation and resets from
       // its own stream) on the pool; everything shared is done after, in copy order.
@@ -548,7 +555,11 @@ private:
     const std::size_t m = settings_.minibatch_size;
     std::vector<std::size_t> order(total);
     std::iota(order.begin(), order.end(), std::size_t(0));
-    Matrix<Input> raw(static_cast<Eigen::Index>(features), static_cast<Eigen::Index>(m));
+    // The networks' inputs as the rollout fed them: standardised with the statistics of each
+    // step, not of the rollout's end, so that the ratio of new to old probabilities is 1 before
+    // the first step (as SB3 stores VecNormalize's output).
+    const Matrix<Input>& rollout_inputs = normalizing() ? network_inputs_ : raw_observations_;
+    Matrix<Input> input(static_cast<Eigen::Index>(features), static_cast<Eigen::Index>(m));
     Matrix<T> actions(static_cast<Eigen::Index>(Head::action_rows), static_cast<Eigen::Index>(m));
     Matrix<T> logp, entropies, dout;
     std::vector<T> old_logp(m), advantages(m), returns(m), dlogp(m), dvalue(m), dentropy(m);
@@ -556,13 +567,13 @@ private:
                                      .value_coefficient = settings_.value_coefficient,
                                      .entropy_coefficient = settings_.entropy_coefficient};
     std::size_t minibatches = 0;
-    double loss_sum = 0, norm_sum = 0;
+    double loss_sum = 0, norm_sum = 0, kl_sum = 0, clipped = 0;
     for (std::size_t epoch = 0; epoch < settings_.epochs; ++epoch) {
       for (std::size_t i = total; i > 1; --i) std::swap(order[i - 1], order[rng_.below(i)]);
       for (std::size_t start = 0; start + m <= total; start += m) {
         for (std::size_t k = 0; k < m; ++k) {
           const std::size_t j = order[start + k];
-          raw.col(Eigen::Index(k)) = raw_observations_.col(Eigen::Index(j));
+          input.col(Eigen::Index(k)) = rollout_inputs.col(Eigen::Index(j));
           actions.col(Eigen::Index(k)) = actions_.col(Eigen::Index(j));
           old_logp[k] = log_probs_[j];
           advantages[k] = advantages_[j];
@@ -572,9 +583,13 @@ private:
         policy_.zero_gradients();
         value_.zero_gradients();
         head_.zero_gradients();
-        const Matrix<Input>& input = network_input(raw);
         const Matrix<T>& out = policy_.forward(input);
         head_.log_prob(out, actions, logp);
+        for (std::size_t k = 0; k < m; ++k) {
+          const double log_ratio = double(logp(0, Eigen::Index(k))) - double(old_logp[k]), ratio = std::exp(log_ratio);
+          kl_sum += (ratio - 1) - log_ratio;
+          clipped += std::abs(ratio - 1) > settings_.clip;
+        }
         head_.entropy(out, entropies);
         const Matrix<T>& v = value_.forward(input);
         const T loss = hl::ppo_objective(hl::logits<0>(logp, dlogp, "new log-probabilities"),
@@ -607,6 +622,8 @@ private:
     }
     report.policy_loss = loss_sum / double(minibatches);
     report.gradient_norm = norm_sum / double(minibatches);
+    report.clip_fraction = clipped / double(minibatches * m);
+    report.approx_kl = kl_sum / double(minibatches * m);
   }
 
   // Each rank's minibatch is its own; the mean of their gradients is the gradient of the mean
@@ -651,6 +668,7 @@ private:
   std::vector<double> discounted_returns_;  // per copy, for normalize_rewards
 
   Matrix<Input> raw_observations_;
+  Matrix<Input> network_inputs_;  // the standardised raw_observations_ the rollout acted on
   Matrix<Input> normalized_;
   Matrix<Input> act_observation_;
   Matrix<T> act_action_;
