@@ -92,9 +92,10 @@ struct PpoIteration {
   double mean_reward = 0;  // of the rewards PPO trained on (after any reward model), this rank's
   double policy_loss = 0;  // the whole PPO loss, averaged over minibatches
   double gradient_norm = 0;  // before clipping, averaged
-  // Over every sample of every minibatch, measured before its minibatch's step (SB3's
-  // diagnostics): the share whose ratio r = pi_new / pi_old left [1 - clip, 1 + clip], and the
-  // mean of (r - 1) - log r, an estimate of KL(pi_old || pi_new). In the first minibatch r is 1.
+  // Over every sample of every minibatch of this rank, measured before its minibatch's step
+  // (SB3's diagnostics): the share whose ratio r = pi_new / pi_old left [1 - clip, 1 + clip], and
+  // the mean of (r - 1) - log r, an estimate of KL(pi_old || pi_new). In the first epoch's first
+  // minibatch r is 1, up to rounding.
   double clip_fraction = 0;
   double approx_kl = 0;
   double learning_rate = 0;
