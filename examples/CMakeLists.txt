@@ -374,7 +374,7 @@ if(HOIL_BUILD_TESTS)
   add_test(NAME example_plot COMMAND ${HOIL_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/sweep/hoil_plot.py --results ${sweep_dir}
                                      --tsne-points 40)
   set_tests_properties(example_plot PROPERTIES FIXTURES_REQUIRED sweep_resumed FIXTURES_SETUP sweep_plotted
-                       PASS_REGULAR_EXPRESSION "\\| Reacher \\| gail \\| 0.1 \\| 1 \\|.*wrote .*table.md and 4 PNG files: curves-Reacher-budget-0.1.png, hon-Reacher-gail-budget-0.1.png, hon-Reacher-iwre-budget-0.1.png, tsne-Reacher.png")
+                       PASS_REGULAR_EXPRESSION "\\| Reacher \\| gail \\| 0.1 \\| 1 \\|.*wrote .*table.md and 5 PNG files: curves-Reacher-budget-0.1.png, hon-Reacher-gail-budget-0.1.png, hon-Reacher-iwre-budget-0.1.png, ppo-Reacher-budget-0.1.png, tsne-Reacher.png")
   add_test(NAME example_plot_png COMMAND ${CMAKE_COMMAND} -E md5sum ${sweep_dir}/plots/curves-Reacher-budget-0.1.png
                                                                     ${sweep_dir}/plots/tsne-Reacher.png ${sweep_dir}/plots/tsne-Reacher.csv)
   set_tests_properties(example_plot_png PROPERTIES FIXTURES_REQUIRED sweep_plotted)
@@ -468,7 +468,7 @@ if(HOIL_BUILD_TESTS)
                        PASS_REGULAR_EXPRESSION "2 of 2 cells finished; wrote .*results.csv")
   add_test(NAME example_plot_arcade COMMAND ${HOIL_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/sweep/hoil_plot.py --results ${sweep_arcade_dir})
   set_tests_properties(example_plot_arcade PROPERTIES FIXTURES_REQUIRED sweep_arcade_done
-                       PASS_REGULAR_EXPRESSION "\\| dodge \\| iwre \\| 0.1 \\| 1 \\|.*wrote .*table.md and 2 PNG files: curves-dodge-budget-0.1.png, hon-dodge-iwre-budget-0.1.png")
+                       PASS_REGULAR_EXPRESSION "\\| dodge \\| iwre \\| 0.1 \\| 1 \\|.*wrote .*table.md and 3 PNG files: curves-dodge-budget-0.1.png, hon-dodge-iwre-budget-0.1.png, ppo-dodge-budget-0.1.png")
   # The figure of a game that hoil-atari --algo play traced (example_atari_play_iwre's).
   set(trace ${HOIL_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/sweep/hoil_trace.py)
   add_test(NAME example_trace COMMAND ${trace} ${atari_dir}/play_iwre --bytes 0,1 --names runner_x,lives_left

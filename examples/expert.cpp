@@ -5,7 +5,8 @@
 // writes DIR/policy (network, action head and observation normaliser: the best evaluated policy
 // of the run, the one to take demonstrations from; PPO's return on Hopper swings by 1000s between
 // evaluations), DIR/policy_final (the policy at the end), DIR/metrics.csv (env_steps,
-// wall_seconds, eval_return_mean, eval_return_std, train_return_mean) and DIR/summary.json with
+// wall_seconds, eval_return_mean, eval_return_std, train_return_mean, approx_kl,
+// clip_fraction) and DIR/summary.json with
 // both, and prints progress while it runs. Evaluation is deterministic (the Gaussian's mean)
 // over --eval-episodes episodes with fixed seeds. DIR/checkpoint is written every
 // --checkpoint-every steps and on SIGINT/SIGTERM; `--resume DIR` with the same options continues

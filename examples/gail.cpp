@@ -7,7 +7,7 @@
 // learner's own view (the homogeneous setting, an upper reference for HOIL). The policy never
 // sees the environment's reward; the evaluation reports it. Writes DIR/policy (the best evaluated
 // policy), DIR/metrics.csv (env_steps, wall_seconds, eval_return_mean, eval_return_std,
-// mean_reward) and DIR/summary.json; DIR/checkpoint every --checkpoint-every steps and on
+// mean_reward, approx_kl, clip_fraction) and DIR/summary.json; DIR/checkpoint every --checkpoint-every steps and on
 // SIGINT/SIGTERM, from which `--resume DIR` (with the same options) continues bit for bit. Under
 // an MPI launcher (`mpirun -np N hoil-gail ...`) the N processes train one policy and one D on N
 // times the samples per update (examples/process_group.hpp); --steps counts all of them.

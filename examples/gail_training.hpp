@@ -60,6 +60,7 @@ TrainingResult train_gail(const GailRun& o, const Matrix<float>& positives) {
   auto& agent = learner.agent();
   ensure_folder(o.out, "--out");
   double mean_reward = std::nan("");
+  rl::PpoIteration last;  // approx_kl and clip_fraction of the iteration before each row
   const Evaluations evaluations{.every = o.eval_every, .episodes = o.eval_episodes, .seed = evaluation_seed(o.seed)};
   nlohmann::json run_settings = {{"task", Task::name},
                                  {"view", o.view},
@@ -74,15 +75,19 @@ TrainingResult train_gail(const GailRun& o, const Matrix<float>& positives) {
   run_settings["ppo"].erase("threads");
   if (o.communicator.size() > 1) run_settings["ranks"] = o.communicator.size();  // absent: one process
   const TrainingLoop loop{.env_steps = [&] { return agent.env_steps(); },
-                          .iterate = [&] { mean_reward = learner.iterate().mean_reward; },
+                          .iterate =
+                              [&] {
+                                last = learner.iterate();
+                                mean_reward = last.mean_reward;
+                              },
                           .evaluate = [&] { return agent.evaluate(Env{}, evaluations.episodes, evaluations.seed); },
                           .save_best = [&] { if (o.keep_best) agent.save_policy(o.out / "policy"); },
-                          .extra = [&] { return csv_number(mean_reward); },
+                          .extra = [&] { return csv_number(mean_reward) + ',' + ppo_update_columns(last); },
                           .checkpoints = part_checkpoints(learner, "gail/", mean_reward, "mean_reward",
                                                           o.out / "checkpoint", o.checkpoint.every,
                                                           o.checkpoint.resume, run_settings),
                           .ranks = o.communicator};
-  const TrainingResult r = loop.run(o.steps, evaluations, o.out / "metrics.csv", "env_steps,wall_seconds,eval_return_mean,eval_return_std,mean_reward\n");
+  const TrainingResult r = loop.run(o.steps, evaluations, o.out / "metrics.csv", "env_steps,wall_seconds,eval_return_mean,eval_return_std,mean_reward,approx_kl,clip_fraction\n");
   if (!o.keep_best) agent.save_policy(o.out / "policy");
   const nlohmann::json summary = {{"task", Task::name},
                                   {"learner", "gail"},

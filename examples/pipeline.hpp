@@ -77,9 +77,15 @@ data::Dataset record_episodes(Act&& act, std::size_t episodes, std::uint64_t see
   return dataset;
 }
 
+// PPO's diagnostics of one iteration as two metrics.csv columns: approx_kl,clip_fraction.
+inline std::string ppo_update_columns(const rl::PpoIteration& it) {
+  return csv_number(it.approx_kl) + ',' + csv_number(it.clip_fraction);
+}
+
 // PPO trained with periodic deterministic evaluations (`evaluate()`: each episode's return), as
 // hoil-expert and hoil-atari's PPO-RAM train: DIR/metrics.csv (env_steps, wall_seconds,
-// eval_return_mean, eval_return_std, train_return_mean), DIR/policy (the best evaluated),
+// eval_return_mean, eval_return_std, train_return_mean, then the approx_kl and clip_fraction of
+// the iteration before the row, empty in the first), DIR/policy (the best evaluated),
 // DIR/policy_final, and DIR/checkpoint (the agent's whole state; `settings` describe the run).
 template <typename Agent, typename Evaluate>
 TrainingResult train_ppo(Agent& agent, std::uint64_t steps, const Evaluations& evaluations, Evaluate&& evaluate,
@@ -87,21 +93,22 @@ TrainingResult train_ppo(Agent& agent, std::uint64_t steps, const Evaluations& e
                          const nlohmann::json& settings) {
   ensure_folder(out, "--out");
   double train_return = std::nan("");
+  rl::PpoIteration last;
   const TrainingLoop loop{.env_steps = [&] { return agent.env_steps(); },
                           .iterate =
                               [&] {
-                                const rl::PpoIteration it = agent.iterate();
-                                if (it.episodes_finished > 0) train_return = it.episode_return_mean;
+                                last = agent.iterate();
+                                if (last.episodes_finished > 0) train_return = last.episode_return_mean;
                               },
                           .evaluate = evaluate,
                           .save_best = [&] { agent.save_policy(out / "policy"); },
-                          .extra = [&] { return csv_number(train_return); },
+                          .extra = [&] { return csv_number(train_return) + ',' + ppo_update_columns(last); },
                           .checkpoints = part_checkpoints(agent, "agent/", train_return, "train_return_mean",
                                                           out / "checkpoint", checkpoint.every, checkpoint.resume,
                                                           settings),
                           .ranks = agent.settings().communicator};
   const TrainingResult r =
-      loop.run(steps, evaluations, out / "metrics.csv", "env_steps,wall_seconds,eval_return_mean,eval_return_std,train_return_mean\n");
+      loop.run(steps, evaluations, out / "metrics.csv", "env_steps,wall_seconds,eval_return_mean,eval_return_std,train_return_mean,approx_kl,clip_fraction\n");
   agent.save_policy(out / "policy_final");
   std::filesystem::remove(out / "checkpoint");  // the run is complete: nothing left to resume
   return r;
@@ -150,20 +157,22 @@ inline nlohmann::json comparison_summary(std::string_view task, std::string_view
 // The metrics.csv of a HOIL learner: the TrainingLoop's columns, then the queries so far and
 // the H/O/N figures of the rollout before the row (accuracy and ratio of each region; empty
 // before the first rollout, and for learners without D1 and g1). The figures are computed for
-// the row (LearnerSettings::diagnostics_every 0), not every iteration; TrainingLoop writes a
-// resumed run's rows after an iteration, so a checkpoint need not keep them.
+// the row (LearnerSettings::diagnostics_every 0), not every iteration; then PPO's approx_kl and
+// clip_fraction in the update of the iteration before the row (`last`; empty before the first
+// iteration, and for learners that run no PPO update). TrainingLoop writes a resumed run's rows
+// after an iteration, so a checkpoint need not keep any of them.
 inline constexpr const char* learner_metrics_header =
     "env_steps,wall_seconds,eval_return_mean,eval_return_std,queries,accuracy_H,accuracy_O,accuracy_N,ratio_H,"
-    "ratio_O,ratio_N\n";
+    "ratio_O,ratio_N,approx_kl,clip_fraction\n";
 
 template <typename L>
-std::string learner_metrics_columns(L& learner) {
+std::string learner_metrics_columns(L& learner, const rl::PpoIteration& last) {
   std::optional<process::RegionFigures> regions;
   if constexpr (requires { learner.last_rollout_regions(); }) regions = learner.last_rollout_regions();
   std::string row = std::to_string(learner.queries());
   for (std::size_t k = 0; k < 3; ++k) row += ',' + csv_number(regions ? regions->accuracy[k] : std::nan(""));
   for (std::size_t k = 0; k < 3; ++k) row += ',' + csv_number(regions ? regions->ratio[k] : std::nan(""));
-  return row;
+  return row + ',' + ppo_update_columns(last);
 }
 
 // The checkpoints of a HOIL learner's run: the learner's state.

@@ -348,11 +348,12 @@ int run_hoil(const Task& task, const AtariOptions& o) {
                 task.name().c_str(), static_cast<unsigned long long>(o.steps),
                 static_cast<unsigned long long>(o.seed), o.budget);
     std::fflush(stdout);
+    rl::PpoIteration last;  // PPO's diagnostics of the iteration before each metrics row
     const TrainingLoop loop{.env_steps = [&] { return learner.env_steps(); },
-                            .iterate = [&] { learner.iterate(); },
+                            .iterate = [&] { last = learner.iterate().ppo; },
                             .evaluate = [&] { return learner.evaluate(task.whole_games(), evaluations.episodes, evaluations.seed); },
                             .save_best = [&] { learner.save_policy(o.out / "policy"); },
-                            .extra = [&] { return learner_metrics_columns(learner); },
+                            .extra = [&] { return learner_metrics_columns(learner, last); },
                             .checkpoints = learner_checkpoints(learner, o.out, o.checkpoint, run_settings),
                             .ranks = settings.ppo.communicator};
     const TrainingResult r = loop.run(o.steps, evaluations, o.out / "metrics.csv", learner_metrics_header, [&] { return learner.finished(); });

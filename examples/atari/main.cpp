@@ -18,12 +18,13 @@
 // --algo ppo trains PPO on the RAM with the game's reward (the paper's PPO-RAM), evaluating the
 // deterministic policy on whole games every --eval-every steps with progress on stdout:
 // DIR/metrics.csv (env_steps, wall_seconds, eval_return_mean, eval_return_std,
-// train_return_mean; training returns are per life), DIR/policy (best evaluated), DIR/policy_final
+// train_return_mean, approx_kl, clip_fraction; training returns are per life), DIR/policy (best evaluated), DIR/policy_final
 // and DIR/summary.json, which also holds the scripted expert's score on the same games.
 // --algo iwre, gail, iw, gail-rand, iw-rand, tpil, bc or lbc runs the HOIL process (hoil_run.hpp):
 // demonstrations of the scripted expert on the screen, pi_1's initial data on both views, D1 and
 // g1 (or TPIL's encoder, or LBC's teacher) on the screens (Nature CNN), pi_2 on the RAM;
-// DIR/metrics.csv (env_steps, wall_seconds, eval_return_mean, eval_return_std, queries),
+// DIR/metrics.csv (env_steps, wall_seconds, eval_return_mean, eval_return_std, queries, the
+// H/O/N figures, approx_kl, clip_fraction),
 // DIR/policy, DIR/policy_final, DIR/summary.json. GAMA is not offered, as in the paper.
 // With --rom (rom_task.hpp) the game is the ROM through ALE with its 18 actions, and the expert is
 // the RAM policy of a --algo ppo run on that ROM, given as --expert; --algo ppo needs none.

@@ -4,8 +4,8 @@
 //
 // prepares (or reuses, from --work) the expert, the demonstrations, pi_1 and the initial data,
 // then trains pi_2 on O_L with the chosen algorithm, printing progress, and writes
-// DIR/metrics.csv (env_steps, wall_seconds, eval_return_mean, eval_return_std, queries and the
-// H/O/N figures), DIR/summary.json and DIR/policy. Names, the budget and the work folder are
+// DIR/metrics.csv (env_steps, wall_seconds, eval_return_mean, eval_return_std, queries, the
+// H/O/N figures, and PPO's approx_kl and clip_fraction), DIR/summary.json and DIR/policy. Names, the budget and the work folder are
 // checked before anything trains. DIR/checkpoint is written every --checkpoint-every steps and
 // on SIGINT/SIGTERM, and `--resume DIR` with the same options continues pi_2's run bit for bit;
 // an interrupted expert or pi_1 training in the work folder continues from its own checkpoint

@@ -141,12 +141,13 @@ int run_learner(const MujocoOptions& o, const Prepared& prepared) {
   ensure_folder(o.out, "--out");
   const Evaluations evaluations{.every = o.eval_every, .episodes = o.eval_episodes, .seed = 2'000'000};
   const nlohmann::json run_settings = run_settings_json<Task, Algorithm>(o, settings);
+  rl::PpoIteration last;  // PPO's diagnostics of the iteration before each metrics row
   const TrainingLoop loop{
       .env_steps = [&] { return learner.env_steps(); },
-      .iterate = [&] { learner.iterate(); },
+      .iterate = [&] { last = learner.iterate().ppo; },
       .evaluate = [&] { return learner.evaluate(Env{}, evaluations.episodes, evaluations.seed); },
       .save_best = {},
-      .extra = [&] { return learner_metrics_columns(learner); },
+      .extra = [&] { return learner_metrics_columns(learner, last); },
       .checkpoints = learner_checkpoints(learner, o.out, o.checkpoint, run_settings),
       .ranks = settings.ppo.communicator};
   const TrainingResult r = loop.run(o.steps, evaluations, o.out / "metrics.csv", learner_metrics_header, [&] { return learner.finished(); });

@@ -11,6 +11,9 @@ run), both written by hoil_sweep.py, and writes PNG files into --out:
                             sweep has more than one budget (appendix, budget figure);
   hon-TASK-ALGO.png         Accuracy_H/O/N and Ratio_H/O/N against env steps, mean over seeds, for
                             the algorithms that log them (appendix, H/O/N figure);
+  ppo-TASK-budget-B.png     PPO's approx_kl and clip_fraction in the update before each evaluation
+                            against env steps, mean over seeds, for the algorithms whose pi_2 PPO
+                            updates (how far each update moved the policy);
   tsne-TASK.png             a t-SNE of the O_E view of the demonstrations against pi_1's initial
                             data and against each algorithm's final pi_2 (paper figures 5 and 6;
                             hoil_tsne.py), from the task's work folder and each algorithm's first
@@ -38,6 +41,7 @@ RESULT_COLUMNS = ["task", "algo", "budget", "seed", "final_return_mean", "final_
 EPISODE_COLUMNS = ["occupancy_length_mean", "occupancy_forward_speed_mean"]
 CURVE_COLUMNS = ["task", "algo", "budget", "seed", "env_steps", "eval_return_mean"]
 HON = ["H", "O", "N"]
+PPO_DIAGNOSTICS = ["approx_kl", "clip_fraction"]
 
 
 class InputError(Exception):
@@ -210,6 +214,27 @@ def plot_hon(plt, np, curves, out):
     return written
 
 
+def plot_ppo(plt, np, curves, out):
+    written = []
+    for task, budget in sorted({(c["task"], c["budget"]) for c in curves}):
+        algos = sorted({c["algo"] for c in curves if c["task"] == task and c["budget"] == budget})
+        drawn = {algo: [seed_curves(curves, task, budget, algo, column) for column in PPO_DIAGNOSTICS] for algo in algos}
+        drawn = {algo: per_column for algo, per_column in drawn.items() if any(per_column)}
+        if not drawn:
+            continue
+        fig, axes = plt.subplots(1, 2, figsize=(10, 4))
+        for k, (ax, title) in enumerate(zip(axes, ["approx. KL(π_old ‖ π_new)", "share of samples clipped"])):
+            for colour, (algo, per_column) in enumerate(drawn.items()):
+                per_seed = per_column[k]
+                if per_seed:
+                    grid, mean, _ = band(np, per_seed)
+                    ax.plot(grid, mean, label=algo, color=f"C{colour % 10}")
+            ax.set(title=f"{task}, budget {budget:g}: PPO's {title}", xlabel="π2's environment steps")
+            ax.legend(fontsize=8)
+        save(plt, fig, out / f"ppo-{task}-budget-{budget:g}.png", written)
+    return written
+
+
 def plot_tsne(root, results, out, points):
     """tsne-TASK.png for each task whose work folder holds both datasets and whose cells wrote
     occupancy.h5: one panel per algorithm, its first cell by (budget, seed)."""
@@ -247,7 +272,8 @@ def main():
                              ["budget"])
         curves = read_table(a.results / "curves.csv", CURVE_COLUMNS,
                             ["budget", "env_steps", "eval_return_mean"] +
-                            [f"{k}_{r}" for k in ("accuracy", "ratio") for r in HON], ["budget", "env_steps"])
+                            [f"{k}_{r}" for k in ("accuracy", "ratio") for r in HON] + PPO_DIAGNOSTICS,
+                            ["budget", "env_steps"])
     except InputError as e:
         print(f"hoil-plot: {e}", file=sys.stderr)
         return 2
@@ -259,7 +285,8 @@ def main():
     text = table(results)
     (out / "table.md").write_text(text)
     print(text, end="")
-    written = plot_curves(plt, np, results, curves, out) + plot_budgets(plt, results, out) + plot_hon(plt, np, curves, out)
+    written = (plot_curves(plt, np, results, curves, out) + plot_budgets(plt, results, out) +
+               plot_hon(plt, np, curves, out) + plot_ppo(plt, np, curves, out))
     if a.tsne_points > 0:
         try:
             written += plot_tsne(a.results, results, out, a.tsne_points)

@@ -38,6 +38,15 @@ void runs(const process::HoilData& data) {
   for (int i = 0; i < 6 && !learner.finished(); ++i) {
     const process::LearnerIteration it = learner.iterate();
     HOIL_CHECK_MSG(std::isfinite(it.ppo.mean_reward), what + ": non-finite mean reward");
+    // PPO's diagnostics are measured where PPO updates pi_2, and left NaN (metrics.csv: empty)
+    // where it does not.
+    const bool updates_with_ppo = Algorithm::name != "bc" && Algorithm::name != "lbc" && Algorithm::name != "gama";
+    const bool diagnosed = std::isfinite(it.ppo.approx_kl) && it.ppo.approx_kl >= -1e-9 &&
+                           it.ppo.clip_fraction >= 0 && it.ppo.clip_fraction <= 1;
+    const bool left_nan = std::isnan(it.ppo.approx_kl) && std::isnan(it.ppo.clip_fraction);
+    HOIL_CHECK_MSG(updates_with_ppo ? diagnosed : left_nan,
+                   what + ": approx KL " + std::to_string(it.ppo.approx_kl) + ", clip fraction " +
+                       std::to_string(it.ppo.clip_fraction) + (updates_with_ppo ? ", expected finite" : ", expected NaN"));
     HOIL_CHECK_MSG(double(it.queries) <= 0.5 * double(learner.env_steps()) || Algorithm::name == "lbc",
                    what + ": " + std::to_string(it.queries) + " queries exceed the budget");
     if (it.regions) {

@@ -95,9 +95,10 @@ struct PpoIteration {
   // Over every sample of every minibatch of this rank, measured before its minibatch's step
   // (SB3's diagnostics): the share whose ratio r = pi_new / pi_old left [1 - clip, 1 + clip], and
   // the mean of (r - 1) - log r, an estimate of KL(pi_old || pi_new). In the first epoch's first
-  // minibatch r is 1, up to rounding.
-  double clip_fraction = 0;
-  double approx_kl = 0;
+  // minibatch r is 1, up to rounding. NaN in the reports of learners that run no PPO update
+  // (BC, LBC, GAMA).
+  double clip_fraction = std::nan("");
+  double approx_kl = std::nan("");
   double learning_rate = 0;
 };
 
