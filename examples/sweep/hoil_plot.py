@@ -222,8 +222,8 @@ def plot_ppo(plt, np, curves, out):
         drawn = {algo: per_column for algo, per_column in drawn.items() if any(per_column)}
         if not drawn:
             continue
-        fig, axes = plt.subplots(1, 2, figsize=(10, 4))
-        for k, (ax, title) in enumerate(zip(axes, ["approx. KL(π_old ‖ π_new)", "share of samples clipped"])):
+        fig, axes = plt.subplots(1, 2, figsize=(11, 4))
+        for k, (ax, title) in enumerate(zip(axes, ["approx. KL(π_old ‖ π_new)", "samples clipped"])):
             for colour, (algo, per_column) in enumerate(drawn.items()):
                 per_seed = per_column[k]
                 if per_seed:
