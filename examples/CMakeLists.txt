@@ -385,6 +385,12 @@ if(HOIL_BUILD_TESTS)
   # The recorded episodes' mean length and forward speed: (100 + 300) / 2 and (0.5 + 1.5) / 2.
   set_tests_properties(example_plot_sample_std PROPERTIES PASS_REGULAR_EXPRESSION
                        "\\| Swimmer \\| iwre \\| 0.1 \\| 2 \\| 20.0 ± 14.1 \\| .* \\| 200 \\| 1.00 \\|")
+  # The wall time is the median over seeds (20 s of 10, 20 and 90; their mean is 40), as the README's tables give it.
+  add_test(NAME example_plot_median_wall
+           COMMAND ${HOIL_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/sweep/hoil_plot.py --results ${PROJECT_SOURCE_DIR}/tests/sweep/three_seeds
+                   --out ${CMAKE_CURRENT_BINARY_DIR}/three_seeds_plots --tsne-points 0)
+  set_tests_properties(example_plot_median_wall PROPERTIES PASS_REGULAR_EXPRESSION
+                       "median wall s \\|.*\\| Swimmer \\| iwre \\| 0.1 \\| 3 \\| 20.0 ± 10.0 \\| 20.0 \\| 0.070 \\| 20 \\|")
   # A refusal with exit status 2 whose message matches `expect`, made before `out` exists
   # (refused_without_output.cmake); `args` a ;-list.
   function(hoil_refused_without_output name program out args expect)

@@ -20,14 +20,16 @@ run), both written by hoil_sweep.py, and writes PNG files into --out:
                             finished cell (lowest budget, lowest seed) that wrote occupancy.h5;
                             --tsne-points 0 leaves it out.
 It prints the results as a Markdown table (final return mean +- sample std over seeds, share of the
-expert's return, query ratio, wall time, and where results.csv has them, hoil-mujoco's mean length
-and forward speed of the final pi_2's recorded episodes) and writes it to OUT/table.md. A missing or malformed
+expert's return, query ratio, median wall time over seeds, and where results.csv has them,
+hoil-mujoco's mean length and forward speed of the final pi_2's recorded episodes) and writes it
+to OUT/table.md. A missing or malformed
 CSV file stops it with a message naming the file, the line and the column (exit status 2).
 Needs Debian's python3-matplotlib and python3-numpy (/usr/bin/python3), and python3-h5py for the t-SNE.
 """
 import argparse
 import csv
 import math
+import statistics
 import sys
 from collections import defaultdict
 from pathlib import Path
@@ -105,7 +107,7 @@ def table(results):
         groups[(r["task"], r["algo"], r["budget"])].append(r)
     # On Hopper and Walker2d, which pay for staying up, the speed tells standing from moving.
     speeds = any(not math.isnan(r.get("occupancy_forward_speed_mean", math.nan)) for r in results)
-    lines = ["| task | algo | budget | seeds | final return (mean ± sample std) | % expert | query ratio | wall s |" +
+    lines = ["| task | algo | budget | seeds | final return (mean ± sample std) | % expert | query ratio | median wall s |" +
              (" episode length | forward m/s |" if speeds else ""),
              "|---|---|---|---|---|---|---|---|" + ("---|---|" if speeds else "")]
     for (task, algo, budget), rows in sorted(groups.items()):
@@ -115,7 +117,7 @@ def table(results):
         # A share of the expert's return means something only where returns are positive (not Reacher).
         share = f"{100 * final / expert:.1f}" if expert > 0 and final >= 0 else "n/a"
         ratio, _ = mean_std([r["query_ratio"] for r in rows])
-        wall, _ = mean_std([r["wall_seconds"] for r in rows])
+        wall = statistics.median(r["wall_seconds"] for r in rows)
         line = f"| {task} | {algo} | {budget:g} | {len(rows)} | {mean_pm_std(finals)} | {share} | {ratio:.3f} | {wall:.0f} |"
         if speeds:
             length, _ = mean_std([r.get("occupancy_length_mean", math.nan) for r in rows])
