@@ -178,11 +178,17 @@ if(HOIL_BUILD_TESTS)
            COMMAND hoil-atari --game dodge --algo play --policy ${atari_dir}/iwre/summary.json --out ${atari_dir}/unused)
   set_tests_properties(example_atari_play_not_a_policy PROPERTIES FIXTURES_REQUIRED atari_iwre
                        PASS_REGULAR_EXPRESSION "summary.json': not a hoil archive")
-  # dodge's pi_2 has 3 actions, climb's has 6: refused before any game is played.
+  # A policy of another game is refused before any game is played, by the game the file names:
+  # climb's pi_2 has 6 actions where dodge's has 3 (the networks' signatures differ too), bricks'
+  # has dodge's shape (3 actions, the RAM).
   add_test(NAME example_atari_play_other_game
            COMMAND hoil-atari --game climb --algo play --policy ${atari_dir}/iwre/policy_final --out ${atari_dir}/play_other_game)
   set_tests_properties(example_atari_play_other_game PROPERTIES FIXTURES_REQUIRED atari_iwre
-                       PASS_REGULAR_EXPRESSION "policy_final.: field .policy/signature. was saved from another architecture")
+                       PASS_REGULAR_EXPRESSION "policy_final.: field .environment. is .dodge \\(revision 2\\), O_L.: a policy for another environment than .climb \\(revision 1\\), O_L.")
+  add_test(NAME example_atari_play_same_shape_game
+           COMMAND hoil-atari --game bricks --algo play --policy ${atari_dir}/iwre/policy_final --out ${atari_dir}/play_same_shape_game)
+  set_tests_properties(example_atari_play_same_shape_game PROPERTIES FIXTURES_REQUIRED atari_iwre
+                       PASS_REGULAR_EXPRESSION "policy_final.: field .environment. is .dodge \\(revision 2\\), O_L.: a policy for another environment than .bricks \\(revision 1\\), O_L.")
   add_test(NAME example_atari_bad_epsilon COMMAND hoil-atari --game climb --algo iwre --pi1-epsilon 1.5 --out ${atari_dir}/unused)
   set_tests_properties(example_atari_bad_epsilon PROPERTIES PASS_REGULAR_EXPRESSION "--pi1-epsilon 1.5 is outside \\[0, 1\\]")
   # Data that would not fit in --data-memory end the run with a message, not an out-of-memory kill.
@@ -497,9 +503,10 @@ if(HOIL_BUILD_TESTS)
            COMMAND /usr/bin/python3 -c "import csv, json, sys; s = json.load(open(sys.argv[1] + '/summary.json')); rows = list(csv.DictReader(open(sys.argv[1] + '/metrics.csv'))); print('expert', s['expert_return_mean'], 'student', [float(r['eval_return_mean']) for r in rows]); sys.exit(0 if len(rows) == 5 and [int(r['pairs']) for r in rows] == [2000 * (k + 1) for k in range(5)] and s['pairs'] == 10000 and s['view_size'] == 11 and abs(s['final_return_mean'] - float(rows[-1]['eval_return_mean'])) < 0.01 and s['final_return_mean'] >= s['expert_return_mean'] - 3 else 1)"
                    ${expert_dir}/dagger)
   set_tests_properties(example_dagger_reacher_outputs PROPERTIES FIXTURES_REQUIRED reacher_dagger)
-  # A policy of another task's network is refused before the output folder exists.
+  # A policy of another task is refused before the output folder exists.
   hoil_refused_without_output(example_dagger_foreign_policy hoil-dagger ${expert_dir}/dagger_foreign
-                              "--task;Swimmer;--policy;${expert_dir}/policy" "saved from another architecture")
+                              "--task;Swimmer;--policy;${expert_dir}/policy"
+                              "field 'environment' is 'Reacher, full observation': a policy for another environment than 'Swimmer, full observation'")
   set_tests_properties(example_dagger_foreign_policy PROPERTIES FIXTURES_REQUIRED reacher_expert)
   # So is a run whose labelled pairs would not fit in memory.
   hoil_refused_without_output(example_dagger_too_large hoil-dagger ${expert_dir}/dagger_too_large

@@ -52,8 +52,8 @@ public:
   };
 
   // Loads the ROM (refused with a file_error naming it unless ALE accepts it) and, when given,
-  // the expert's policy file (refused unless it is a RAM policy of 18 actions). That the policy
-  // was trained on this ROM is not checked: the file does not say.
+  // the expert's policy file (refused unless it is a RAM policy of 18 actions, and, when the file
+  // names its ROM by MD5 as policy files do since they name their environment, of this ROM).
   RomTask(std::filesystem::path rom, const std::filesystem::path& expert_policy)
       : rom_(std::move(rom)), console_(rom_), expert_file_(expert_policy) {
     if (expert_policy.empty()) return;

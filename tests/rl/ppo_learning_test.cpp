@@ -1,10 +1,13 @@
 // PPO clearly beats a random policy within seconds: a continuous reaching task (Gaussian head)
-// and a discrete corridor (categorical head); the saved policy acts the same after a reload;
-// same seed, same training.
+// and a discrete corridor (categorical head); the saved policy acts the same after a reload, and
+// is refused by an agent of another environment; same seed, same training.
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
 #include <numeric>
+#include <string>
+#include <utility>
+#include <vector>
 
 #include "check.hpp"
 #include "hoil/nn/mlp.hpp"
@@ -114,6 +117,56 @@ void ratio_starts_at_one() {
   HOIL_CHECK_MSG(report.approx_kl > 1e-7, "after steps, the policy moved: approx KL " + std::to_string(report.approx_kl));
 }
 
+// ReachGoal under a name (an IdentifiedEnvironment), for the policy file's record of it.
+class NamedReachGoal : public test::ReachGoal {
+public:
+  explicit NamedReachGoal(std::string name) : name_(std::move(name)) {}
+  [[nodiscard]] const std::string& identity() const { return name_; }
+
+private:
+  std::string name_;
+};
+static_assert(IdentifiedEnvironment<NamedReachGoal> && !IdentifiedEnvironment<test::ReachGoal>);
+
+// A policy file names the environment it was saved from. Loaded into an agent of an environment
+// of another name, though of the same shape, it is refused and the agent keeps its policy; into
+// one of the same name it loads; a file of an unnamed environment loads anywhere.
+void policy_file_names_its_environment() {
+  using Agent = rl::Ppo<NamedReachGoal, nn::Mlp<float, nn::Tanh, 2, 32, 32, 1>, Net, rl::GaussianHead<float, 1>>;
+  const auto agent_in = [](const char* name, std::uint64_t seed) {
+    return Agent(std::vector<NamedReachGoal>(1, NamedReachGoal(name)), small, seed, 512);
+  };
+  const auto file = std::filesystem::temp_directory_path() / "hoil_ppo_test_named_policy.hoil";
+  Agent saved = agent_in("goal on a line", 1);
+  saved.iterate();
+  saved.save_policy(file);
+
+  Agent same = agent_in("goal on a line", 2);
+  same.load_policy(file);
+  HOIL_CHECK(std::ranges::equal(same.policy().parameters(), saved.policy().parameters()));
+
+  Agent other = agent_in("goal on a circle", 3);
+  const std::vector<float> before(other.policy().parameters().begin(), other.policy().parameters().end());
+  std::string refusal;
+  try {
+    other.load_policy(file);
+  } catch (const file_error& e) {
+    refusal = e.what();
+  }
+  std::printf("another environment's policy: %s\n", refusal.c_str());
+  HOIL_CHECK_MSG(refusal.find("field 'environment' is 'goal on a line': a policy for another environment than "
+                              "'goal on a circle'") != std::string::npos,
+                 "the policy of another environment was not refused as such: '" + refusal + "'");
+  HOIL_CHECK(std::ranges::equal(other.policy().parameters(), before));
+
+  using Unnamed = rl::Ppo<test::ReachGoal, nn::Mlp<float, nn::Tanh, 2, 32, 32, 1>, Net, rl::GaussianHead<float, 1>>;
+  Unnamed unnamed(std::vector<test::ReachGoal>(1), small, 4, 512);
+  unnamed.save_policy(file);
+  other.load_policy(file);
+  HOIL_CHECK(std::ranges::equal(other.policy().parameters(), unnamed.policy().parameters()));
+  std::filesystem::remove(file);
+}
+
 void corridor() {
   using Agent = rl::Ppo<test::Corridor, nn::Mlp<float, nn::Tanh, 2, 32, 32, 2>, Net, rl::CategoricalHead<float, 2>>;
   Agent agent(std::vector<test::Corridor>(4), {.rollout_steps = 128, .minibatch_size = 64, .epochs = 4, .gamma = 0.95,
@@ -134,6 +187,7 @@ int main() {
   return hoil::test::run("ppo_learning_test", [] {
     reach_goal();
     ratio_starts_at_one();
+    policy_file_names_its_environment();
     corridor();
   });
 }

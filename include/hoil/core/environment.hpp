@@ -4,6 +4,7 @@
 
 #include <concepts>
 #include <cstdint>
+#include <string>
 
 #include "hoil/core/observation_space.hpp"
 
@@ -63,6 +64,15 @@ concept SingleViewEnvironment = requires {
       { env.step(action) } -> std::convertible_to<StepResult>;
       { cenv.observation() } -> std::convertible_to<typename E::observation_space::value_type>;
     };
+
+// An environment that names what it is: the task or game and its revision, and for a view the
+// side it shows ("hopper, O_L"). A policy file records it, and loading the file into an
+// environment of another identity is refused, though the shapes would fit (bricks and dodge both
+// have 3 actions and a 128-byte RAM). Optional: environments without it are not checked.
+template <typename E>
+concept IdentifiedEnvironment = requires(const E& env) {
+  { env.identity() } -> std::convertible_to<std::string>;
+};
 
 template <typename E>
 consteval bool check_heterogeneous_environment() {

@@ -6,16 +6,19 @@
 #pragma once
 
 #include <cstdint>
+#include <string>
 #include <string_view>
 #include <utility>
 
 #include "hoil/core/archive.hpp"
 #include "hoil/core/checkpoint.hpp"
 #include "hoil/core/environment.hpp"
+#include "hoil/core/error.hpp"
 
 namespace hoil {
 
 struct ExpertSide {
+  static constexpr std::string_view name = "O_E";
   template <typename E>
   using space = typename E::expert_space;
   template <typename E>
@@ -25,6 +28,7 @@ struct ExpertSide {
 };
 
 struct LearnerSide {
+  static constexpr std::string_view name = "O_L";
   template <typename E>
   using space = typename E::learner_space;
   template <typename E>
@@ -35,6 +39,7 @@ struct LearnerSide {
 
 // Needs `observation_space` (the full observation) and `full_view(state)` of the environment.
 struct FullSide {
+  static constexpr std::string_view name = "full observation";
   template <typename E>
   using space = typename E::observation_space;
   template <typename E>
@@ -57,6 +62,13 @@ public:
   void reset(std::uint64_t seed) { environment_.reset(seed); }
   StepResult step(const typename action_space::value_type& action) { return environment_.step(action); }
   [[nodiscard]] typename observation_space::value_type observation() const { return Side::observe(environment_); }
+
+  // The wrapped environment's identity and this view's side, where it has one.
+  [[nodiscard]] std::string identity() const
+    requires IdentifiedEnvironment<E>
+  {
+    return detail::concat(environment_.identity(), ", ", Side::name);
+  }
 
   // The wrapped environment's checkpoint, where it has one.
   void save_state(ArchiveWriter& writer, std::string_view prefix) const

@@ -166,6 +166,8 @@ public:
   [[nodiscard]] const arcade::RamBytes& ram() const noexcept { return ram_; }
   [[nodiscard]] const std::filesystem::path& rom() const noexcept { return rom_; }
   [[nodiscard]] const std::string& rom_md5() const noexcept { return md5_; }
+  // The ROM by its MD5, so that a file made on one ROM is refused on another.
+  [[nodiscard]] std::string identity() const { return hoil::detail::concat("ROM with MD5 ", md5_); }
 
   // The emulator's whole state (ALE's cloneState with its generator), and the ROM's MD5 so that a
   // state is never restored into another game's emulator.

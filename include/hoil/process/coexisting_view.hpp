@@ -10,6 +10,7 @@
 #pragma once
 
 #include <cstdint>
+#include <string>
 #include <string_view>
 #include <type_traits>
 #include <utility>
@@ -17,8 +18,10 @@
 #include "hoil/core/archive.hpp"
 #include "hoil/core/checkpoint.hpp"
 #include "hoil/core/environment.hpp"
+#include "hoil/core/error.hpp"
 #include "hoil/core/expert_view_source.hpp"
 #include "hoil/core/expert_view_store.hpp"
+#include "hoil/core/single_view.hpp"
 
 namespace hoil::process {
 
@@ -63,6 +66,13 @@ public:
 
   [[nodiscard]] typename observation_space::value_type observation() const {
     return environment_.learner_view(environment_.state());
+  }
+
+  // That of the environment's O_L, where it has one: pi_2 trained here acts in a LearnerView.
+  [[nodiscard]] std::string identity() const
+    requires IdentifiedEnvironment<E>
+  {
+    return hoil::detail::concat(environment_.identity(), ", ", LearnerSide::name);
   }
 
   // The environment's checkpoint, where it has one (the tape is empty between rollouts).

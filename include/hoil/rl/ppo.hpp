@@ -31,6 +31,8 @@
 #include <numeric>
 #include <optional>
 #include <span>
+#include <string>
+#include <string_view>
 #include <type_traits>
 #include <vector>
 
@@ -231,9 +233,12 @@ public:
     return episode_returns(env, episodes, seed, [&](const Env& e) { return act(e.observation(), true, unused); }, max_steps);
   }
 
-  // The policy network, head and observation normaliser: what acting needs.
+  // The policy network, head and observation normaliser: what acting needs; and where Env names
+  // itself (IdentifiedEnvironment), its identity, so that loading the file into an agent of
+  // another environment is refused. A file without one (older, or of an unnamed Env) loads.
   void save_policy(const std::filesystem::path& path) const {
     ArchiveWriter writer;
+    if constexpr (IdentifiedEnvironment<Env>) writer.add_text(environment_field, environments_.front().identity());
     nn::write_parameters(writer, "policy/", policy_);
     nn::write_parameters(writer, "head/", head_);
     normalizer_.save_state(writer, "normalizer/");
@@ -241,6 +246,15 @@ public:
   }
   void load_policy(const std::filesystem::path& path) {
     const ArchiveReader reader(path);
+    if constexpr (IdentifiedEnvironment<Env>) {
+      const std::string here = environments_.front().identity();
+      if (reader.contains(environment_field)) {
+        if (const std::string saved = reader.text(environment_field); saved != here) {
+          reader.fail_field(environment_field, hoil::detail::concat("is '", saved, "': a policy for another environment than '",
+                                                               here, "'"));
+        }
+      }
+    }
     auto policy = nn::read_parameters(reader, "policy/", policy_);
     auto head = nn::read_parameters(reader, "head/", head_);
     RunningNormalizer<T> normalizer(features);
@@ -357,6 +371,7 @@ public:
 
 private:
   using Schedule = nn::LinearDecay;
+  static constexpr std::string_view environment_field = "environment";
 
   static PpoSettings validated(const PpoSettings& s, std::size_t copies) {
     const auto bad = [](const char* what) {

@@ -15,6 +15,7 @@
 #pragma once
 
 #include <algorithm>
+#include <concepts>
 #include <cstddef>
 #include <cstdint>
 #include <cstring>
@@ -177,6 +178,14 @@ public:
   }
 
   [[nodiscard]] const C& console() const noexcept { return console_; }
+  // The console's game (IdentifiedEnvironment), where the console names it.
+  [[nodiscard]] std::string identity() const
+    requires requires(const C& c) {
+      { c.identity() } -> std::convertible_to<std::string>;
+    }
+  {
+    return console_.identity();
+  }
   [[nodiscard]] const AtariSettings& settings() const noexcept { return settings_; }
 
 private:

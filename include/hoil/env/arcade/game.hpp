@@ -65,6 +65,10 @@ public:
   // The screen is a function of the RAM (RamRenderedConsole): drawn when the frame stack is read.
   static void render(const RamBytes& ram, Screen& out) noexcept { Game::render(ram, out); }
   [[nodiscard]] const RamBytes& ram() const noexcept { return ram_; }
+  // The game and its revision: a game whose RAM changed meaning has a new revision.
+  [[nodiscard]] static std::string identity() {
+    return hoil::detail::concat(Game::name, " (revision ", Game::revision, ")");
+  }
 
   // The RAM is the whole state. Its bytes are checked only by the archive's checksum.
   void save_state(ArchiveWriter& writer, std::string_view prefix) const {

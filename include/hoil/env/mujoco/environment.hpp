@@ -173,6 +173,9 @@ public:
   }
   [[nodiscard]] const state_type& full_view(const state_type& s) const noexcept { return s; }
 
+  // The task's name (IdentifiedEnvironment), also on a variant model of the task.
+  [[nodiscard]] static std::string identity() { return std::string(Task::name); }
+
   // The task's health test on the current simulation state; a step terminates when it fails.
   [[nodiscard]] bool healthy() const noexcept { return Task::healthy(*data_.get()); }
   [[nodiscard]] bool running() const noexcept { return running_; }
