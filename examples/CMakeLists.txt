@@ -108,17 +108,19 @@ if(HOIL_BUILD_TESTS)
   set(atari_brief --game dodge --algo iwre --steps 4096 --episodes 2 --pretrain-epochs 1 --eval-every 4096 --eval-episodes 1)
   add_test(NAME example_atari_iwre_switches
            COMMAND hoil-atari ${atari_brief} --query-fill-budget 1 --adopt-latent 0 --weight-bound 5 --discriminator-every 3
-                   --discriminator-decay 0 --d2-pretraining-epochs 2 --out ${atari_dir}/iwre_switches)
+                   --discriminator-decay 0 --d2-pretraining-epochs 2 --learning-rate 0.001 --out ${atari_dir}/iwre_switches)
   add_test(NAME example_atari_iwre_adopt_latent COMMAND hoil-atari ${atari_brief} --adopt-latent 1 --out ${atari_dir}/iwre_adopt)
   set_tests_properties(example_atari_iwre_switches example_atari_iwre_adopt_latent PROPERTIES
                        PASS_REGULAR_EXPRESSION "done: iwre on dodge, final eval score" FIXTURES_SETUP atari_iwre_switches)
   add_test(NAME example_atari_iwre_switches_summary
-           COMMAND /usr/bin/python3 -c "import json, sys; a = json.load(open(sys.argv[1]))['settings']; b = json.load(open(sys.argv[2]))['settings']; k = ('query_fill_budget', 'adopt_latent_demonstrations', 'weight_bound'); print('switches', {x: a[x] for x in k}, a['discriminator'], 'adopt', {x: b[x] for x in k}, b['discriminator']); sys.exit(0 if a['query_fill_budget'] and not a['adopt_latent_demonstrations'] and a['weight_bound'] == 5 and a['discriminator']['discriminator_every'] == 3 and not a['discriminator']['decay_learning_rate'] and a['d2_pretraining_epochs'] == 2 and b['adopt_latent_demonstrations'] and not b['query_fill_budget'] and b['weight_bound'] == 20 and b['discriminator']['discriminator_every'] == 9 and b['discriminator']['decay_learning_rate'] and b['d2_pretraining_epochs'] == 0 else 1)"
+           COMMAND /usr/bin/python3 -c "import json, sys; a = json.load(open(sys.argv[1]))['settings']; b = json.load(open(sys.argv[2]))['settings']; k = ('query_fill_budget', 'adopt_latent_demonstrations', 'weight_bound'); print('switches', {x: a[x] for x in k}, a['discriminator'], 'adopt', {x: b[x] for x in k}, b['discriminator']); sys.exit(0 if a['query_fill_budget'] and not a['adopt_latent_demonstrations'] and a['weight_bound'] == 5 and a['discriminator']['discriminator_every'] == 3 and not a['discriminator']['decay_learning_rate'] and a['d2_pretraining_epochs'] == 2 and a['ppo']['learning_rate'] == 0.001 and b['ppo']['learning_rate'] == 0.00025 and b['adopt_latent_demonstrations'] and not b['query_fill_budget'] and b['weight_bound'] == 20 and b['discriminator']['discriminator_every'] == 9 and b['discriminator']['decay_learning_rate'] and b['d2_pretraining_epochs'] == 0 else 1)"
                    ${atari_dir}/iwre_switches/summary.json ${atari_dir}/iwre_adopt/summary.json)
   set_tests_properties(example_atari_iwre_switches_summary PROPERTIES FIXTURES_REQUIRED atari_iwre_switches)
   add_test(NAME example_atari_bad_weight_bound COMMAND hoil-atari --game climb --algo iwre --weight-bound nan --out ${atari_dir}/unused)
   set_tests_properties(example_atari_bad_weight_bound PROPERTIES PASS_REGULAR_EXPRESSION "--weight-bound: expects a finite number, got 'nan'"
                        FAIL_REGULAR_EXPRESSION "\\[1/3\\]")
+  add_test(NAME example_atari_bad_learning_rate COMMAND hoil-atari --game dodge --algo ppo --learning-rate 0 --out ${atari_dir}/unused)
+  set_tests_properties(example_atari_bad_learning_rate PROPERTIES PASS_REGULAR_EXPRESSION "--learning-rate: expects a number above 0, got '0'")
   add_test(NAME example_atari_bad_switch COMMAND hoil-atari --game climb --algo iwre --query-fill-budget 2 --out ${atari_dir}/unused)
   set_tests_properties(example_atari_bad_switch PROPERTIES PASS_REGULAR_EXPRESSION "--query-fill-budget: expects 0 \\(off\\) or 1 \\(on\\), got '2'")
   # Killed and resumed, a HOIL run on a game ends as one never interrupted: IWRE; LBC, which clones

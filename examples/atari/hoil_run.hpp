@@ -233,6 +233,7 @@ inline process::LearnerSettings atari_learner_settings(const AtariOptions& o) {
   process::LearnerSettings settings;
   settings.ppo = atari_ppo_defaults();
   settings.ppo.normalize_rewards = false;  // the learners' rewards are normalised into [0, 1] (appendix)
+  settings.ppo.learning_rate = o.learning_rate;
   settings.ppo.threads = o.threads;
   settings.ppo.communicator = o.group->communicator();
   settings.budget = process::QueryBudget::ratio(o.budget);

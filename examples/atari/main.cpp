@@ -170,6 +170,7 @@ int run_ppo(const Task& task, const AtariOptions& o) {
   using Agent = RamPpo<Task>;
   using View = LearnerView<typename Task::Env>;
   rl::PpoSettings settings = atari_ppo_defaults();
+  settings.learning_rate = o.learning_rate;
   settings.threads = o.threads;
   settings.communicator = o.group->communicator();
   Agent agent(std::vector<View>(atari_copies, View(task.environment())), settings, o.seed, o.steps);
@@ -266,6 +267,10 @@ int run(int argc, char** argv, const ProcessGroup& group) {
   app.add_option("--data-seed", o.data_seed, "seed of the demonstrations and the initial data");
   app.add_option("--episodes", o.episodes, "demonstration and initial-data episodes (lives)")->check(hoil::examples::positive);
   app.add_option("--pi1-epsilon", o.pi1_epsilon, "pi_1: how often the expert acts at random, in [0, 1]");
+  app.add_option("--learning-rate", o.learning_rate,
+                 "PPO's learning rate on the RAM (pi_2 where PPO trains it, and --algo ppo), decayed linearly to zero over --steps")
+      ->check(hoil::examples::positive)
+      ->capture_default_str();
   app.add_option("--pretrain-epochs", o.pretrain_epochs, "epochs of D1 and g1 (TPIL: its encoder) on the screens")->check(hoil::examples::positive);
   app.add_option("--teacher-steps", o.teacher_steps, "lbc: steps of pi_1's play on the screen that LBC's teacher is cloned from")
       ->check(hoil::examples::positive);

@@ -9,6 +9,7 @@
 #include "../learner_switches.hpp"
 #include "../process_group.hpp"
 #include "../training_loop.hpp"
+#include "atari_ppo.hpp"
 
 namespace hoil::examples {
 
@@ -26,6 +27,7 @@ struct AtariOptions {
   std::size_t episodes = 20;          // demonstration and initial-data episodes (lives), paper: 20 each
   double pi1_epsilon = 0.5;           // pi_1: the scripted expert acting at random this often
   std::size_t pretrain_epochs = 3;    // D1 and g1 on the pixels
+  double learning_rate = atari_ppo_defaults().learning_rate;  // PPO's on the RAM (pi_2, PPO-RAM), decayed to zero
   LearnerSwitches learner;            // IWRE's query rule, the weights' bound, D2 and g2's cadence and rate
   std::uint64_t teacher_steps = 100'000;  // LBC's teacher: steps of pi_1's play it is cloned from,
   std::size_t teacher_epochs = 2;          // and the epochs over each chunk of them
