@@ -49,7 +49,7 @@ using ExpertAgent = rl::Ppo<FullView<mujoco::Environment<Task>>,
                             nn::Mlp<float, nn::Tanh, Task::observation_size, 64, 64, 1>,
                             rl::GaussianHead<float, Task::action_size>>;
 
-// A trained expert (hoil-expert's DIR/policy), to act with; a file of another network is refused.
+// A trained expert (hoil-expert's DIR/policy), to act with; a file of another task or network is refused.
 template <typename Task>
 std::unique_ptr<ExpertAgent<Task>> load_expert(const std::filesystem::path& path) {
   auto expert = std::make_unique<ExpertAgent<Task>>(std::vector<FullView<mujoco::Environment<Task>>>(1),

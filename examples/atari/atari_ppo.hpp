@@ -49,7 +49,7 @@ std::unique_ptr<RamPpo<Task>> ram_policy(const Task& task, std::uint64_t seed) {
 }
 
 // A RAM policy read from a policy file (DIR/policy or DIR/policy_final of a ppo or HOIL run: pi_2
-// is a RamPpo's policy), to act with; a file of another architecture is refused.
+// is a RamPpo's policy), to act with; a file of another game or architecture is refused.
 template <typename Task>
 std::unique_ptr<RamPpo<Task>> load_ram_policy(const Task& task, const std::filesystem::path& path) {
   auto policy = ram_policy(task, 0);

@@ -117,7 +117,8 @@ def table(results):
         # A share of the expert's return means something only where returns are positive (not Reacher).
         share = f"{100 * final / expert:.1f}" if expert > 0 and final >= 0 else "n/a"
         ratio, _ = mean_std([r["query_ratio"] for r in rows])
-        wall = statistics.median(r["wall_seconds"] for r in rows)
+        walls = [r["wall_seconds"] for r in rows if not math.isnan(r["wall_seconds"])]
+        wall = statistics.median(walls) if walls else math.nan
         line = f"| {task} | {algo} | {budget:g} | {len(rows)} | {mean_pm_std(finals)} | {share} | {ratio:.3f} | {wall:.0f} |"
         if speeds:
             length, _ = mean_std([r.get("occupancy_length_mean", math.nan) for r in rows])

@@ -74,7 +74,8 @@ void parameters(const fs::path& folder) {
   hoil::nn::save(folder / "network-adam.hoil", net, adam);
   hoil::nn::save(folder / "network.hoil", net);
 
-  // The layout of rl::Ppo::save_policy: the policy network, its Gaussian head, the normaliser.
+  // The layout of rl::Ppo::save_policy: the environment's identity, the policy network, its
+  // Gaussian head, the normaliser.
   hoil::rl::RunningNormalizer<float> normalizer(3);
   hoil::Matrix<float> observations(3, 5);
   for (Eigen::Index j = 0; j < 5; ++j) {
@@ -82,6 +83,7 @@ void parameters(const fs::path& folder) {
   }
   normalizer.update(observations);
   hoil::ArchiveWriter policy;
+  policy.add_text("environment", "fuzz environment, O_L");
   hoil::nn::write_parameters(policy, "policy/", net);
   hoil::nn::write_parameters(policy, "head/", hoil::nn::DiagonalGaussian<float, 2>(-0.5));
   normalizer.save_state(policy, "normalizer/");

@@ -1,7 +1,9 @@
 // PPO clearly beats a random policy within seconds: a continuous reaching task (Gaussian head)
 // and a discrete corridor (categorical head); the saved policy acts the same after a reload, and
 // is refused by an agent of another environment; same seed, same training.
+#include <algorithm>
 #include <chrono>
+#include <cstdint>
 #include <cstdio>
 #include <filesystem>
 #include <numeric>

@@ -65,8 +65,8 @@ concept SingleViewEnvironment = requires {
       { cenv.observation() } -> std::convertible_to<typename E::observation_space::value_type>;
     };
 
-// An environment that names what it is: the task or game and its revision, and for a view the
-// side it shows ("hopper, O_L"). A policy file records it, and loading the file into an
+// An environment that names what it is (the task, or the game and its revision), and for a view the
+// side it shows ("Hopper, O_L"). A policy file records it, and loading the file into an
 // environment of another identity is refused, though the shapes would fit (bricks and dodge both
 // have 3 actions and a 128-byte RAM). Optional: environments without it are not checked.
 template <typename E>
