@@ -48,6 +48,13 @@ struct FullSide {
   }
 };
 
+// The identity of `environment` seen from `Side` ("Hopper, O_L"): a SingleView's, and that of
+// any other wrapper that shows the same side, so that a policy trained in one loads in the other.
+template <typename Side, IdentifiedEnvironment E>
+[[nodiscard]] std::string view_identity(const E& environment) {
+  return detail::concat(environment.identity(), ", ", Side::name);
+}
+
 template <typename E, typename Side>
 class SingleView {
   static_assert(check_heterogeneous_environment<E>());
@@ -67,7 +74,7 @@ public:
   [[nodiscard]] std::string identity() const
     requires IdentifiedEnvironment<E>
   {
-    return detail::concat(environment_.identity(), ", ", Side::name);
+    return view_identity<Side>(environment_);
   }
 
   // The wrapped environment's checkpoint, where it has one.

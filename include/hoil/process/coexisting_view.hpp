@@ -18,7 +18,6 @@
 #include "hoil/core/archive.hpp"
 #include "hoil/core/checkpoint.hpp"
 #include "hoil/core/environment.hpp"
-#include "hoil/core/error.hpp"
 #include "hoil/core/expert_view_source.hpp"
 #include "hoil/core/expert_view_store.hpp"
 #include "hoil/core/single_view.hpp"
@@ -72,7 +71,7 @@ public:
   [[nodiscard]] std::string identity() const
     requires IdentifiedEnvironment<E>
   {
-    return hoil::detail::concat(environment_.identity(), ", ", LearnerSide::name);
+    return view_identity<LearnerSide>(environment_);
   }
 
   // The environment's checkpoint, where it has one (the tape is empty between rollouts).

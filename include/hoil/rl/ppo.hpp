@@ -246,15 +246,7 @@ public:
   }
   void load_policy(const std::filesystem::path& path) {
     const ArchiveReader reader(path);
-    if constexpr (IdentifiedEnvironment<Env>) {
-      const std::string here = environments_.front().identity();
-      if (reader.contains(environment_field)) {
-        if (const std::string saved = reader.text(environment_field); saved != here) {
-          reader.fail_field(environment_field, hoil::detail::concat("is '", saved, "': a policy for another environment than '",
-                                                               here, "'"));
-        }
-      }
-    }
+    if constexpr (IdentifiedEnvironment<Env>) require_this_environment(reader);
     auto policy = nn::read_parameters(reader, "policy/", policy_);
     auto head = nn::read_parameters(reader, "head/", head_);
     RunningNormalizer<T> normalizer(features);
@@ -372,6 +364,18 @@ public:
 private:
   using Schedule = nn::LinearDecay;
   static constexpr std::string_view environment_field = "environment";
+
+  // A policy file that names its environment must name this one.
+  void require_this_environment(const ArchiveReader& reader) const
+    requires IdentifiedEnvironment<Env>
+  {
+    if (!reader.contains(environment_field)) return;
+    const std::string here = environments_.front().identity();
+    if (const std::string saved = reader.text(environment_field); saved != here) {
+      reader.fail_field(environment_field,
+                        hoil::detail::concat("is '", saved, "': a policy for another environment than '", here, "'"));
+    }
+  }
 
   static PpoSettings validated(const PpoSettings& s, std::size_t copies) {
     const auto bad = [](const char* what) {
