@@ -399,6 +399,13 @@ if(HOIL_BUILD_TESTS)
                    --out ${CMAKE_CURRENT_BINARY_DIR}/three_seeds_plots --tsne-points 0)
   set_tests_properties(example_plot_median_wall PROPERTIES PASS_REGULAR_EXPRESSION
                        "median wall s \\|.*\\| Swimmer \\| iwre \\| 0.1 \\| 3 \\| 20.0 ± 10.0 \\| 20.0 \\| 0.070 \\| 20 \\|")
+  # hoil-atari's runs make their own data: beside pi_2's training (20 s of 10, 20 and 90), the median
+  # of the whole runs' (150 s of 110, 150 and 400), which the README's arcade tables give.
+  add_test(NAME example_plot_whole_run
+           COMMAND ${HOIL_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/sweep/hoil_plot.py --results ${PROJECT_SOURCE_DIR}/tests/sweep/arcade_whole_run
+                   --out ${CMAKE_CURRENT_BINARY_DIR}/arcade_whole_run_plots --tsne-points 0)
+  set_tests_properties(example_plot_whole_run PROPERTIES PASS_REGULAR_EXPRESSION
+                       "median wall s \\| median whole-run s \\|.*\\| bricks \\| iwre \\| 0.1 \\| 3 \\| 60.0 ± 10.0 \\| 60.0 \\| 0.070 \\| 20 \\| 150 \\|")
   # A refusal with exit status 2 whose message matches `expect`, made before `out` exists
   # (refused_without_output.cmake); `args` a ;-list.
   function(hoil_refused_without_output name program out args expect)
@@ -482,7 +489,7 @@ if(HOIL_BUILD_TESTS)
                        PASS_REGULAR_EXPRESSION "2 of 2 cells finished; wrote .*results.csv")
   add_test(NAME example_plot_arcade COMMAND ${HOIL_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/sweep/hoil_plot.py --results ${sweep_arcade_dir})
   set_tests_properties(example_plot_arcade PROPERTIES FIXTURES_REQUIRED sweep_arcade_done
-                       PASS_REGULAR_EXPRESSION "\\| dodge \\| iwre \\| 0.1 \\| 1 \\|.*wrote .*table.md and 3 PNG files: curves-dodge-budget-0.1.png, hon-dodge-iwre-budget-0.1.png, ppo-dodge-budget-0.1.png")
+                       PASS_REGULAR_EXPRESSION "median whole-run s \\|.*\\| dodge \\| iwre \\| 0.1 \\| 1 \\|.*wrote .*table.md and 3 PNG files: curves-dodge-budget-0.1.png, hon-dodge-iwre-budget-0.1.png, ppo-dodge-budget-0.1.png")
   # The figure of a game that hoil-atari --algo play traced (example_atari_play_iwre's).
   set(trace ${HOIL_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/sweep/hoil_trace.py)
   add_test(NAME example_trace COMMAND ${trace} ${atari_dir}/play_iwre --bytes 0,1 --names runner_x,lives_left

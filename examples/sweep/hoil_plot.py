@@ -20,8 +20,9 @@ run), both written by hoil_sweep.py, and writes PNG files into --out:
                             finished cell (lowest budget, lowest seed) that wrote occupancy.h5;
                             --tsne-points 0 leaves it out.
 It prints the results as a Markdown table (final return mean +- sample std over seeds, share of the
-expert's return, query ratio, median wall time over seeds, and where results.csv has them,
-hoil-mujoco's mean length and forward speed of the final pi_2's recorded episodes) and writes it
+expert's return, query ratio, median wall time of pi_2's training over seeds, and where
+results.csv has them, hoil-atari's median wall time of the whole run, its data's making included,
+and hoil-mujoco's mean length and forward speed of the final pi_2's recorded episodes) and writes it
 to OUT/table.md. A missing or malformed
 CSV file stops it with a message naming the file, the line and the column (exit status 2).
 Needs Debian's python3-matplotlib and python3-numpy (/usr/bin/python3), and python3-h5py for the t-SNE.
@@ -39,8 +40,10 @@ import hoil_tsne  # noqa: E402 (after the line above)
 
 RESULT_COLUMNS = ["task", "algo", "budget", "seed", "final_return_mean", "final_return_std", "expert_return_mean",
                   "pi1_return_mean", "query_ratio", "wall_seconds"]
-# Optional: hoil-mujoco's figures of the final pi_2's recorded episodes (the speed on locomotion tasks).
+# Optional: hoil-mujoco's figures of the final pi_2's recorded episodes (the speed on locomotion tasks),
+# and hoil-atari's wall time of the whole run (each run makes its own data).
 EPISODE_COLUMNS = ["occupancy_length_mean", "occupancy_forward_speed_mean"]
+WHOLE_RUN_COLUMN = "total_wall_seconds"
 CURVE_COLUMNS = ["task", "algo", "budget", "seed", "env_steps", "eval_return_mean"]
 HON = ["H", "O", "N"]
 PPO_DIAGNOSTICS = ["approx_kl", "clip_fraction"]
@@ -101,15 +104,23 @@ def mean_pm_std(values):
     return f"{m:.1f}" if math.isnan(s) else f"{m:.1f} ± {s:.1f}"
 
 
+def median_of(rows, column):
+    """The median of a column's non-NaN values over rows (NaN where there are none)."""
+    values = [r.get(column, math.nan) for r in rows]
+    values = [v for v in values if not math.isnan(v)]
+    return statistics.median(values) if values else math.nan
+
+
 def table(results):
     groups = defaultdict(list)
     for r in results:
         groups[(r["task"], r["algo"], r["budget"])].append(r)
     # On Hopper and Walker2d, which pay for staying up, the speed tells standing from moving.
     speeds = any(not math.isnan(r.get("occupancy_forward_speed_mean", math.nan)) for r in results)
+    whole_runs = any(not math.isnan(r.get(WHOLE_RUN_COLUMN, math.nan)) for r in results)
     lines = ["| task | algo | budget | seeds | final return (mean ± sample std) | % expert | query ratio | median wall s |" +
-             (" episode length | forward m/s |" if speeds else ""),
-             "|---|---|---|---|---|---|---|---|" + ("---|---|" if speeds else "")]
+             (" median whole-run s |" if whole_runs else "") + (" episode length | forward m/s |" if speeds else ""),
+             "|---|---|---|---|---|---|---|---|" + ("---|" if whole_runs else "") + ("---|---|" if speeds else "")]
     for (task, algo, budget), rows in sorted(groups.items()):
         finals = [r["final_return_mean"] for r in rows]
         final, _ = mean_std(finals)
@@ -117,9 +128,10 @@ def table(results):
         # A share of the expert's return means something only where returns are positive (not Reacher).
         share = f"{100 * final / expert:.1f}" if expert > 0 and final >= 0 else "n/a"
         ratio, _ = mean_std([r["query_ratio"] for r in rows])
-        walls = [r["wall_seconds"] for r in rows if not math.isnan(r["wall_seconds"])]
-        wall = statistics.median(walls) if walls else math.nan
+        wall = median_of(rows, "wall_seconds")
         line = f"| {task} | {algo} | {budget:g} | {len(rows)} | {mean_pm_std(finals)} | {share} | {ratio:.3f} | {wall:.0f} |"
+        if whole_runs:
+            line += f" {median_of(rows, WHOLE_RUN_COLUMN):.0f} |"
         if speeds:
             length, _ = mean_std([r.get("occupancy_length_mean", math.nan) for r in rows])
             speed, _ = mean_std([r.get("occupancy_forward_speed_mean", math.nan) for r in rows])
@@ -271,7 +283,8 @@ def main():
     out = a.out or a.results / "plots"
     try:
         results = read_table(a.results / "results.csv", RESULT_COLUMNS,
-                             [c for c in RESULT_COLUMNS + EPISODE_COLUMNS if c not in ("task", "algo", "seed")],
+                             [c for c in RESULT_COLUMNS + EPISODE_COLUMNS + [WHOLE_RUN_COLUMN]
+                              if c not in ("task", "algo", "seed")],
                              ["budget"])
         curves = read_table(a.results / "curves.csv", CURVE_COLUMNS,
                             ["budget", "env_steps", "eval_return_mean"] +

@@ -59,11 +59,12 @@ import uuid
 from pathlib import Path
 from typing import NamedTuple
 
-# The last two are hoil-mujoco's (its final pi_2's recorded episodes; the speed on locomotion tasks
-# only), empty for a cell whose summary has none.
+# occupancy_*: hoil-mujoco's (its final pi_2's recorded episodes; the speed on locomotion tasks
+# only); total_wall_seconds: hoil-atari's (the whole run, its data made in memory, where
+# wall_seconds is pi_2's training alone). Empty for a cell whose summary has none.
 SUMMARY_FIELDS = ["env_steps", "wall_seconds", "env_steps_per_second", "expert_return_mean", "pi1_return_mean",
                   "final_return_mean", "final_return_std", "queries", "query_ratio", "occupancy_length_mean",
-                  "occupancy_forward_speed_mean"]
+                  "occupancy_forward_speed_mean", "total_wall_seconds"]
 KEY_FIELDS = ["task", "algo", "budget", "seed"]
 # The launchers' rank and size variables, and the variables a launcher sets alike for every process
 # of one launch (joined, they tell this launch's records from an earlier one's).
