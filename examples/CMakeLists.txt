@@ -488,8 +488,10 @@ if(HOIL_BUILD_TESTS)
   set_tests_properties(example_sweep_arcade PROPERTIES FIXTURES_REQUIRED sweep_arcade_fresh FIXTURES_SETUP sweep_arcade_done
                        PASS_REGULAR_EXPRESSION "2 of 2 cells finished; wrote .*results.csv")
   add_test(NAME example_plot_arcade COMMAND ${HOIL_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/sweep/hoil_plot.py --results ${sweep_arcade_dir})
+  # Both rows give a whole-run time (hoil-atari's summary.json, PPO-RAM's included).
   set_tests_properties(example_plot_arcade PROPERTIES FIXTURES_REQUIRED sweep_arcade_done
-                       PASS_REGULAR_EXPRESSION "median whole-run s \\|.*\\| dodge \\| iwre \\| 0.1 \\| 1 \\|.*wrote .*table.md and 3 PNG files: curves-dodge-budget-0.1.png, hon-dodge-iwre-budget-0.1.png, ppo-dodge-budget-0.1.png")
+                       PASS_REGULAR_EXPRESSION "median whole-run s \\|.*\\| dodge \\| iwre \\| 0.1 \\| 1 \\|[^\n]*\\| [0-9]+ \\| [0-9]+ \\|\n\\| dodge \\| ppo \\| 0.1 \\| 1 \\|[^\n]*\\| [0-9]+ \\| [0-9]+ \\|\n.*wrote .*table.md and 3 PNG files: curves-dodge-budget-0.1.png, hon-dodge-iwre-budget-0.1.png, ppo-dodge-budget-0.1.png"
+                       FAIL_REGULAR_EXPRESSION "\\| nan \\|")
   # The figure of a game that hoil-atari --algo play traced (example_atari_play_iwre's).
   set(trace ${HOIL_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/sweep/hoil_trace.py)
   add_test(NAME example_trace COMMAND ${trace} ${atari_dir}/play_iwre --bytes 0,1 --names runner_x,lives_left

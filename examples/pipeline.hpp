@@ -87,10 +87,12 @@ inline std::string ppo_update_columns(const rl::PpoIteration& it) {
 // eval_return_mean, eval_return_std, train_return_mean, then the approx_kl and clip_fraction of
 // the iteration before the row, empty in the first), DIR/policy (the best evaluated),
 // DIR/policy_final, and DIR/checkpoint (the agent's whole state; `settings` describe the run).
+// `process_start`: where the caller's run began in this process (TrainingLoop::process_start).
 template <typename Agent, typename Evaluate>
 TrainingResult train_ppo(Agent& agent, std::uint64_t steps, const Evaluations& evaluations, Evaluate&& evaluate,
                          const std::filesystem::path& out, const CheckpointOptions& checkpoint,
-                         const nlohmann::json& settings) {
+                         const nlohmann::json& settings,
+                         std::chrono::steady_clock::time_point process_start = std::chrono::steady_clock::now()) {
   ensure_folder(out, "--out");
   double train_return = std::nan("");
   rl::PpoIteration last;
@@ -106,6 +108,7 @@ TrainingResult train_ppo(Agent& agent, std::uint64_t steps, const Evaluations& e
                           .checkpoints = part_checkpoints(agent, "agent/", train_return, "train_return_mean",
                                                           out / "checkpoint", checkpoint.every, checkpoint.resume,
                                                           settings),
+                          .process_start = process_start,
                           .ranks = agent.settings().communicator};
   const TrainingResult r =
       loop.run(steps, evaluations, out / "metrics.csv", "env_steps,wall_seconds,eval_return_mean,eval_return_std,train_return_mean,approx_kl,clip_fraction\n");

@@ -26,6 +26,8 @@
 #include <thread>
 #include <vector>
 
+#include <nlohmann/json.hpp>
+
 #include <hoil/core/random.hpp>
 
 #include "check.hpp"
@@ -127,6 +129,14 @@ void check_same_results(const fs::path& reference, const fs::path& resumed, cons
   const std::string a = metrics_without_time(reference), b = metrics_without_time(resumed);
   HOIL_CHECK_MSG(a == b, std::string(what) + ": metrics.csv differs from the uninterrupted run's:\n" + a + "vs\n" + b);
   HOIL_CHECK_MSG(!fs::exists(resumed / "checkpoint"), std::string(what) + ": the finished run left its checkpoint");
+  // A summary's whole-run time (hoil-atari's) counts the processes before a resume, as the
+  // training's wall_seconds does, so it is never the smaller.
+  const nlohmann::json summary = nlohmann::json::parse(read(resumed / "summary.json"), nullptr, false);
+  if (summary.is_object() && summary.contains("total_wall_seconds")) {
+    const double whole = summary["total_wall_seconds"], training = summary["wall_seconds"];
+    HOIL_CHECK_MSG(whole >= training, std::string(what) + ": summary.json's total_wall_seconds " + std::to_string(whole) +
+                                          " is less than its wall_seconds " + std::to_string(training));
+  }
 }
 
 bool log_contains(const fs::path& log, const std::string& text) { return read(log).find(text) != std::string::npos; }

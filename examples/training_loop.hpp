@@ -62,8 +62,17 @@ struct Evaluations {
 struct TrainingResult {
   Statistics last, best;
   std::uint64_t best_env_steps = 0;
-  double wall_seconds = 0;
+  double wall_seconds = 0;  // the training's, over every process of the run
+  // A resumed run: the processes before this one, from their TrainingLoop::process_start to
+  // their last checkpoint (0 for a run never interrupted).
+  double earlier_seconds = 0;
 };
+
+// The whole run's wall time, its data and pretraining included, over every process of a resumed
+// run: the earlier processes' up to their checkpoint, and this one's since `process_start`.
+inline double whole_run_seconds(const TrainingResult& r, std::chrono::steady_clock::time_point process_start) {
+  return r.earlier_seconds + std::chrono::duration<double>(std::chrono::steady_clock::now() - process_start).count();
+}
 
 inline std::string csv_number(double x) {
   if (std::isnan(x)) return "";
@@ -169,6 +178,9 @@ struct TrainingLoop {
   std::function<void()> save_best;
   std::function<std::string()> extra = [] { return std::string(); };
   Checkpoints checkpoints = {};
+  // Where this process's share of the whole run began (the caller's data and pretraining come
+  // before the loop): a checkpoint records the whole run's time up to it, for whole_run_seconds.
+  std::chrono::steady_clock::time_point process_start = std::chrono::steady_clock::now();
   // The ranks of a data-parallel run stop together: a signal seen by any stops every one after
   // the same iteration (each writes its checkpoint). Default: this process alone.
   parallel::Communicator ranks = {};
@@ -258,6 +270,7 @@ private:
     writer.add<std::uint64_t>("loop/counters",
                               std::vector<std::uint64_t>{state.next_evaluation, r.best_env_steps, metrics_bytes});
     writer.add_scalar<double>("loop/seconds", seconds);
+    writer.add_scalar<double>("loop/whole_seconds", whole_run_seconds(r, process_start));
     checkpoints.save(writer);
     writer.write(checkpoints.file);
   }
@@ -268,6 +281,9 @@ private:
     const auto statistics = reader.values<double>("loop/statistics", 4);
     const auto counters = reader.values<std::uint64_t>("loop/counters", 3);
     const double seconds = reader.finite_values<double>("loop/seconds", 1).front();
+    // Checkpoints written before the field existed: their training time, what is known of it.
+    const double whole_seconds =
+        reader.contains("loop/whole_seconds") ? reader.finite_values<double>("loop/whole_seconds", 1).front() : seconds;
     std::error_code ec;
     const auto size = std::filesystem::file_size(metrics, ec);
     if (ec || size < counters[2]) {
@@ -282,6 +298,7 @@ private:
     state.next_evaluation = counters[0];
     state.result.best_env_steps = counters[1];
     state.seconds_before = seconds;
+    state.result.earlier_seconds = whole_seconds;
     std::printf("resumed from %s at %llu steps (%.1f s of training before)\n", checkpoints.file.c_str(),
                 static_cast<unsigned long long>(env_steps()), seconds);
     std::fflush(stdout);

@@ -356,6 +356,7 @@ int run_hoil(const Task& task, const AtariOptions& o) {
                             .save_best = [&] { learner.save_policy(o.out / "policy"); },
                             .extra = [&] { return learner_metrics_columns(learner, last); },
                             .checkpoints = learner_checkpoints(learner, o.out, o.checkpoint, run_settings),
+                            .process_start = start,
                             .ranks = settings.ppo.communicator};
     const TrainingResult r = loop.run(o.steps, evaluations, o.out / "metrics.csv", learner_metrics_header, [&] { return learner.finished(); });
     learner.save_policy(o.out / "policy_final");
@@ -408,7 +409,7 @@ int run_hoil(const Task& task, const AtariOptions& o) {
         {"data_seed", o.data_seed},
         {"budget", o.budget},
         {"eval_episodes", o.eval_episodes},
-        {"total_wall_seconds", seconds()},
+        {"total_wall_seconds", whole_run_seconds(r, start)},
         {"expert_return_std", expert_score.std},
         {"pi1_epsilon", o.pi1_epsilon},
         {"demonstrations", {{"episodes", o.episodes}, {"steps", demo_steps}, {"return_per_life", demo.mean}}},
@@ -439,7 +440,7 @@ int run_hoil(const Task& task, const AtariOptions& o) {
                 std::string(Algorithm::name).c_str(), task.name().c_str(), r.last.mean, r.last.std,
                 expert_score.mean, pi1_score.mean, score_ratio(r.last.mean, expert_score.mean).c_str(), r.best.mean,
                 static_cast<unsigned long long>(r.best_env_steps), static_cast<unsigned long long>(learner.queries()),
-                seconds(), o.out.c_str());
+                whole_run_seconds(r, start), o.out.c_str());
     return 0;
   }
 }

@@ -167,6 +167,7 @@ int run_play(const Task& task, const AtariOptions& o) {
 
 template <typename Task>
 int run_ppo(const Task& task, const AtariOptions& o) {
+  const auto start = std::chrono::steady_clock::now();
   using Agent = RamPpo<Task>;
   using View = LearnerView<typename Task::Env>;
   rl::PpoSettings settings = atari_ppo_defaults();
@@ -190,7 +191,7 @@ int run_ppo(const Task& task, const AtariOptions& o) {
   const TrainingResult r = train_ppo(
       agent, o.steps, evaluations,
       [&] { return agent.evaluate(View(task.whole_games()), evaluations.episodes, evaluations.seed); }, o.out,
-      o.checkpoint, run_settings);
+      o.checkpoint, run_settings, start);
   // On a ROM trained without --expert (this run trains one) there is no expert to compare with:
   // its scores are null.
   constexpr double none = std::numeric_limits<double>::quiet_NaN();
@@ -210,6 +211,7 @@ int run_ppo(const Task& task, const AtariOptions& o) {
       {"threads", o.threads},
       {"ranks", settings.communicator.size()},
       {"seconds_in_collectives", o.group->seconds_in_collectives()},
+      {"total_wall_seconds", whole_run_seconds(r, start)},
       {"environment", environment_settings(arcade::AtariSettings{})},
       {"ppo", ppo_settings_json(settings)},
       {"command_line", o.command_line}});

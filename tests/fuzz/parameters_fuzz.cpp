@@ -1,7 +1,8 @@
 // Fuzz target: the parameter loaders over an archive from bytes (framing repaired, see
 // fuzz_support.hpp): a network with its Adam state as nn::load reads them ("network/",
 // "optimizer/"), and a PPO policy file as rl::Ppo::load_policy reads it in an environment that
-// names itself ("environment", "policy/", "head/", "normalizer/"). A load either succeeds, and the loaded parts are then used once, or throws a
+// names itself ("environment", checked by the same rl::require_policy_environment, "policy/",
+// "head/", "normalizer/"). A load either succeeds, and the loaded parts are then used once, or throws a
 // hoil::error naming the file and leaves every part as it was.
 #include <algorithm>
 #include <cstddef>
@@ -15,6 +16,7 @@
 #include "hoil/nn/diagonal_gaussian.hpp"
 #include "hoil/nn/mlp.hpp"
 #include "hoil/nn/serialize.hpp"
+#include "hoil/rl/policy_environment.hpp"
 #include "hoil/rl/running_normalizer.hpp"
 
 namespace {
@@ -68,11 +70,7 @@ void policy_file(const hoil::ArchiveReader& reader) {
   const std::vector<float> policy_before = snapshot(policy);
   const std::vector<float> head_before = snapshot(head);
   try {
-    if (reader.contains("environment")) {
-      if (const std::string saved = reader.text("environment"); saved != "fuzz environment, O_L") {
-        reader.fail_field("environment", "is '" + saved + "': a policy for another environment");
-      }
-    }
+    hoil::rl::require_policy_environment(reader, "fuzz environment, O_L");
     auto policy_values = hoil::nn::read_parameters(reader, "policy/", policy);
     auto head_values = hoil::nn::read_parameters(reader, "head/", head);
     Normalizer loaded(3);

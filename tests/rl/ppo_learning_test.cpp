@@ -1,11 +1,13 @@
 // PPO clearly beats a random policy within seconds: a continuous reaching task (Gaussian head)
 // and a discrete corridor (categorical head); the saved policy acts the same after a reload, and
-// is refused by an agent of another environment; same seed, same training.
+// is refused by an agent of another environment; same seed, same training; settings that cannot
+// train are refused.
 #include <algorithm>
 #include <chrono>
 #include <cstdint>
 #include <cstdio>
 #include <filesystem>
+#include <limits>
 #include <numeric>
 #include <string>
 #include <utility>
@@ -169,6 +171,29 @@ void policy_file_names_its_environment() {
   std::filesystem::remove(file);
 }
 
+// Settings that would make the first update NaN, or never move, are refused at construction.
+void bad_settings_refused() {
+  using Agent = rl::Ppo<test::ReachGoal, nn::Mlp<float, nn::Tanh, 2, 32, 32, 1>, Net, rl::GaussianHead<float, 1>>;
+  const auto agent_with = [](rl::PpoSettings settings) { return Agent(std::vector<test::ReachGoal>(1), settings, 1, 512); };
+  const double infinity = std::numeric_limits<double>::infinity(), nan = std::numeric_limits<double>::quiet_NaN();
+  for (const double rate : {0.0, -1e-3, infinity, nan}) {
+    rl::PpoSettings s = small;
+    s.learning_rate = rate;
+    HOIL_CHECK_THROWS(invalid_argument, (void)agent_with(s), "learning_rate, max_gradient_norm and action_clip must be positive and finite");
+  }
+  rl::PpoSettings clip = small;
+  clip.clip = infinity;
+  HOIL_CHECK_THROWS(invalid_argument, (void)agent_with(clip), "must be positive and finite");
+  for (const double coefficient : {-0.5, nan, infinity}) {
+    rl::PpoSettings value = small, entropy = small;
+    value.value_coefficient = coefficient;
+    entropy.entropy_coefficient = coefficient;
+    HOIL_CHECK_THROWS(invalid_argument, (void)agent_with(value), "value_coefficient and entropy_coefficient must be finite and not negative");
+    HOIL_CHECK_THROWS(invalid_argument, (void)agent_with(entropy), "value_coefficient and entropy_coefficient must be finite and not negative");
+  }
+  (void)agent_with(small);  // the defaults of this test are accepted
+}
+
 void corridor() {
   using Agent = rl::Ppo<test::Corridor, nn::Mlp<float, nn::Tanh, 2, 32, 32, 2>, Net, rl::CategoricalHead<float, 2>>;
   Agent agent(std::vector<test::Corridor>(4), {.rollout_steps = 128, .minibatch_size = 64, .epochs = 4, .gamma = 0.95,
@@ -190,6 +215,7 @@ int main() {
     reach_goal();
     ratio_starts_at_one();
     policy_file_names_its_environment();
+    bad_settings_refused();
     corridor();
   });
 }

@@ -52,6 +52,7 @@
 #include "hoil/rl/evaluate.hpp"
 #include "hoil/rl/gae.hpp"
 #include "hoil/rl/gradient_clipping.hpp"
+#include "hoil/rl/policy_environment.hpp"
 #include "hoil/rl/policy_head.hpp"
 #include "hoil/rl/running_normalizer.hpp"
 
@@ -238,7 +239,7 @@ public:
   // another environment is refused. A file without one (older, or of an unnamed Env) loads.
   void save_policy(const std::filesystem::path& path) const {
     ArchiveWriter writer;
-    if constexpr (IdentifiedEnvironment<Env>) writer.add_text(environment_field, environments_.front().identity());
+    if constexpr (IdentifiedEnvironment<Env>) writer.add_text(policy_environment_field, environments_.front().identity());
     nn::write_parameters(writer, "policy/", policy_);
     nn::write_parameters(writer, "head/", head_);
     normalizer_.save_state(writer, "normalizer/");
@@ -246,7 +247,7 @@ public:
   }
   void load_policy(const std::filesystem::path& path) {
     const ArchiveReader reader(path);
-    if constexpr (IdentifiedEnvironment<Env>) require_this_environment(reader);
+    if constexpr (IdentifiedEnvironment<Env>) require_policy_environment(reader, environments_.front().identity());
     auto policy = nn::read_parameters(reader, "policy/", policy_);
     auto head = nn::read_parameters(reader, "head/", head_);
     RunningNormalizer<T> normalizer(features);
@@ -363,20 +364,6 @@ public:
 
 private:
   using Schedule = nn::LinearDecay;
-  static constexpr std::string_view environment_field = "environment";
-
-  // A policy file that names its environment must name this one.
-  void require_this_environment(const ArchiveReader& reader) const
-    requires IdentifiedEnvironment<Env>
-  {
-    if (!reader.contains(environment_field)) return;
-    const std::string here = environments_.front().identity();
-    if (const std::string saved = reader.text(environment_field); saved != here) {
-      reader.fail_field(environment_field,
-                        hoil::detail::concat("is '", saved, "': a policy for another environment than '", here, "'"));
-    }
-  }
-
   static PpoSettings validated(const PpoSettings& s, std::size_t copies) {
     const auto bad = [](const char* what) {
       throw invalid_argument(hoil::detail::concat("hoil::rl::Ppo: ", what));
@@ -386,8 +373,13 @@ private:
     if (s.minibatch_size > s.rollout_steps * copies) bad("minibatch_size is larger than a rollout (rollout_steps x copies)");
     if (!(s.gamma > 0 && s.gamma <= 1) || !(s.gae_lambda >= 0 && s.gae_lambda <= 1)) bad("gamma must be in (0, 1] and gae_lambda in [0, 1]");
     if (s.threads == 0) bad("threads must be at least 1");
-    if (!(s.clip > 0) || !(s.learning_rate > 0) || !(s.max_gradient_norm > 0) || !(s.action_clip > 0)) {
-      bad("clip, learning_rate, max_gradient_norm and action_clip must be positive");
+    const auto positive = [](double x) { return x > 0 && std::isfinite(x); };
+    if (!positive(s.clip) || !positive(s.learning_rate) || !positive(s.max_gradient_norm) || !positive(s.action_clip)) {
+      bad("clip, learning_rate, max_gradient_norm and action_clip must be positive and finite");
+    }
+    const auto non_negative = [](double x) { return x >= 0 && std::isfinite(x); };
+    if (!non_negative(s.value_coefficient) || !non_negative(s.entropy_coefficient)) {
+      bad("value_coefficient and entropy_coefficient must be finite and not negative");
     }
     return s;
   }
