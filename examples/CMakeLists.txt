@@ -48,6 +48,11 @@ if(HOIL_BUILD_TESTS)
                    --eval-episodes 2 --out ${expert_dir}/gail)
   set_tests_properties(example_gail_reacher PROPERTIES FIXTURES_REQUIRED reacher_demos
                        PASS_REGULAR_EXPRESSION "done: final eval return")
+  # A resumed loop counts the earlier processes' whole time, setup included.
+  hoil_executable(hoil_test_training_loop training_loop_test.cpp)
+  target_include_directories(hoil_test_training_loop PRIVATE ${PROJECT_SOURCE_DIR}/tests)
+  add_test(NAME example_training_loop_whole_run
+           COMMAND hoil_test_training_loop ${CMAKE_CURRENT_BINARY_DIR}/example_training_loop)
   # Killed with SIGKILL and resumed, a run ends with the files of one never interrupted.
   hoil_executable(hoil_test_resume resume_test.cpp)
   target_include_directories(hoil_test_resume PRIVATE ${PROJECT_SOURCE_DIR}/tests)

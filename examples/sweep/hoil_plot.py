@@ -111,13 +111,18 @@ def median_of(rows, column):
     return statistics.median(values) if values else math.nan
 
 
+def has_values(rows, column):
+    """Whether any row has a value (not NaN, not absent) in an optional column."""
+    return any(not math.isnan(r.get(column, math.nan)) for r in rows)
+
+
 def table(results):
     groups = defaultdict(list)
     for r in results:
         groups[(r["task"], r["algo"], r["budget"])].append(r)
     # On Hopper and Walker2d, which pay for staying up, the speed tells standing from moving.
-    speeds = any(not math.isnan(r.get("occupancy_forward_speed_mean", math.nan)) for r in results)
-    whole_runs = any(not math.isnan(r.get(WHOLE_RUN_COLUMN, math.nan)) for r in results)
+    speeds = has_values(results, "occupancy_forward_speed_mean")
+    whole_runs = has_values(results, WHOLE_RUN_COLUMN)
     lines = ["| task | algo | budget | seeds | final return (mean ± sample std) | % expert | query ratio | median wall s |" +
              (" median whole-run s |" if whole_runs else "") + (" episode length | forward m/s |" if speeds else ""),
              "|---|---|---|---|---|---|---|---|" + ("---|" if whole_runs else "") + ("---|---|" if speeds else "")]
