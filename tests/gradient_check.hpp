@@ -25,7 +25,21 @@ struct GradientCheckOptions {
   double relative_tolerance = 1e-5;
   double absolute_tolerance = 1e-8;
   std::size_t max_parameters = 0;  // 0: every parameter; else a random sample of that many
+  // With max_parameters: that many from each layer's range (from its start to the next one's, the
+  // last to the end) instead of from the whole, so that a large layer does not take the sample.
+  std::vector<std::size_t> layer_starts = {};
 };
+
+namespace detail {
+// `count` distinct indices drawn from [begin, end), all of them when the range is smaller.
+inline void sample_range(std::size_t begin, std::size_t end, std::size_t count, Rng& rng, std::vector<std::size_t>& out) {
+  std::vector<std::size_t> range(end - begin);
+  for (std::size_t i = 0; i < range.size(); ++i) range[i] = begin + i;
+  const std::size_t take = std::min(count, range.size());
+  for (std::size_t i = 0; i < take; ++i) std::swap(range[i], range[i + rng.below(range.size() - i)]);
+  out.insert(out.end(), range.begin(), range.begin() + std::ptrdiff_t(take));
+}
+}  // namespace detail
 
 // Returns the number of mismatches (each one also reported as a failure).
 template <typename Net, typename Input>
@@ -39,13 +53,19 @@ std::size_t check_parameter_gradients(const std::string& what, Net& net, const I
   net.backward(projection);
   const std::vector<double> analytical(net.gradients().begin(), net.gradients().end());
 
-  std::vector<std::size_t> indices(analytical.size());
-  for (std::size_t i = 0; i < indices.size(); ++i) indices[i] = i;
-  if (options.max_parameters != 0 && options.max_parameters < indices.size()) {
-    for (std::size_t i = 0; i < options.max_parameters; ++i) {
-      std::swap(indices[i], indices[i + rng.below(indices.size() - i)]);
+  std::vector<std::size_t> indices;
+  if (options.max_parameters == 0) {
+    for (std::size_t i = 0; i < analytical.size(); ++i) indices.push_back(i);
+  } else if (options.layer_starts.empty()) {
+    detail::sample_range(0, analytical.size(), options.max_parameters, rng, indices);
+  } else {
+    const std::vector<std::size_t>& starts = options.layer_starts;
+    for (std::size_t k = 0; k < starts.size(); ++k) {
+      const std::size_t end = k + 1 < starts.size() ? starts[k + 1] : analytical.size();
+      HOIL_CHECK_MSG(starts[k] < end && end <= analytical.size(), what + ": layer starts must rise within the parameters");
+      if (!(starts[k] < end && end <= analytical.size())) return 1;
+      detail::sample_range(starts[k], end, options.max_parameters, rng, indices);
     }
-    indices.resize(options.max_parameters);
   }
 
   std::size_t mismatches = 0;

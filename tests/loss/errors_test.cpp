@@ -41,6 +41,12 @@ int main() {
       HOIL_CHECK_THROWS(hoil::invalid_argument, hl::importance_weights(z, bound), "clip bound must be positive");
     }
     HOIL_CHECK_THROWS(hoil::invalid_argument, hl::bce(zl, 1.5f), "bce label of D2 logits must lie in [0, 1]");
+    // Per-sample labels too: three-way labels (-1, 0, +1) passed as they are would make the loss
+    // unbounded below.
+    const std::vector<float> three_way{1.f, -1.f, 0.f, 1.f}, soft{1.f, 0.25f, 0.f, 1.f};
+    HOIL_CHECK_THROWS(hoil::invalid_argument, hl::bce(zl, hl::constant(three_way, "query labels")),
+                      "bce label 1 of query labels (for D2 logits) must lie in [0, 1], got -1");
+    HOIL_CHECK(std::isfinite(hl::mean(hl::bce(zl, hl::constant(soft, "query labels"))).evaluate()));
     HOIL_CHECK_THROWS(hoil::invalid_argument, hl::ppo_surrogate(zl, z, z, 0.0), "clip range");
     HOIL_CHECK_THROWS(hoil::invalid_argument, std::numeric_limits<double>::infinity() * hl::mean(hl::bce(zl, 1.f)), "finite");
 
@@ -66,6 +72,24 @@ int main() {
                       "sample weights is NaN at index 1");
     HOIL_CHECK_THROWS(hoil::invalid_argument, hl::coverage_penalty(hl::rejection_options<float>{}, hl::constant(w, "coverage logits")).evaluate(),
                       "coverage logits is NaN at index 1");
+
+    // Strided Eigen views: a row of a column-major 2 x 4 output, as a Block with one row (topRows)
+    // or as a row expression; both have their values 2 apart. Its column and the whole matrix are
+    // contiguous.
+    {
+      Eigen::MatrixXf out = Eigen::MatrixXf::Zero(2, 4), gradient = Eigen::MatrixXf::Zero(2, 4);
+      auto top = out.topRows(1);
+      auto top_gradient = gradient.topRows(1);
+      HOIL_CHECK_THROWS(hoil::invalid_argument, hl::logits<0>(top, top_gradient, "top row"), "must be contiguous");
+      auto row = out.row(0);
+      auto row_gradient = gradient.row(0);
+      HOIL_CHECK_THROWS(hoil::invalid_argument, hl::logits<0>(row, row_gradient, "row 0"), "must be contiguous");
+      auto column = out.col(1);
+      auto column_gradient = gradient.col(1);
+      HOIL_CHECK(std::isfinite(hl::mean(hl::bce(hl::logits<0>(column, column_gradient, "column 1"), 1.f)).evaluate()));
+      Eigen::MatrixXf one_row = Eigen::MatrixXf::Zero(1, 4), one_row_gradient = Eigen::MatrixXf::Zero(1, 4);
+      HOIL_CHECK(std::isfinite(hl::mean(hl::bce(hl::logits<0>(one_row, one_row_gradient, "1 x 4"), 1.f)).evaluate()));
+    }
 
     // Inconsistent slots and aliasing buffers.
     HOIL_CHECK_THROWS(hoil::invalid_argument,

@@ -62,6 +62,12 @@ int main() {
       }
       // +-100: the clipped half shares the weight, w = (2, 0, 2, 0); -200/-201/-250/-200: the
       // ratios of exp(z1) survive, w_0 = w_3 = 4 / (2 + e^-1 + e^-50).
+      const std::vector<float> plus_minus{100.f, -100.f, 100.f, -100.f};
+      hl::mean(hl::importance_weights(plus_minus) * hl::bce(hl::logits<0>(z2f, g), hl::class_label::positive)).evaluate();
+      for (std::size_t i = 0; i < 4; ++i) {  // dL/dz2_i = w_i (sigmoid(z2_i) - 1) / 4
+        const double w = i % 2 == 0 ? 2.0 : 0.0;
+        HOIL_CHECK_CLOSE(g[i], w * (1 / (1 + std::exp(-double(z2f[i]))) - 1) / 4, 1e-6, 1e-12);
+      }
       const std::vector<float> z1f{-200.f, -201.f, -250.f, -200.f};
       const auto loss = hl::mean(hl::importance_weights(z1f) * hl::bce(hl::logits<0>(z2f, g), hl::class_label::positive));
       loss.evaluate();

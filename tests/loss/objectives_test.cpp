@@ -61,7 +61,10 @@ int main() {
         HOIL_CHECK_CLOSE(e9p[i] + e17p[i], dzp[i], 1e-13, 1e-16);
         HOIL_CHECK_CLOSE(e17sp[i], dsp[i], 1e-13, 1e-16);
       }
-      for (std::size_t i = 0; i < 5; ++i) HOIL_CHECK_CLOSE(e9n[i] + e17n[i], dzn[i], 1e-13, 1e-16);
+      for (std::size_t i = 0; i < 5; ++i) {
+        HOIL_CHECK_CLOSE(e9n[i] + e17n[i], dzn[i], 1e-13, 1e-16);
+        HOIL_CHECK_CLOSE(e17sn[i], dsn[i], 1e-13, 1e-16);
+      }
     }
 
     // GAIL's discriminator against the closed form.

@@ -84,12 +84,14 @@ int main() {
       const hl::rejection_options<double> options{};
       const auto one = hl::rejection_loss(options, hl::covered(lp, spl), hl::covered(ln, snl));
       const double v1 = one.evaluate();
-      const std::vector<double> a = dsp, b = dzn;
+      const std::vector<double> a = dsp, b = dzn, a_z = dzp, b_s = dsn;
       const auto two = hl::covered_risk(hl::covered(lp, spl), hl::covered(ln, snl)) + hl::coverage_penalty(options, spl, snl);
       const double v2 = two.evaluate();
       HOIL_CHECK_CLOSE(v2, v1, 1e-15, 0);
       for (std::size_t i = 0; i < 4; ++i) HOIL_CHECK_CLOSE(dsp[i], a[i], 1e-14, 1e-17);
+      for (std::size_t i = 0; i < 4; ++i) HOIL_CHECK_CLOSE(dzp[i], a_z[i], 1e-14, 1e-17);
       for (std::size_t i = 0; i < 3; ++i) HOIL_CHECK_CLOSE(dzn[i], b[i], 1e-14, 1e-17);
+      for (std::size_t i = 0; i < 3; ++i) HOIL_CHECK_CLOSE(dsn[i], b_s[i], 1e-14, 1e-17);
       std::vector<double> risk_sp(4), risk_sn(3), pen_sp(4), pen_sn(3), rzp(4), rzn(3);
       const auto risk = hl::covered_risk(hl::covered(hl::bce(hl::logits<0>(zp, rzp), hl::class_label::positive),
                                                      hl::logits<1>(sp, risk_sp)),
@@ -98,6 +100,9 @@ int main() {
       const auto penalty = hl::coverage_penalty(options, hl::logits<1>(sp, pen_sp), hl::logits<3>(sn, pen_sn));
       HOIL_CHECK_CLOSE(risk.evaluate() + penalty.evaluate(), v1, 1e-15, 0);
       for (std::size_t i = 0; i < 4; ++i) HOIL_CHECK_CLOSE(risk_sp[i] + pen_sp[i], a[i], 1e-14, 1e-17);
+      for (std::size_t i = 0; i < 4; ++i) HOIL_CHECK_CLOSE(rzp[i], a_z[i], 1e-14, 1e-17);
+      for (std::size_t i = 0; i < 3; ++i) HOIL_CHECK_CLOSE(risk_sn[i] + pen_sn[i], b_s[i], 1e-14, 1e-17);
+      for (std::size_t i = 0; i < 3; ++i) HOIL_CHECK_CLOSE(rzn[i], b[i], 1e-14, 1e-17);
     }
 
     // Saturated rejection logits in float: everything rejected (s = -100) and everything

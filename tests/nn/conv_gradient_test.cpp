@@ -116,10 +116,12 @@ void nature_cnn() {
   const Matrix<double>& out = cnn.forward(frames);
   HOIL_CHECK(out.rows() == 3 && out.cols() == 2);
   HOIL_CHECK(out.allFinite());
-  // A sample of parameters from every layer (the net has 1.7M): FD through all five layers.
+  // A sample of 10 parameters from each of the five layers (the net has 1.7M, 95% of them in fc,
+  // which a sample of the whole would be nearly all of).
   test::check_parameter_gradients("NatureCnn parameters", cnn, frames, rng,
                                   {.step = 1e-5, .relative_tolerance = 1e-4, .absolute_tolerance = 1e-7,
-                                   .max_parameters = 40});
+                                   .max_parameters = 10,
+                                   .layer_starts = {0, 8224, 8224 + 32832, 8224 + 32832 + 36928, 8224 + 32832 + 36928 + 1606144}});
   // The first conv's weights and biases specifically (they see the byte scaling).
   const Matrix<double> projection = test::random_matrix(3, 2, rng);
   cnn.zero_gradients();

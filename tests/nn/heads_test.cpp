@@ -7,6 +7,7 @@
 #include "gradient_check.hpp"
 #include "hoil/nn/categorical.hpp"
 #include "hoil/nn/diagonal_gaussian.hpp"
+#include "hoil/rl/policy_head.hpp"
 
 namespace {
 
@@ -150,6 +151,22 @@ void categorical_samples() {
   HOIL_CHECK_CLOSE(counts[2], 0.3, 0, 0.015);
 }
 
+// PPO's categorical head stores actions as floats in its rollout matrix and reads them back as
+// indices: a value that is not an index is refused before the cast (NaN or a huge float cast to
+// an integer is undefined behaviour), and an index reads back as itself.
+void categorical_policy_head_actions() {
+  rl::CategoricalHead<double, 3> head;
+  const Matrix<double> logits = Matrix<double>::Zero(3, 1);
+  Matrix<double> logp;
+  for (const double bad : {std::nan(""), -1.0, 3.0, 1.5, 1e30}) {
+    HOIL_CHECK_THROWS(invalid_argument, head.log_prob(logits, Matrix<double>::Constant(1, 1, bad), logp),
+                      "is not one of the 3 actions' indices");
+  }
+  HOIL_CHECK_THROWS(invalid_argument, head.log_prob(logits, Matrix<double>::Zero(2, 1), logp), "actions have 2 rows, expected 1");
+  head.log_prob(logits, Matrix<double>::Constant(1, 1, 2.0), logp);
+  HOIL_CHECK_CLOSE(logp(0, 0), -std::log(3.0), 1e-12, 0);
+}
+
 }  // namespace
 
 int main() {
@@ -160,5 +177,6 @@ int main() {
     categorical_closed_forms();
     categorical_gradients();
     categorical_samples();
+    categorical_policy_head_actions();
   });
 }

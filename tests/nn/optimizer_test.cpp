@@ -90,6 +90,14 @@ void bad_input() {
   HOIL_CHECK_THROWS(invalid_argument, Adam<float>(3, {.learning_rate = -1.0}), "learning_rate > 0");
   HOIL_CHECK_THROWS(invalid_argument, Adam<float>(3, {.beta1 = 1.0}), "beta1");
   HOIL_CHECK_THROWS(invalid_argument, Sgd<float>(3, {.momentum = 1.5}), "momentum");
+  // A schedule that would make the rate negative (gradient ascent) or NaN.
+  HOIL_CHECK_THROWS(invalid_argument, (Adam<float, LinearDecay>(3, {}, {.total_steps = 2, .final_fraction = -3.0})),
+                    "LinearDecay's final_fraction -3 is outside [0, 1]");
+  HOIL_CHECK_THROWS(invalid_argument, (Sgd<float, ExponentialDecay>(3, {}, {.gamma = -1.0})),
+                    "ExponentialDecay's gamma -1 is outside (0, 1]");
+  HOIL_CHECK_THROWS(invalid_argument, (Adam<float, ProgressDecay>(3, {}, {.fraction = std::nan("")})),
+                    "learning-rate fraction nan is outside [0, 1]");
+  HOIL_CHECK((Adam<float, LinearDecay>(3, {}, {.total_steps = 2, .final_fraction = 0.1}).current_learning_rate() > 0));
   Adam<float> adam(3);
   std::vector<float> p(3), g(2);
   HOIL_CHECK_THROWS(invalid_argument, adam.step(p, g), "gradient count: expected 3, got 2");

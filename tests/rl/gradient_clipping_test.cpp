@@ -59,5 +59,13 @@ int main() {
         }
       }
     }
+    // A bound that is not positive and finite is refused (a negative one flipped the gradient, a
+    // NaN one clipped nothing), and the gradient is left as it was.
+    for (const double bad : {-1.0, 0.0, std::nan(""), HUGE_VAL}) {
+      auto copy = original;
+      HOIL_CHECK_THROWS(hoil::invalid_argument, hoil::rl::clip_gradient_norm<float>({std::span<float>(copy[0])}, bad),
+                        "max_norm must be positive and finite");
+      HOIL_CHECK(copy == original);
+    }
   });
 }

@@ -1,6 +1,7 @@
 // The running normaliser merges batches exactly as one batch of all the data would give, and
 // standardises and clips.
 #include <array>
+#include <cmath>
 #include <string>
 
 #include "check.hpp"
@@ -47,5 +48,12 @@ int main() {
     const std::array<hoil::MatrixRef<double>, 2> mismatched{all, narrow};
     HOIL_CHECK_THROWS(hoil::invalid_argument, in_parts.update(mismatched), "feature count");
     HOIL_CHECK_MSG(in_parts.count() == 50, "a refused update changed the statistics");
+
+    // An epsilon of 0 made a constant feature NaN (0 * 1/sqrt(0)); a clip of 0 or NaN clips all.
+    using Settings = hoil::rl::RunningNormalizer<double>::Settings;
+    for (const Settings bad : {Settings{.clip = 10.0, .epsilon = 0.0}, Settings{.clip = 10.0, .epsilon = std::nan("")},
+                               Settings{.clip = 0.0, .epsilon = 1e-8}, Settings{.clip = std::nan(""), .epsilon = 1e-8}}) {
+      HOIL_CHECK_THROWS(hoil::invalid_argument, hoil::rl::RunningNormalizer<double>(3, bad), "need clip > 0 and a finite epsilon > 0");
+    }
   });
 }

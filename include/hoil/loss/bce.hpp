@@ -88,6 +88,12 @@ template <leaf Z, std::floating_point T>
 auto bce(const Z& z, const constant_leaf<T>& labels) {
   static_assert(std::is_same_v<T, typename Z::scalar>, "hoil::loss: labels and logits must share a scalar type");
   detail::require_same_length(z.size(), z.name, labels.size(), labels.name);
+  for (std::size_t i = 0; i < labels.size(); ++i) {
+    if (!(labels.input[i] >= 0 && labels.input[i] <= 1)) {  // -1/0/+1 labels passed as they are, say
+      throw invalid_argument(detail::concat("hoil::loss: bce label ", i, " of ", labels.name, " (for ", z.name,
+                                            ") must lie in [0, 1], got ", labels.input[i]));
+    }
+  }
   return bce_node<Z, constant_leaf<T>>{{}, z, labels};
 }
 

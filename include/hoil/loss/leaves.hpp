@@ -59,8 +59,9 @@ concept contiguous_batch = requires(C& c) {
 template <typename C>
 void require_contiguous(const C& c, const char* what) {
   if constexpr (requires { c.innerStride(); c.outerStride(); c.rows(); c.cols(); }) {
-    const bool vector_like = c.rows() == 1 || c.cols() == 1;
-    if (c.innerStride() != 1 || (!vector_like && c.outerStride() != c.innerSize())) {
+    // Consecutive inner vectors must follow one another too: a 1 x B block of a column-major
+    // 2 x B matrix (its topRows(1)) has inner stride 1 but its values 2 apart.
+    if (c.innerStride() != 1 || (c.outerSize() > 1 && c.outerStride() != c.innerSize())) {
       throw invalid_argument(detail::concat("hoil::loss: ", what, " must be contiguous (inner stride 1)"));
     }
   }

@@ -40,6 +40,7 @@ public:
           settings.learning_rate, ", beta1 ", settings.beta1, ", beta2 ", settings.beta2, ", epsilon ",
           settings.epsilon));
     }
+    detail::validate_schedule(schedule_);
   }
 
   void step(std::span<T> parameters, std::span<const T> gradients) {

@@ -33,6 +33,7 @@ public:
       throw invalid_argument(hoil::detail::concat("Sgd: need learning_rate > 0 and 0 <= momentum < 1; got ",
                                                   settings.learning_rate, " and ", settings.momentum));
     }
+    detail::validate_schedule(schedule_);
   }
 
   void step(std::span<T> parameters, std::span<const T> gradients) {

@@ -8,6 +8,8 @@
 #include <initializer_list>
 #include <span>
 
+#include "hoil/core/error.hpp"
+
 namespace hoil::rl {
 
 namespace detail {
@@ -32,9 +34,13 @@ double squared_norm(std::span<const T> g) {
 
 }  // namespace detail
 
-// Returns the norm before clipping.
+// Returns the norm before clipping. max_norm must be positive and finite (a negative one would
+// flip the gradient, a NaN one clip nothing).
 template <typename T>
 double clip_gradient_norm(std::initializer_list<std::span<T>> groups, double max_norm) {
+  if (!(max_norm > 0 && std::isfinite(max_norm))) {
+    throw invalid_argument(hoil::detail::concat("hoil::rl::clip_gradient_norm: max_norm must be positive and finite, got ", max_norm));
+  }
   double squared = 0.0;
   for (const auto group : groups) squared += detail::squared_norm<T>(group);
   const double norm = std::sqrt(squared);

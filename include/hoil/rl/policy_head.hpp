@@ -5,12 +5,14 @@
 #pragma once
 
 #include <algorithm>
+#include <cmath>
 #include <cstddef>
 #include <cstdint>
 #include <span>
 #include <string>
 #include <vector>
 
+#include "hoil/core/error.hpp"
 #include "hoil/core/matrix.hpp"
 #include "hoil/core/random.hpp"
 #include "hoil/core/spaces/box.hpp"
@@ -109,10 +111,20 @@ private:
     actions.resize(1, Eigen::Index(indices_.size()));
     for (std::size_t b = 0; b < indices_.size(); ++b) actions(0, Eigen::Index(b)) = T(indices_[b]);
   }
+  // The stored actions back to indices; a value that is not one of A's indices is refused before
+  // the cast (a NaN or huge float cast to an integer is undefined).
   void load(const MatrixRef<T>& actions) {
+    if (actions.rows() != 1) {
+      throw invalid_argument(hoil::detail::concat("CategoricalHead: actions have ", actions.rows(), " rows, expected 1"));
+    }
     indices_.resize(static_cast<std::size_t>(actions.cols()));
     for (std::size_t b = 0; b < indices_.size(); ++b) {
-      indices_[b] = static_cast<typename Distribution::action_type>(actions(0, Eigen::Index(b)));
+      const T a = actions(0, Eigen::Index(b));
+      if (!(a >= 0 && a < T(A) && a == std::floor(a))) {
+        throw invalid_argument(hoil::detail::concat("CategoricalHead: action ", a, " of sample ", b, " is not one of the ", A,
+                                                    " actions' indices"));
+      }
+      indices_[b] = static_cast<typename Distribution::action_type>(a);
     }
   }
 

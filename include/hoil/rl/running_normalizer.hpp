@@ -29,7 +29,12 @@ public:
 
   explicit RunningNormalizer(std::size_t features, Settings settings = {})
       : settings_(settings), mean_(features, 0.0), m2_(features, 0.0), batch_means_(features), batch_squares_(features),
-        batch_deviations_(features) {}
+        batch_deviations_(features) {
+    if (!(settings.clip > 0) || !(settings.epsilon > 0 && std::isfinite(settings.epsilon))) {
+      throw invalid_argument(hoil::detail::concat("hoil::rl::RunningNormalizer: need clip > 0 and a finite epsilon > 0; got clip ",
+                                                  settings.clip, ", epsilon ", settings.epsilon));
+    }
+  }
 
   [[nodiscard]] std::size_t features() const noexcept { return mean_.size(); }
   [[nodiscard]] double count() const noexcept { return count_; }
