@@ -29,7 +29,7 @@ hoil_example_with_mpi(hoil-gail)
 if(HOIL_BUILD_TESTS)
   # The demo passes only if the trained discriminator comes within 2 points of the Bayes accuracy.
   add_test(NAME example_density_ratio_demo
-           COMMAND hoil-density-ratio-demo --steps 800 --out ${CMAKE_CURRENT_BINARY_DIR}/density_ratio_demo)
+           COMMAND hoil-density-ratio-demo --steps 800 --out ${CMAKE_CURRENT_BINARY_DIR}/example_density_ratio_demo)
 endif()
 
 if(HOIL_BUILD_TESTS)
@@ -350,6 +350,9 @@ if(HOIL_BUILD_TESTS)
   set_tests_properties(example_mujoco_refuses_foreign_demos PROPERTIES FIXTURES_REQUIRED foreign_demos
                        PASS_REGULAR_EXPRESSION "hoil-mujoco: work folder '.*example_mujoco_swimmer' holds demos.h5 but no prepare.json"
                        FAIL_REGULAR_EXPRESSION "\\[1/4\\]")
+  # An explicit 0 is refused, not read as "the default" (which trains a whole expert).
+  add_test(NAME example_mujoco_zero_expert_steps COMMAND hoil-mujoco --task Hopper --algo iwre --expert-steps 0 --out ${CMAKE_CURRENT_BINARY_DIR}/unused)
+  set_tests_properties(example_mujoco_zero_expert_steps PROPERTIES PASS_REGULAR_EXPRESSION "--expert-steps: expects a number above 0, got '0'")
   add_test(NAME example_mujoco_unknown_algo COMMAND hoil-mujoco --task Hopper --algo dagger --out ${CMAKE_CURRENT_BINARY_DIR}/unused)
   set_tests_properties(example_mujoco_unknown_algo PROPERTIES PASS_REGULAR_EXPRESSION "unknown algorithm 'dagger'; the algorithms are iwre, gail")
   add_test(NAME example_mujoco_bad_budget COMMAND hoil-mujoco --task Hopper --algo iwre --budget 1.5 --out ${CMAKE_CURRENT_BINARY_DIR}/unused)
@@ -426,16 +429,48 @@ if(HOIL_BUILD_TESTS)
     add_test(NAME ${name}_status COMMAND ${ARGN})
     set_tests_properties(${name}_status PROPERTIES WILL_FAIL TRUE)
   endfunction()
+  # A cached dataset put in another's place (here the initial data as the demonstrations, beside
+  # the folder's own prepare.json) is refused by what its file says made it.
+  set(swapped_dir ${CMAKE_CURRENT_BINARY_DIR}/example_mujoco_swapped)
+  add_test(NAME example_mujoco_swapped_made
+           COMMAND /usr/bin/python3 -c "import os, shutil, sys; os.makedirs(sys.argv[2], exist_ok=True); shutil.copy(sys.argv[1] + '/prepare.json', sys.argv[2]); shutil.copy(sys.argv[1] + '/initial.h5', sys.argv[2] + '/demos.h5')"
+                   ${mujoco_dir} ${swapped_dir})
+  set_tests_properties(example_mujoco_swapped_made PROPERTIES FIXTURES_REQUIRED mujoco_reacher FIXTURES_SETUP mujoco_swapped)
+  hoil_refusal_test(example_mujoco_swapped_demos
+                    "demos.h5' was recorded by 'pi_1: GAIL on O_E \\(deterministic\\)', not 'PPO expert \\(deterministic\\)': it was not made by this work folder's settings"
+                    hoil-mujoco --task Reacher --steps 4096 --expert-steps 4096 --pi1-steps 2048 --episodes 3 --eval-every 4096
+                    --eval-episodes 2 --work ${swapped_dir} --algo gail --out ${swapped_dir}/gail)
+  set_tests_properties(example_mujoco_swapped_demos example_mujoco_swapped_demos_status PROPERTIES FIXTURES_REQUIRED mujoco_swapped)
   set(plot ${HOIL_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/sweep/hoil_plot.py --out ${CMAKE_CURRENT_BINARY_DIR}/refused_plots)
   hoil_refusal_test(example_plot_missing_csv "hoil-plot: .*no_results/results.csv: no such file"
                     ${plot} --results ${CMAKE_CURRENT_BINARY_DIR}/no_results)
   hoil_refusal_test(example_plot_malformed_csv "results.csv: line 2: column 'final_return_mean' is 'abc', not a number"
                     ${plot} --results ${PROJECT_SOURCE_DIR}/tests/sweep/malformed)
+  hoil_refusal_test(example_plot_repeated_run "results.csv: line 3: the run task Swimmer, algo iwre, budget 0.1, seed 1 is also on line 2"
+                    ${plot} --results ${PROJECT_SOURCE_DIR}/tests/sweep/repeated_run)
+  hoil_refusal_test(example_plot_missing_final "results.csv: line 3: column 'final_return_mean' is empty"
+                    ${plot} --results ${PROJECT_SOURCE_DIR}/tests/sweep/missing_final)
   hoil_refusal_test(example_plot_bad_curves "curves.csv: line 1: missing column\\(s\\) eval_return_mean"
                     ${plot} --results ${PROJECT_SOURCE_DIR}/tests/sweep/bad_curves)
   # The t-SNE refuses a missing file, a file that is not HDF5 and a malformed --policy.
   set(tsne ${HOIL_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/sweep/hoil_tsne.py --out ${CMAKE_CURRENT_BINARY_DIR}/refused_plots/tsne.png
            --demos ${sweep_dir}/Reacher/work/demos.h5)
+  # Its coordinates table (--out's name with .csv) must not replace another file: here a run's metrics.csv.
+  hoil_refusal_test(example_tsne_table_over_metrics "iwre-1/metrics.csv: exists and is not a t-SNE table"
+                    ${HOIL_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/sweep/hoil_tsne.py --demos ${mujoco_dir}/demos.h5
+                    --initial ${mujoco_dir}/initial.h5 --out ${mujoco_dir}/iwre-1/metrics.png)
+  set_tests_properties(example_tsne_table_over_metrics example_tsne_table_over_metrics_status PROPERTIES
+                       FIXTURES_REQUIRED mujoco_reacher_runs)
+  # The scripts check hoil's seal as hoil's reader does: a byte changed in a dataset is refused.
+  add_test(NAME example_flipped_dataset_made
+           COMMAND /usr/bin/python3 -c "import sys; b = bytearray(open(sys.argv[1], 'rb').read()); b[len(b) // 2] ^= 1; open(sys.argv[2], 'wb').write(b)"
+                   ${mujoco_dir}/initial.h5 ${CMAKE_CURRENT_BINARY_DIR}/example_flipped_initial.h5)
+  set_tests_properties(example_flipped_dataset_made PROPERTIES FIXTURES_REQUIRED mujoco_reacher FIXTURES_SETUP flipped_dataset)
+  hoil_refusal_test(example_tsne_flipped_dataset "example_flipped_initial.h5: checksum mismatch: the file was changed after hoil wrote it"
+                    ${HOIL_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/sweep/hoil_tsne.py --demos ${mujoco_dir}/demos.h5
+                    --initial ${CMAKE_CURRENT_BINARY_DIR}/example_flipped_initial.h5 --out ${CMAKE_CURRENT_BINARY_DIR}/refused_plots/flipped.png)
+  set_tests_properties(example_tsne_flipped_dataset example_tsne_flipped_dataset_status PROPERTIES
+                       FIXTURES_REQUIRED flipped_dataset)
   hoil_refusal_test(example_tsne_missing_file "hoil-tsne: .*no_such/initial.h5: no such file"
                     ${tsne} --initial ${CMAKE_CURRENT_BINARY_DIR}/no_such/initial.h5)
   hoil_refusal_test(example_tsne_foreign_file "hoil-tsne: .*malformed/results.csv: not an HDF5 file"
@@ -570,6 +605,19 @@ if(HOIL_BUILD_TESTS)
                     ${sweep_arcade} --tasks dodge,pong)
   hoil_refusal_test(example_sweep_arcade_expert "--algos: hoil-atari's 'expert' scores the scripted expert and trains nothing"
                     ${sweep_arcade} --tasks dodge --algos iwre,expert)
+  # hoil-mujoco's names too, before any cell runs (a grid with one unknown name ran its known cells
+  # first, then failed), and a binary that is neither program.
+  set(sweep_names ${HOIL_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/sweep/hoil_sweep.py --results ${CMAKE_CURRENT_BINARY_DIR}/unused_sweep)
+  hoil_refusal_test(example_sweep_unknown_task "--tasks: 'Cheetah' is not a task of hoil-mujoco \\(it offers Hopper, Walker2d, Swimmer, Reacher, Humanoid\\)"
+                    ${sweep_names} --binary $<TARGET_FILE:hoil-mujoco> --tasks Reacher,Cheetah --algos iwre)
+  hoil_refusal_test(example_sweep_unknown_algo "--algos: 'dagger' is not an algorithm of hoil-mujoco \\(it trains iwre, gail,"
+                    ${sweep_names} --binary $<TARGET_FILE:hoil-mujoco> --tasks Reacher --algos iwre,dagger)
+  hoil_refusal_test(example_sweep_arcade_unknown_algo "--algos: 'gama' is not an algorithm of hoil-atari \\(it trains ppo, iwre,"
+                    ${sweep_names} --binary $<TARGET_FILE:hoil-atari> --tasks dodge --algos gama)
+  hoil_refusal_test(example_sweep_foreign_binary "is neither hoil-mujoco nor hoil-atari"
+                    ${sweep_names} --binary $<TARGET_FILE:hoil-expert> --tasks Reacher --algos iwre)
+  hoil_refusal_test(example_sweep_negative_seed "--seeds: seeds are whole numbers of 0 or more, got '-1'"
+                    ${sweep_names} --binary $<TARGET_FILE:hoil-mujoco> --tasks Reacher --algos iwre --seeds -1)
   # The job array: its script parses, a cell outside the grid is refused, and its cells, run one by
   # one as its tasks would, then gathered, give the sequential sweep's results.
   set(sweep_script ${HOIL_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/sweep/hoil_sweep.py --binary $<TARGET_FILE:hoil-mujoco>)
@@ -663,9 +711,42 @@ if(HOIL_BUILD_TESTS)
   hoil_refusal_test(example_cli_finished_run "holds a finished run \\(its summary.json\\): choose another --out"
                     hoil-expert --task Reacher --steps 4096 --eval-every 4096 --eval-episodes 2 --out ${expert_dir})
   set_tests_properties(example_cli_finished_run example_cli_finished_run_status PROPERTIES FIXTURES_REQUIRED reacher_expert)
+  # hoil-compare counts a run given twice (its folder and a folder above it) once, and refuses to
+  # write into a run's folder (--csv there replaced its metrics.csv, --plot its summary.json).
+  add_test(NAME example_compare_run_given_twice COMMAND hoil-compare ${mujoco_dir} ${mujoco_dir}/iwre-1)
+  set_tests_properties(example_compare_run_given_twice PROPERTIES FIXTURES_REQUIRED mujoco_reacher_runs
+                       PASS_REGULAR_EXPRESSION "Reacher +iwre +1 ")
+  hoil_refusal_test(example_compare_into_a_run "metrics.csv' is in a run's folder \\(beside its summary.json\\); write it elsewhere"
+                    hoil-compare ${mujoco_dir} --csv ${mujoco_dir}/iwre-1/metrics.csv)
+  set_tests_properties(example_compare_into_a_run example_compare_into_a_run_status PROPERTIES FIXTURES_REQUIRED mujoco_reacher_runs)
+  # More copies than --steps fill would run far past --steps: refused.
+  hoil_refusal_test(example_expert_too_many_copies "--copies 1000: one rollout of 1000 copies takes 2048000 steps \\(2048 each\\), more than --steps 4096 \\(which fills 2\\)"
+                    hoil-expert --task Reacher --steps 4096 --copies 1000 --out ${CMAKE_CURRENT_BINARY_DIR}/unused_expert)
+  # The programs without a resume refuse any run's folder: an unfinished run (its checkpoint and
+  # metrics.csv) would lose its files to hoil-dagger's, as a finished one to the ratio demo's.
+  set(unfinished_dir ${CMAKE_CURRENT_BINARY_DIR}/example_unfinished_run)
+  add_test(NAME example_unfinished_run_made
+           COMMAND /usr/bin/python3 -c "import os, sys; os.makedirs(sys.argv[1], exist_ok=True); [open(os.path.join(sys.argv[1], n), 'a').close() for n in ('checkpoint', 'metrics.csv')]"
+                   ${unfinished_dir})
+  set_tests_properties(example_unfinished_run_made PROPERTIES FIXTURES_SETUP unfinished_run)
+  hoil_refusal_test(example_dagger_occupied_folder "holds another run's checkpoint: choose another --out"
+                    hoil-dagger --game dodge --iterations 1 --steps-per-iteration 500 --eval-episodes 1 --out ${unfinished_dir})
+  set_tests_properties(example_dagger_occupied_folder example_dagger_occupied_folder_status PROPERTIES
+                       FIXTURES_REQUIRED unfinished_run)
+  hoil_refusal_test(example_density_ratio_occupied_folder "holds a finished run \\(its summary.json\\)"
+                    hoil-density-ratio-demo --steps 50 --out ${expert_dir})
+  set_tests_properties(example_density_ratio_occupied_folder example_density_ratio_occupied_folder_status PROPERTIES
+                       FIXTURES_REQUIRED reacher_expert)
   hoil_refusal_test(example_cli_existing_dataset "--out '.*demos.h5' exists: choose another name"
                     hoil-collect --task Reacher --policy ${expert_dir}/policy --episodes 1 --out ${expert_dir}/demos.h5)
   set_tests_properties(example_cli_existing_dataset example_cli_existing_dataset_status PROPERTIES FIXTURES_REQUIRED reacher_demos)
+  # A --out that cannot be written is refused before the episodes are recorded, not after.
+  hoil_refusal_test(example_collect_folder_as_out "'.*unused_collect/' is a folder, not a file name"
+                    hoil-collect --task Reacher --policy ${expert_dir}/policy --episodes 1 --out ${CMAKE_CURRENT_BINARY_DIR}/unused_collect/)
+  set_tests_properties(example_collect_folder_as_out example_collect_folder_as_out_status PROPERTIES FIXTURES_REQUIRED reacher_expert)
+  hoil_refusal_test(example_collect_too_many_episodes "--episodes 1000000000000: up to .* GB in memory \\(50 steps an episode at most\\); the machine has"
+                    hoil-collect --task Reacher --policy ${expert_dir}/policy --episodes 1000000000000 --out ${CMAKE_CURRENT_BINARY_DIR}/unused_collect/demos.h5)
+  set_tests_properties(example_collect_too_many_episodes example_collect_too_many_episodes_status PROPERTIES FIXTURES_REQUIRED reacher_expert)
 endif()
 
 if(HOIL_BUILD_TESTS)

@@ -65,6 +65,18 @@ inline const CLI::Validator non_negative =
 inline const CLI::Validator thread_count =
     detail::number_validator([](double x) { return x >= 1 && x <= 256; }, "1 to 256 threads", "1-256");
 
+// --learning-rate: PPO's initial learning rate, decayed linearly to zero over the run's steps, for
+// the policy `whose` names; `default_text` says what it is when the option is not given.
+template <typename Rate>  // double, or std::optional<double> for "the task's default"
+CLI::Option* add_learning_rate(CLI::App& app, Rate& rate, const std::string& whose, const std::string& default_text = {}) {
+  CLI::Option* option =
+      app.add_option("--learning-rate", rate, "PPO's learning rate for " + whose + ", decayed linearly to zero over --steps" +
+                                                  (default_text.empty() ? "" : " (default: " + default_text + ")"))
+          ->check(positive);
+  if (default_text.empty()) option->capture_default_str();
+  return option;
+}
+
 // To be called once every option of `app` is added: each option's value must be what its type
 // reads without loss (checked before the option's own checks), and must not be another option.
 inline void check_values(CLI::App& app) {

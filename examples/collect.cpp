@@ -18,6 +18,7 @@
 #include <hoil/env/mujoco.hpp>
 
 #include "cli_values.hpp"
+#include "memory_limit.hpp"
 #include "output_folder.hpp"
 #include "pipeline.hpp"
 #include "ppo_defaults.hpp"
@@ -36,7 +37,19 @@ struct Options {
 template <typename Task>
 int collect(const Options& o, const std::string& command_line) {
   using Env = hoil::mujoco::Environment<Task>;
+  hoil::data::require_file_name(o.out);  // before anything is made for it
   hoil::examples::refuse_existing_output(o.out);  // before the episodes are recorded
+  hoil::data::require_writable(o.out);
+  // The episodes are kept in memory, and the file is built in memory as well: a count that could
+  // not fit (every episode at the time limit) is refused before anything is recorded.
+  constexpr double floats_per_step = double(Env::expert_space::flat_size() + Env::learner_space::flat_size() +
+                                            Task::observation_size + Task::action_size + 2);  // + reward, flags
+  const double bytes = 2 * double(o.episodes) * double(Task::time_limit + 1) * floats_per_step * sizeof(float);
+  if (const double limit = hoil::examples::data_memory_limit(0); !(bytes <= limit)) {
+    throw hoil::invalid_argument(hoil::detail::concat("--episodes ", o.episodes, ": up to ", bytes / 1e9, " GB in memory (",
+                                                      Task::time_limit, " steps an episode at most); the machine has ",
+                                                      limit / 1e9, " GB available"));
+  }
   const auto agent = hoil::examples::load_expert<Task>(o.policy);
   hoil::Rng action_rng = hoil::Rng::derive(o.seed, 1);
   std::vector<double> returns;

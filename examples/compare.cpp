@@ -17,6 +17,7 @@
 #include <fstream>
 #include <map>
 #include <sstream>
+#include <set>
 #include <string>
 #include <utility>
 #include <vector>
@@ -80,12 +81,16 @@ void check_summary(const fs::path& file, const nlohmann::json& summary) {
   }
 }
 
+// Each run once, however many of the given folders hold it ("runs runs/iwre-1" would otherwise
+// count it as two seeds).
 std::vector<Run> find_runs(const std::vector<fs::path>& roots) {
   std::vector<Run> runs;
+  std::set<fs::path> seen;
   for (const fs::path& root : roots) {
     if (!fs::is_directory(root)) throw std::runtime_error("'" + root.string() + "' is not a folder");
     for (const auto& entry : fs::recursive_directory_iterator(root)) {
       if (entry.path().filename() != "summary.json") continue;
+      if (!seen.insert(fs::weakly_canonical(entry.path())).second) continue;
       Run run{.folder = entry.path().parent_path(), .summary = {}, .curve = {}};
       try {
         std::ifstream(entry.path()) >> run.summary;
@@ -255,6 +260,16 @@ int main(int argc, char** argv) {
   hoil::examples::check_values(app);
   CLI11_PARSE(app, argc, argv);
   try {
+    // An output inside a run folder would replace its summary.json or metrics.csv (or sit among
+    // its results): refused before anything is written.
+    for (const fs::path& output : {csv, plot}) {
+      if (!output.empty() && fs::exists(fs::absolute(output).parent_path() / "summary.json")) {
+        throw std::runtime_error("'" + output.string() + "' is in a run's folder (beside its summary.json); write it elsewhere");
+      }
+    }
+    if (!csv.empty() && !plot.empty() && fs::weakly_canonical(csv) == fs::weakly_canonical(plot)) {
+      throw std::runtime_error("--csv and --plot are the same file '" + csv.string() + "'");
+    }
     const std::vector<Run> runs = find_runs(roots);
     if (runs.empty()) throw std::runtime_error("no hoil-mujoco run (summary.json with an 'algo') under the given folders");
     const std::vector<Row> rows = rows_of(runs);

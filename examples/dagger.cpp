@@ -246,7 +246,7 @@ int main(int argc, char** argv) {
   for (int i = 0; i < argc; ++i) command_line += (i ? " " : "") + std::string(argv[i]);
   try {
     if (o.task.empty() == o.game.empty()) throw hoil::invalid_argument("give one of --task and --game");
-    hoil::examples::refuse_finished_run(o.out);
+    hoil::examples::refuse_occupied_folder(o.out);
     if (!o.game.empty()) {
       if (!o.policy.empty()) throw hoil::invalid_argument("--policy is for --task; a game's teacher is its scripted expert");
       if (o.view != "learner") {

@@ -94,6 +94,7 @@ Evaluation evaluate(Discriminator& d, const Problem& p, hoil::Rng& rng, std::siz
 }
 
 int run(const Settings& s) {
+  hoil::examples::refuse_occupied_folder(s.out);
   hoil::examples::ensure_folder(s.out, "--out");
   const Problem problem = make_problem(s);
   Discriminator d(s.seed);

@@ -43,6 +43,7 @@ int run(int argc, char** argv, const hoil::examples::ProcessGroup& group) {
   app.add_option("--eval-episodes", o.eval_episodes, "episodes per evaluation")->check(hoil::examples::positive);
   app.add_option("--normalize-rewards", o.normalize_rewards,
                  "1: scale rewards by the running std of the discounted return, 0: do not (default: the task's)");
+  hoil::examples::add_learning_rate(app, o.learning_rate, "the expert", "the task's, 3e-4");
   app.add_option("--out", o.out, "output folder");
   std::filesystem::path resume;
   hoil::examples::add_checkpoint_options(app, o.checkpoint, resume);

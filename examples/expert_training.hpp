@@ -8,6 +8,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -33,6 +34,7 @@ struct ExpertRun {
   std::uint64_t eval_every = 50'000;
   std::size_t eval_episodes = 10;
   std::optional<bool> normalize_rewards;  // the task's default (ppo_defaults) when empty
+  std::optional<double> learning_rate = std::nullopt;  // the same
   CheckpointOptions checkpoint;
   std::filesystem::path out;
   parallel::Communicator communicator{};  // the ranks training the expert together (default: alone)
@@ -44,8 +46,17 @@ TrainingResult train_expert(const ExpertRun& o) {
   using Agent = ExpertAgent<Task>;
   constexpr std::size_t n = Task::observation_size, a = Task::action_size;
   rl::PpoSettings settings = ppo_defaults(Task::name);
+  // One PPO iteration steps every copy rollout_steps times: more copies than --steps fill would
+  // run far past it (and take memory in proportion). One copy may run one short run past it.
+  if (const std::uint64_t filled = std::max<std::uint64_t>(1, o.steps / settings.rollout_steps); o.copies > filled) {
+    throw invalid_argument(hoil::detail::concat("--copies ", o.copies, ": one rollout of ", o.copies, " copies takes ",
+                                                o.copies * settings.rollout_steps, " steps (", settings.rollout_steps,
+                                                " each), more than --steps ", o.steps, " (which fills ", filled,
+                                                "); give fewer copies or more steps"));
+  }
   settings.threads = o.threads;
   if (o.normalize_rewards) settings.normalize_rewards = *o.normalize_rewards;
+  if (o.learning_rate) settings.learning_rate = *o.learning_rate;
   settings.communicator = o.communicator;
   Agent agent(std::vector<Env>(o.copies), settings, o.seed, o.steps);
 

@@ -78,6 +78,7 @@ int run_gail(int argc, char** argv, const hoil::examples::ProcessGroup& group) {
                              std::string("D learns at a rate decayed linearly to zero over the run (1) or at a constant one (0); ") +
                                  "hoil-mujoco's learners default to " +
                                  (hoil::process::DiscriminatorSettings{}.decay_learning_rate ? "1" : "0"));
+  hoil::examples::add_learning_rate(app, o.run.learning_rate, "the policy", "the task's, 3e-4");
   app.add_option("--out", o.run.out, "output folder");
   std::filesystem::path resume;
   hoil::examples::add_checkpoint_options(app, o.run.checkpoint, resume);

@@ -12,9 +12,11 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <optional>
 #include <string>
 #include <vector>
 
+#include <hoil/core/crc32.hpp>
 #include <hoil/core/single_view.hpp>
 #include <hoil/env/mujoco.hpp>
 
@@ -40,11 +42,18 @@ struct GailRun {
   std::uint64_t eval_every = 50'000;
   std::size_t eval_episodes = 10;
   bool keep_best = true;  // DIR/policy: the best evaluated policy (true) or the final one
+  std::optional<double> learning_rate = std::nullopt;  // PPO's; the task's (learner_ppo_defaults) when empty
   process::DiscriminatorSettings discriminator = single_view_gail_discriminator();
   CheckpointOptions checkpoint;
   std::filesystem::path out;
   parallel::Communicator communicator{};  // the ranks training together (default: alone)
 };
+
+// The demonstrations' instances as a CRC-32 of their floats, in the run's settings: a resume
+// whose --demos file was replaced by another with as many steps is refused.
+inline std::uint32_t demonstration_crc32(const Matrix<float>& positives) {
+  return crc32(std::as_bytes(std::span(positives.data(), static_cast<std::size_t>(positives.size()))));
+}
 
 template <typename Task, typename Side>
 TrainingResult train_gail(const GailRun& o, const Matrix<float>& positives) {
@@ -55,6 +64,7 @@ TrainingResult train_gail(const GailRun& o, const Matrix<float>& positives) {
               static_cast<long long>(positives.cols()), static_cast<unsigned long long>(o.steps),
               static_cast<unsigned long long>(o.seed));
   rl::PpoSettings ppo = learner_ppo_defaults(Task::name);
+  if (o.learning_rate) ppo.learning_rate = *o.learning_rate;
   ppo.communicator = o.communicator;
   Learner learner(std::vector<Env>(1), positives, ppo, o.discriminator, o.seed, o.steps);
   auto& agent = learner.agent();
@@ -67,6 +77,7 @@ TrainingResult train_gail(const GailRun& o, const Matrix<float>& positives) {
                                  {"steps", o.steps},
                                  {"seed", o.seed},
                                  {"demonstration_steps", positives.cols()},
+                                 {"demonstration_crc32", demonstration_crc32(positives)},
                                  {"eval_every", o.eval_every},
                                  {"eval_episodes", o.eval_episodes},
                                  {"keep_best", o.keep_best},

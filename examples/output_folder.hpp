@@ -34,6 +34,19 @@ inline void refuse_finished_run(const std::filesystem::path& folder) {
   }
 }
 
+// For the programs that have no resume (hoil-dagger, hoil-density-ratio-demo): a folder holding
+// any run's results or checkpoint (a finished run's, or an unfinished one of another program's)
+// is refused, since their files would be written over it.
+inline void refuse_occupied_folder(const std::filesystem::path& folder) {
+  refuse_finished_run(folder);
+  for (const char* name : {"checkpoint", "metrics.csv", "policy"}) {
+    if (std::filesystem::exists(folder / name)) {
+      throw invalid_argument("'" + folder.string() + "' holds another run's " + name +
+                             ": choose another --out, or remove that folder to run it again");
+    }
+  }
+}
+
 // An output file that exists would be replaced: refused. Its folder is made.
 inline void refuse_existing_output(const std::filesystem::path& file) {
   if (std::filesystem::exists(file)) {

@@ -216,14 +216,16 @@ int main(int argc, char** argv) {
     HOIL_CHECK_MSG(wait_exit(pid) == 130, "a run stopped by SIGINT should exit with 130");
     HOIL_CHECK(log_contains(log, "continue with the same command and --resume"));
 
-    // A fresh run into that folder would overwrite it; a resume with other settings would not
-    // continue the same run. Both are refused before anything is written.
+    // A fresh run into that folder would overwrite it; a resume with other settings (pi_2's seed,
+    // PPO's learning rate) would not continue the same run. All are refused before anything is written.
     const std::string before = read(interrupted / "checkpoint");
     HOIL_CHECK(run({"--out", interrupted.string()}, log) == 2);
     HOIL_CHECK(log_contains(log, "holds the checkpoint of an unfinished run"));
     HOIL_CHECK(run({"--resume", interrupted.string(), "--seed", "99"}, log) == 2);
     HOIL_CHECK(log_contains(log, "was written by a run with other settings"));
     HOIL_CHECK(log_contains(log, "seed: 1 vs 99"));
+    HOIL_CHECK(run({"--resume", interrupted.string(), "--learning-rate", "0.01"}, log) == 2);
+    HOIL_CHECK(log_contains(log, "learning_rate: ") && log_contains(log, " vs 0.01"));
     HOIL_CHECK_MSG(read(interrupted / "checkpoint") == before, "a refused command changed the checkpoint");
 
     // A truncated checkpoint is refused, naming the file; the run then resumes from a good one.

@@ -253,6 +253,8 @@ int run(int argc, char** argv, const ProcessGroup& group) {
   CLI::App app{"The pixel -> RAM setting on hoil's built-in arcade games (and, built with ALE, on Atari ROMs): experts, "
                "PPO on RAM and the HOIL process."};
   app.add_flag("--list-games", list_games, "print the built-in games' names and exit");
+  bool list_algos = false;
+  app.add_flag("--list-algos", list_algos, "print the algorithms that train (ppo and the HOIL learners) and exit");
   app.add_option("--game", o.game, "a built-in game (--list-games)");
   app.add_option("--rom", o.rom, "instead of --game: an Atari 2600 ROM, played through ALE with its 18 actions (needs a "
                  "hoil-atari built with ALE)");
@@ -269,10 +271,7 @@ int run(int argc, char** argv, const ProcessGroup& group) {
   app.add_option("--data-seed", o.data_seed, "seed of the demonstrations and the initial data");
   app.add_option("--episodes", o.episodes, "demonstration and initial-data episodes (lives)")->check(hoil::examples::positive);
   app.add_option("--pi1-epsilon", o.pi1_epsilon, "pi_1: how often the expert acts at random, in [0, 1]");
-  app.add_option("--learning-rate", o.learning_rate,
-                 "PPO's learning rate on the RAM (pi_2 where PPO trains it, and --algo ppo), decayed linearly to zero over --steps")
-      ->check(hoil::examples::positive)
-      ->capture_default_str();
+  add_learning_rate(app, o.learning_rate, "the RAM policy (pi_2 where PPO trains it, and --algo ppo)");
   app.add_option("--pretrain-epochs", o.pretrain_epochs, "epochs of D1 and g1 (TPIL: its encoder) on the screens")->check(hoil::examples::positive);
   app.add_option("--teacher-steps", o.teacher_steps, "lbc: steps of pi_1's play on the screen that LBC's teacher is cloned from")
       ->check(hoil::examples::positive);
@@ -293,8 +292,14 @@ int run(int argc, char** argv, const ProcessGroup& group) {
   add_checkpoint_options(app, o.checkpoint, resume);
   hoil::examples::check_values(app);
   CLI11_PARSE(app, argc, argv);
-  if (list_games) {
-    for (const auto name : arcade::game_names) std::printf("%s\n", std::string(name).c_str());
+  if (list_games || list_algos) {  // for tools such as hoil_sweep.py, which check names before running anything
+    if (list_games) {
+      for (const auto name : arcade::game_names) std::printf("%s\n", std::string(name).c_str());
+    }
+    if (list_algos) {
+      std::printf("ppo\n");
+      for (const auto name : AtariAlgorithms::names) std::printf("%s\n", std::string(name).c_str());
+    }
     return 0;
   }
   for (int i = 0; i < argc; ++i) o.command_line += (i ? " " : "") + std::string(argv[i]);

@@ -49,16 +49,20 @@ int run(int argc, char** argv, const hoil::examples::ProcessGroup& group) {
   std::string algorithms;
   for (const auto name : hoil::algorithm_names) algorithms += (algorithms.empty() ? "" : ", ") + std::string(name);
   CLI::App app{"The HOIL process on a MuJoCo task: expert, demonstrations, pi_1, initial data, then pi_2 with one algorithm."};
-  app.add_option("--task", o.task, "Hopper, Walker2d, Swimmer, Reacher or Humanoid")->required();
-  app.add_option("--algo", o.algo, "one of " + algorithms)->required();
+  bool list_tasks = false, list_algos = false;
+  app.add_flag("--list-tasks", list_tasks, "print the tasks' names and exit");
+  app.add_flag("--list-algos", list_algos, "print the algorithms' names and exit");
+  app.add_option("--task", o.task, "Hopper, Walker2d, Swimmer, Reacher or Humanoid (required)");
+  app.add_option("--algo", o.algo, "one of " + algorithms + " (required)");
   app.add_option("--seed", o.seed, "pi_2's random seed");
   app.add_option("--steps", o.steps, "pi_2's environment steps")->check(hoil::examples::positive);
   app.add_option("--budget", o.budget, "query budget as a ratio of pi_2's samples, in (0, 1]");
+  add_learning_rate(app, o.learning_rate, "pi_2 (where PPO trains it)", "the task's, 3e-4");
   app.add_option("--out", o.out, "this run's output folder");
   app.add_option("--work", o.work, "folder caching the expert, pi_1 and the datasets (default: --out)");
   app.add_option("--data-seed", o.data_seed, "seed of the expert, pi_1 and the datasets");
-  app.add_option("--expert-steps", o.expert_steps, "expert PPO steps (default: the task's)");
-  app.add_option("--pi1-steps", o.pi1_steps, "pi_1's GAIL steps (default: a quarter of --steps)");
+  app.add_option("--expert-steps", o.expert_steps, "expert PPO steps (default: the task's)")->check(hoil::examples::positive);
+  app.add_option("--pi1-steps", o.pi1_steps, "pi_1's GAIL steps (default: a quarter of --steps)")->check(hoil::examples::positive);
   app.add_option("--episodes", o.episodes, "demonstration and initial-data episodes")->check(hoil::examples::positive);
   app.add_option("--eval-every", o.eval_every, "environment steps between evaluations")->check(hoil::examples::positive);
   app.add_option("--eval-episodes", o.eval_episodes, "episodes per evaluation")->check(hoil::examples::positive);
@@ -82,6 +86,19 @@ int run(int argc, char** argv, const hoil::examples::ProcessGroup& group) {
   add_checkpoint_options(app, o.checkpoint, resume);
   hoil::examples::check_values(app);
   CLI11_PARSE(app, argc, argv);
+  if (list_tasks || list_algos) {  // for tools such as hoil_sweep.py, which check names before running anything
+    for (const auto name : hoil::mujoco::task_names) {
+      if (list_tasks) std::printf("%s\n", std::string(name).c_str());
+    }
+    for (const auto name : hoil::algorithm_names) {
+      if (list_algos) std::printf("%s\n", std::string(name).c_str());
+    }
+    return 0;
+  }
+  if (o.task.empty() || o.algo.empty()) {
+    std::fprintf(stderr, "hoil-mujoco: --task and --algo are required (or --list-tasks, --list-algos)\nRun with --help for more information.\n");
+    return 2;
+  }
   for (int i = 0; i < argc; ++i) o.command_line += (i ? " " : "") + std::string(argv[i]);
   try {
     resolve_output_folder(o.out, resume, o.checkpoint);

@@ -4,6 +4,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <filesystem>
+#include <optional>
 #include <string>
 
 #include <hoil/process/learner_settings.hpp>
@@ -20,11 +21,12 @@ struct MujocoOptions {
   std::uint64_t seed = 1;            // pi_2's learner
   std::uint64_t steps = 1'000'000;   // pi_2's environment steps
   double budget = 0.1;               // query budget, a ratio of pi_2's samples
+  std::optional<double> learning_rate;  // PPO's for pi_2; the task's (learner_ppo_defaults) when empty
   std::filesystem::path out;         // this run's metrics, summary and policy
   std::filesystem::path work;        // cached expert, demonstrations, pi_1 and initial data (default: out)
   std::uint64_t data_seed = 1;       // expert, pi_1 and both datasets
-  std::uint64_t expert_steps = 0;    // 0: the task's default (expert_steps_for)
-  std::uint64_t pi1_steps = 0;       // 0: a quarter of `steps` (paper section 5.1)
+  std::uint64_t expert_steps = 0;    // 0 (not given; a given 0 is refused): the task's default (expert_steps_for)
+  std::uint64_t pi1_steps = 0;       // 0 (not given; a given 0 is refused): a quarter of `steps` (paper section 5.1)
   std::size_t episodes = 20;         // demonstrations and initial-data trajectories (paper: 20 each)
   std::uint64_t eval_every = 50'000;    // pi_2's evaluations (and pi_1's curve)
   std::size_t eval_episodes = 10;

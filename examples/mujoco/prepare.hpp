@@ -80,11 +80,36 @@ inline void record_work_folder(const MujocoOptions& o, const nlohmann::json& wan
   write_json(record, wanted);
 }
 
+// What a cached dataset must have been made with: its collection's seed (derived from
+// --data-seed), the policy that acted and the number of episodes. The learners read its O_E
+// view, and the initial data's O_L view too.
+struct CachedDataset {
+  std::filesystem::path path;
+  bool learner_view;
+  std::uint64_t seed;
+  const char* policy;
+  std::size_t episodes;
+};
+
+// A cached dataset of this task, made as this folder's settings make it: another folder's file
+// (another --data-seed), or the other dataset put in its place, is refused.
 template <typename Task>
-data::Dataset read_cached(const std::filesystem::path& path, std::initializer_list<data::View> views) {
-  data::Dataset d = data::read_dataset(path, data::spec_for<mujoco::Environment<Task>>(views));
-  if (d.metadata.task != Task::name) {
-    throw invalid_argument(hoil::detail::concat("'", path.string(), "' holds episodes of ", d.metadata.task, ", not ", Task::name));
+data::Dataset read_cached(const CachedDataset& wanted) {
+  using Env = mujoco::Environment<Task>;
+  data::Dataset d = data::read_dataset(wanted.path, wanted.learner_view ? data::spec_for<Env>({data::View::expert, data::View::learner})
+                                                                        : data::spec_for<Env>({data::View::expert}));
+  const auto refuse = [&](const std::string& what) {
+    throw invalid_argument(hoil::detail::concat("'", wanted.path.string(), "' ", what,
+                                                ": it was not made by this work folder's settings; choose another --work "
+                                                "folder, or remove that file to make it again"));
+  };
+  if (d.metadata.task != Task::name) refuse(hoil::detail::concat("holds episodes of ", d.metadata.task, ", not ", Task::name));
+  if (d.metadata.policy != wanted.policy) {
+    refuse(hoil::detail::concat("was recorded by '", d.metadata.policy, "', not '", wanted.policy, "'"));
+  }
+  if (d.metadata.seed != wanted.seed) refuse(hoil::detail::concat("has collection seed ", d.metadata.seed, ", not ", wanted.seed));
+  if (d.episodes.size() != wanted.episodes) {
+    refuse(hoil::detail::concat("holds ", d.episodes.size(), " episodes, not ", wanted.episodes));
   }
   return d;
 }
@@ -122,8 +147,14 @@ Prepared prepare(const MujocoOptions& o) {
   // Cached datasets are checked (task, views, shapes, seal) before anything trains, and before
   // the folder's record is written: a refused run leaves the folder as it was.
   const std::filesystem::path demos_path = o.work / "demos.h5", initial_path = o.work / "initial.h5";
-  if (std::filesystem::exists(demos_path)) (void)detail::read_cached<Task>(demos_path, {View::expert});
-  if (std::filesystem::exists(initial_path)) (void)detail::read_cached<Task>(initial_path, {View::expert, View::learner});
+  const detail::CachedDataset cached_demos{.path = demos_path, .learner_view = false,
+                                           .seed = Rng::derive(o.data_seed, 1).next(), .policy = "PPO expert (deterministic)",
+                                           .episodes = o.episodes};
+  const detail::CachedDataset cached_initial{.path = initial_path, .learner_view = true,
+                                             .seed = Rng::derive(o.data_seed, 3).next(),
+                                             .policy = "pi_1: GAIL on O_E (deterministic)", .episodes = o.episodes};
+  if (std::filesystem::exists(demos_path)) (void)detail::read_cached<Task>(cached_demos);
+  if (std::filesystem::exists(initial_path)) (void)detail::read_cached<Task>(cached_initial);
   ensure_folder(o.out, "--out");  // the run's own folder too, before the expert and pi_1 train
   detail::record_work_folder(o, work_settings);
 
@@ -144,10 +175,10 @@ Prepared prepare(const MujocoOptions& o) {
     std::vector<double> returns;
     const data::Dataset demos = record_episodes<Task>(
         [&](const Env& env) { return expert->act(env.full_view(env.state()), true, unused); }, o.episodes,
-        Rng::derive(o.data_seed, 1).next(), "PPO expert (deterministic)", o.command_line, returns);
+        cached_demos.seed, cached_demos.policy, o.command_line, returns);
     data::write_dataset(demos_path, demos);
   }
-  const data::Dataset demos = detail::read_cached<Task>(demos_path, {View::expert});
+  const data::Dataset demos = detail::read_cached<Task>(cached_demos);
 
   // pi_1: GAIL on O_E against the demonstrations, the policy at the end of its budget rather than
   // the best evaluated one: pi_1 is what a quarter of the training buys (paper section 5.1). So
@@ -174,10 +205,10 @@ Prepared prepare(const MujocoOptions& o) {
     std::vector<double> returns;
     const data::Dataset initial = record_episodes<Task>(
         [&](const Env& env) { return pi1->agent().act(env.expert_view(env.state()), true, unused); }, o.episodes,
-        Rng::derive(o.data_seed, 3).next(), "pi_1: GAIL on O_E (deterministic)", o.command_line, returns);
+        cached_initial.seed, cached_initial.policy, o.command_line, returns);
     data::write_dataset(initial_path, initial);
   }
-  const data::Dataset initial = detail::read_cached<Task>(initial_path, {View::expert, View::learner});
+  const data::Dataset initial = detail::read_cached<Task>(cached_initial);
 
   Prepared p{.data = process::hoil_data(demos, initial), .expert_return = detail::mean_return(demos),
              .pi1_return = detail::mean_return(initial)};

@@ -27,6 +27,7 @@ namespace hoil::examples {
 inline process::LearnerSettings learner_settings(const MujocoOptions& o) {
   process::LearnerSettings s;
   s.ppo = learner_ppo_defaults(o.task);
+  if (o.learning_rate) s.ppo.learning_rate = *o.learning_rate;
   s.ppo.threads = o.threads;
   s.ppo.communicator = o.group->communicator();
   s.budget = process::QueryBudget::ratio(o.budget);

@@ -20,6 +20,7 @@ from hoil_plot import InputError, band, mean_pm_std, read_table, save
 
 METRIC_COLUMNS = ["iteration", "pairs", "loss", "eval_return_mean"]
 SUMMARY_FIELDS = ["task", "view", "seed", "expert_return_mean", "final_return_mean", "best_return_mean"]
+NUMBER_FIELDS = ["expert_return_mean", "final_return_mean", "best_return_mean"]
 VIEW_NAMES = {"full": "full observation", "expert": "O_E", "learner": "O_L"}
 
 
@@ -34,6 +35,10 @@ def read_run(folder):
     missing = [f for f in SUMMARY_FIELDS if not isinstance(summary, dict) or f not in summary]
     if missing:
         raise InputError(f"{path}: missing field(s) {', '.join(missing)}; not a summary of hoil-dagger")
+    for field in NUMBER_FIELDS:
+        value = summary[field]
+        if isinstance(value, bool) or not isinstance(value, (int, float)):
+            raise InputError(f"{path}: field '{field}' is {json.dumps(value)}, not a number")
     rows = read_table(folder / "metrics.csv", METRIC_COLUMNS, METRIC_COLUMNS, METRIC_COLUMNS, made_by="hoil-dagger")
     return summary, rows
 
@@ -44,6 +49,12 @@ def main():
     p.add_argument("--out", type=Path, required=True, help="the PNG file")
     a = p.parse_args()
     try:
+        if a.out.suffix.lower() != ".png":
+            raise InputError(f"--out '{a.out}': expected a .png file name")
+        folders = [d.resolve() for d in a.dirs]
+        for k, folder in enumerate(folders):
+            if folder in folders[:k]:
+                raise InputError(f"'{a.dirs[k]}' is given twice (it would count as two runs)")
         runs = [read_run(d) for d in a.dirs]
         tasks = sorted({s["task"] for s, _ in runs})
         if len(tasks) > 1:
@@ -78,8 +89,12 @@ def main():
     ax.set_ylabel("evaluation return")
     ax.set_title(f"{tasks[0]}: DAgger with the expert as teacher, by the student's view")
     ax.legend(fontsize="small")
-    a.out.parent.mkdir(parents=True, exist_ok=True)
-    save(plt, fig, a.out, [])
+    try:
+        a.out.parent.mkdir(parents=True, exist_ok=True)
+        save(plt, fig, a.out, [])
+    except OSError as e:
+        print(f"hoil-dagger-plot: --out '{a.out}': cannot be written ({e.strerror})", file=sys.stderr)
+        return 2
     print("\n".join(lines))
     print(f"hoil-dagger-plot: wrote {a.out}")
     return 0

@@ -87,6 +87,17 @@ def read_table(path, required, numeric, present, made_by="hoil_sweep.py"):
     return rows
 
 
+def refuse_repeated_runs(path, rows):
+    """One row per run: a repeated (task, algo, budget, seed) would count as another seed."""
+    seen = {}
+    for number, row in enumerate(rows, start=2):
+        key = (row["task"], row["algo"], row["budget"], row["seed"])
+        if key in seen:
+            raise InputError(f"{path}: line {number}: the run task {key[0]}, algo {key[1]}, budget {key[2]:g}, "
+                             f"seed {key[3]} is also on line {seen[key]}")
+        seen[key] = number
+
+
 def mean_std(values):
     """Mean and sample standard deviation (n - 1) of the non-NaN values; the std of one value is NaN."""
     values = [v for v in values if not math.isnan(v)]
@@ -290,7 +301,8 @@ def main():
         results = read_table(a.results / "results.csv", RESULT_COLUMNS,
                              [c for c in RESULT_COLUMNS + EPISODE_COLUMNS + [WHOLE_RUN_COLUMN]
                               if c not in ("task", "algo", "seed")],
-                             ["budget"])
+                             ["budget", "final_return_mean"])
+        refuse_repeated_runs(a.results / "results.csv", results)
         curves = read_table(a.results / "curves.csv", CURVE_COLUMNS,
                             ["budget", "env_steps", "eval_return_mean"] +
                             [f"{k}_{r}" for k in ("accuracy", "ratio") for r in HON] + PPO_DIAGNOSTICS,
@@ -302,7 +314,12 @@ def main():
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
     import numpy as np
-    out.mkdir(parents=True, exist_ok=True)
+    try:
+        out.mkdir(parents=True, exist_ok=True)
+    except OSError as e:
+        why = "a file of that name is in the way" if out.is_file() else e.strerror
+        print(f"hoil-plot: --out '{out}': cannot make it a folder ({why})", file=sys.stderr)
+        return 2
     text = table(results)
     (out / "table.md").write_text(text)
     print(text, end="")

@@ -12,6 +12,8 @@ with CELL = RESULTS/T/A/budget-B/seed-S and WORK = RESULTS/T/work (the task's ca
 demonstrations, pi_1 and initial data, shared by its cells). A --binary that answers --list-games
 is hoil-atari: its tasks are the built-in games it lists, and a cell runs `hoil-atari --game T
 --algo A --seed S --budget B --steps N --out CELL` (it makes its data in memory: no work folder).
+Every task and algorithm is checked against what the binary lists (--list-tasks or --list-games,
+and --list-algos) before any cell runs.
 A cell is finished when its summary.json holds a final return; finished cells are skipped, and a
 cell stopped part-way continues from its checkpoint (--resume), so an interrupted sweep resumes
 where it stopped (a finished cell whose recorded command differs from this sweep's stops it
@@ -148,19 +150,28 @@ class Driver(NamedTuple):
     name: str
     task_option: str
     shared_work: bool
-    tasks: tuple = ()  # the names the binary offers, when it lists them
+    tasks: tuple  # the names the binary offers
+    algos: tuple
 
 
 def detect_driver(binary):
-    """hoil-atari answers --list-games with its games' names; hoil-mujoco refuses the option."""
-    try:
-        listed = subprocess.run([str(binary), "--list-games"], capture_output=True, text=True, timeout=60,
-                                env=cell_environment())
-    except (OSError, subprocess.TimeoutExpired) as e:
-        fail(f"--binary {binary} does not run: {e}")
-    if listed.returncode == 0 and listed.stdout.split():
-        return Driver("hoil-atari", "--game", False, tuple(listed.stdout.split()))
-    return Driver("hoil-mujoco", "--task", True)
+    """hoil-atari answers --list-games with its games' names, hoil-mujoco --list-tasks with its
+    tasks'; each answers --list-algos with the algorithms it trains."""
+    def listed(option):
+        try:
+            answer = subprocess.run([str(binary), option], capture_output=True, text=True, timeout=60,
+                                    env=cell_environment())
+        except (OSError, subprocess.TimeoutExpired) as e:
+            fail(f"--binary {binary} does not run: {e}")
+        return tuple(answer.stdout.split()) if answer.returncode == 0 else ()
+
+    games = listed("--list-games")
+    if games:
+        return Driver("hoil-atari", "--game", False, games, listed("--list-algos"))
+    tasks = listed("--list-tasks")
+    if tasks:
+        return Driver("hoil-mujoco", "--task", True, tasks, listed("--list-algos"))
+    fail(f"--binary {binary} is neither hoil-mujoco nor hoil-atari (it answers neither --list-tasks nor --list-games)")
 
 
 class Cell:
@@ -201,8 +212,15 @@ class Cell:
         if "--resume" in words[:-1]:  # a cell resumed from its checkpoint ran the same command
             at = words.index("--resume")
             words = words[:at] + words[at + 2:]
-        wanted = " ".join(self.command(binary, steps, extra)[1:])
-        return None if words[1:] == wanted.split(" ") else recorded
+        wanted = " ".join(self.command(binary, steps, extra)[1:]).split(" ")
+        if words[1:] == wanted:
+            return None
+        ran = [w for w in words[1:] if w not in wanted]
+        would = [w for w in wanted if w not in words[1:]]
+        moved = {"--out", "--work"} >= {words[i - 1] for i, w in enumerate(words) if w in ran and i > 0}
+        return (f"it ran '{recorded}'; it has {' '.join(ran) or 'nothing more'} where this sweep has "
+                f"{' '.join(would) or 'nothing more'}" +
+                (": the results tree was moved or copied since" if ran and moved else ""))
 
     def command(self, binary, steps, extra):
         work = ["--work", str(self.work)] if self.driver.shared_work else []
@@ -479,6 +497,8 @@ def main():
     tasks = parse_list(a.tasks, str, "tasks")
     algos = parse_list(a.algos, str, "algos")
     seeds = parse_list(a.seeds, int, "seeds")
+    if any(s < 0 for s in seeds):
+        fail(f"--seeds: seeds are whole numbers of 0 or more, got '{a.seeds}'")
     budgets = parse_list(a.budgets, float, "budgets")
     for b in budgets:
         if not 0 < b <= 1:
@@ -491,11 +511,15 @@ def main():
             fail(f"{option} is set by the sweep for each cell; do not pass it after --")
     driver = detect_driver(a.binary)
     for t in tasks:
-        if driver.tasks and t not in driver.tasks:
-            fail(f"--tasks: '{t}' is not a game of {driver.name} (it offers {', '.join(driver.tasks)})")
+        if t not in driver.tasks:
+            kind = "game" if driver.name == "hoil-atari" else "task"
+            fail(f"--tasks: '{t}' is not a {kind} of {driver.name} (it offers {', '.join(driver.tasks)})")
     if driver.name == "hoil-atari" and "expert" in algos:
         fail("--algos: hoil-atari's 'expert' scores the scripted expert and trains nothing; every cell's row "
              "already holds the expert's score (expert_return_mean)")
+    for al in algos:
+        if al not in driver.algos:
+            fail(f"--algos: '{al}' is not an algorithm of {driver.name} (it trains {', '.join(driver.algos)})")
     count = len(tasks) * len(algos) * len(budgets) * len(seeds)
     if a.cell is not None and not 0 <= a.cell < count:
         fail(f"--cell {a.cell} is outside the grid's {count} cells (0 to {count - 1})")
@@ -503,7 +527,11 @@ def main():
         fail(f"--cell, --gather and --emit-job-array are for one process, not rank {launch.rank} of {launch.size}; "
              "run them without mpirun")
 
-    a.results.mkdir(parents=True, exist_ok=True)
+    try:
+        a.results.mkdir(parents=True, exist_ok=True)
+    except OSError as e:
+        fail(f"--results '{a.results}': cannot make it a folder "
+             f"({'a file of that name is in the way' if a.results.is_file() else e.strerror})")
     results = a.results.resolve()  # cells' --out and --work, as recorded in their summaries
     binary = a.binary.resolve()
     if a.emit_job_array:

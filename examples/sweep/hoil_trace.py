@@ -42,6 +42,8 @@ def main():
     p.add_argument("--out", type=Path, help="the PNG file (default DIR/trace.png)")
     a = p.parse_args()
     try:
+        if a.out is not None and a.out.suffix.lower() != ".png":
+            raise InputError(f"--out '{a.out}': expected a .png file name")
         plotted = chosen_bytes(a.bytes, a.names)
         columns = STEP_COLUMNS + [f"ram_{b}" for b, _ in plotted]
         rows = read_table(a.dir / "trace.csv", columns, columns, columns, made_by="hoil-atari --algo play")
@@ -73,8 +75,12 @@ def main():
     axes[-1].set_xlabel("step")
     axes[0].set_title(f"{a.dir.name}: one game, {len(rows)} steps, score {total:g}")
     out = a.out or a.dir / "trace.png"
-    out.parent.mkdir(parents=True, exist_ok=True)
-    save(plt, fig, out, [])
+    try:
+        out.parent.mkdir(parents=True, exist_ok=True)
+        save(plt, fig, out, [])
+    except OSError as e:
+        print(f"hoil-trace: --out '{out}': cannot be written ({e.strerror})", file=sys.stderr)
+        return 2
     print(f"hoil-trace: wrote {out}")
     return 0
 

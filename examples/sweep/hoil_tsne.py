@@ -163,9 +163,31 @@ def main():
     return 0
 
 
+TABLE_HEADER = "set,episode,step,x,y\n"
+
+
+def require_outputs(out):
+    """--out is a PNG file; the table beside it (the same name with .csv) is new or an earlier
+    t-SNE table, never another file of that name (a run's metrics.csv, say)."""
+    out = Path(out)
+    if out.suffix.lower() != ".png":
+        raise InputError(f"--out '{out}': expected a .png file name")
+    table = out.with_suffix(".csv")
+    if table.exists():
+        try:
+            with open(table) as f:
+                first = f.readline()
+        except OSError as e:
+            raise InputError(f"{table}: cannot be read ({e.strerror})") from None
+        if first != TABLE_HEADER:
+            raise InputError(f"{table}: exists and is not a t-SNE table (its first line is not "
+                             f"'{TABLE_HEADER.strip()}'); the coordinates would replace it: choose another --out")
+
+
 def embed_and_plot(sets, view, points, perplexity, iterations, seed, out):
     """Reads, draws, embeds and plots `sets` ((name, file), demonstrations first); returns the
     PNG's and the CSV's paths."""
+    require_outputs(out)
     import numpy as np
     rng = np.random.default_rng(seed)
     drawn, labels, where = [], [], []
@@ -191,7 +213,7 @@ def embed_and_plot(sets, view, points, perplexity, iterations, seed, out):
     try:
         out.parent.mkdir(parents=True, exist_ok=True)
         with open(table, "w") as f:
-            f.write("set,episode,step,x,y\n")
+            f.write(TABLE_HEADER)
             for label, (episode, step), (px, py) in zip(labels, where, y):
                 f.write(f"{label},{episode},{step},{px:.6g},{py:.6g}\n")
         plot(y, np.array(labels), [n for n, _ in sets], view, out)

@@ -223,6 +223,28 @@ private:
 
 }  // namespace detail
 
+// For a program that records for a long time before it writes: refuse at once a `path` that
+// write_dataset could not write. require_file_name refuses a folder's name (or one ending in '/')
+// and touches nothing; require_writable also refuses a folder where the temporary file cannot be
+// made (it makes one and removes it).
+inline void require_file_name(const std::filesystem::path& path) {
+  if (!path.has_filename() || std::filesystem::is_directory(path)) {
+    throw file_error(hoil::detail::concat("'", path.string(), "' is a folder, not a file name"));
+  }
+}
+inline void require_writable(const std::filesystem::path& path) {
+  require_file_name(path);
+  std::filesystem::path temporary = path;
+  temporary += ".tmp";
+  const bool existed = std::filesystem::exists(temporary);
+  const int fd = ::open(temporary.c_str(), O_WRONLY | O_CREAT | O_CLOEXEC, 0644);
+  if (fd < 0) {
+    throw file_error(hoil::detail::concat("cannot create the temporary file ", temporary.string(), ": ", std::strerror(errno)));
+  }
+  ::close(fd);
+  if (!existed) ::unlink(temporary.c_str());
+}
+
 // Writes `dataset` to `path` (see layout.hpp). Throws invalid_argument, before touching the disk,
 // if the dataset breaks a rule of validate.hpp; file_error naming the file (and the group or
 // dataset, if HDF5 fails) if writing fails, in which case `path` is unchanged and no temporary
