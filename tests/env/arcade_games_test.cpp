@@ -4,11 +4,13 @@
 // game's RAM and its preprocessed screen. Dodge keeps its falling objects' slots lowest first.
 #include <algorithm>
 #include <cstdio>
+#include <filesystem>
 #include <string>
 #include <string_view>
 #include <vector>
 
 #include "check.hpp"
+#include "hoil/core/archive.hpp"
 #include "hoil/env/arcade.hpp"
 
 namespace {
@@ -175,8 +177,35 @@ void dodge_slots_ordered() {
 
 }  // namespace
 
+// A console's checkpoint holding a RAM that play cannot reach, and that the game's frame would
+// index its tables out of range with (climb's floor byte past the lower floors), is refused on
+// load; one from play loads as it was.
+void unreachable_ram_refused() {
+  BuiltinConsole<Climb> console;
+  console.reset(5);
+  for (int t = 0; t < 50; ++t) (void)console.act(t % int(Climb::action_count));
+  const std::filesystem::path path = std::filesystem::temp_directory_path() / "hoil_arcade_unreachable.checkpoint";
+  const auto write = [&](const RamBytes& ram) {
+    ArchiveWriter writer;
+    writer.add<std::uint8_t>("console/ram", ram);
+    writer.write(path);
+  };
+  write(console.ram());
+  BuiltinConsole<Climb> loaded;
+  loaded.load_state(ArchiveReader(path), "console/");
+  HOIL_CHECK(loaded.ram() == console.ram());
+  RamBytes crafted = console.ram();
+  crafted[Climb::floor] = 3;
+  write(crafted);
+  HOIL_CHECK_THROWS(file_error, loaded.load_state(ArchiveReader(path), "console/"),
+                    "console/ram is not a RAM climb can reach (its floor byte is past the lower floors)");
+  HOIL_CHECK_MSG(loaded.ram() == console.ram(), "a refused RAM changed the console");
+  std::filesystem::remove(path);
+}
+
 int main() {
   return hoil::test::run("arcade games", [] {
+    unreachable_ram_refused();
     for (const std::string_view name : game_names) with_game(name, [](auto game) { check_game<typename decltype(game)::type>(); });
     dodge_slots_ordered();
     HOIL_CHECK_THROWS(invalid_argument, with_game("pong", [](auto) {}), "unknown built-in game 'pong'; the games are bricks, dodge, climb");

@@ -100,6 +100,28 @@ struct CountingConsole {
 };
 static_assert(Console<CountingConsole>);
 
+// The same, but frame n shows 250, 240, 30 or 40 as n % 4 is 1, 2, 3 or 0: in a step of four
+// frames from frame 0, the last two (30, 40) are darker than the first two, so the observed
+// maximum of the last two (40) differs from the maximum of any pair with an earlier frame.
+struct SkipPatternConsole : CountingConsole {
+  void screen(Screen& out) const {
+    static constexpr std::uint8_t by_phase[4] = {40, 250, 240, 30};
+    out.fill(by_phase[frames % 4]);
+  }
+};
+static_assert(Console<SkipPatternConsole>);
+
+void max_of_the_last_two_frames() {
+  Environment<SkipPatternConsole> env(SkipPatternConsole{}, {.frame_skip = 4, .noop_max = 0});
+  env.reset(1);
+  for (int step = 0; step < 3; ++step) {
+    (void)env.step(0);
+    const std::uint8_t newest = env.state().frames[FrameStack::index(40, 40, 3)];
+    HOIL_CHECK_MSG(newest == 40, "step " + std::to_string(step) + ": the newest frame is " + std::to_string(newest) +
+                                     ", not the maximum of the skip's last two frames (30, 40) = 40");
+  }
+}
+
 void environment_semantics() {
   Environment<CountingConsole> env(CountingConsole{}, {.frame_skip = 4, .noop_max = 3});
   env.reset(11);
@@ -152,6 +174,21 @@ void environment_semantics() {
   (void)short_episodes.step(0), (void)short_episodes.step(0);
   result = short_episodes.step(0);
   HOIL_CHECK(result.truncated && !result.terminated);
+  // Truncation counts a whole game's steps, over its lives (as ALE does): a life lost at frame 20
+  // (step 5) ends that episode, and the game, continued, is truncated at its step 8, the third of
+  // the second life (not at that life's eighth step).
+  Environment<CountingConsole> per_game(CountingConsole{}, {.noop_max = 0, .max_episode_steps = 8});
+  per_game.reset(1);
+  int game_steps = 0;
+  do {
+    result = per_game.step(0);
+    ++game_steps;
+  } while (!result.terminated && !result.truncated);
+  HOIL_CHECK_MSG(game_steps == 5 && result.terminated && !result.truncated, "the first life's episode: " + std::to_string(game_steps) + " steps");
+  per_game.reset(2);
+  (void)per_game.step(0), (void)per_game.step(0);
+  result = per_game.step(0);
+  HOIL_CHECK_MSG(result.truncated && !result.terminated, "the game was not truncated at its 8th step, over two lives");
 
   // Frame skip 1: the observation is the frame itself.
   Environment<CountingConsole> single(CountingConsole{}, {.frame_skip = 1, .noop_max = 0});
@@ -178,6 +215,7 @@ int main() {
     resize_by_hand();
     stacking();
     environment_semantics();
+    max_of_the_last_two_frames();
     bad_input();
   });
 }

@@ -23,9 +23,12 @@ typename Env::action_type random_action(Rng& rng, double bound) {
   return a;
 }
 
-double ctrl_cost(const mjData& d, int nu) {
+// The control cost of the action as given, before MuJoCo limits the force it makes (Gymnasium
+// v4's tasks charge the action itself, beyond the control range too).
+template <typename Action>
+double ctrl_cost(const Action& action) {
   double sum = 0.0;
-  for (int i = 0; i < nu; ++i) sum += d.ctrl[i] * d.ctrl[i];
+  for (const float a : action) sum += double(a) * double(a);
   return sum;
 }
 
@@ -86,8 +89,8 @@ struct EpisodeStats {
   int longest = 0;
 };
 
-// Runs random episodes; at every step checks the reward against `expected_reward(before, after)`
-// and termination against the health test.
+// Runs random episodes; at every step checks the reward against `expected_reward(the env after
+// the step, what before_of read before it, the action)` and termination against the health test.
 template <typename Env, typename Before, typename Reward>
 EpisodeStats run_episodes(int episodes, std::uint64_t seed, double action_bound, Before before_of,
                           Reward expected_reward) {
@@ -99,8 +102,9 @@ EpisodeStats run_episodes(int episodes, std::uint64_t seed, double action_bound,
     env.reset(rng.next());
     for (;;) {
       const auto before = before_of(env.data());
-      const StepResult r = env.step(random_action<Env>(rng, action_bound));
-      HOIL_CHECK_CLOSE(r.reward, expected_reward(env, before), 1e-12, 1e-12);
+      const auto action = random_action<Env>(rng, action_bound);
+      const StepResult r = env.step(action);
+      HOIL_CHECK_CLOSE(r.reward, expected_reward(env, before, action), 1e-12, 1e-12);
       HOIL_CHECK_MSG(r.terminated == !env.healthy(), name + ": termination differs from the health test");
       HOIL_CHECK_MSG(r.truncated == (env.elapsed_steps() == Env::task_type::time_limit), name + ": truncation");
       if (r.terminated || r.truncated) {
@@ -118,17 +122,18 @@ EpisodeStats run_episodes(int episodes, std::uint64_t seed, double action_bound,
 
 void rewards_and_episode_ends() {
   const auto x_of = [](const mjData& d) { return d.qpos[0]; };
-  // Actions beyond the control range (±1.5): MuJoCo clamps the force, the cost sees the action.
-  const auto hopper = run_episodes<Hopper>(20, 1, 1.5, x_of, [](const Hopper& env, double x) {
-    return (env.data().qpos[0] - x) / 0.008 + 1.0 - 1e-3 * ctrl_cost(env.data(), 3);
+  // Actions beyond the control range (±1.5): MuJoCo clamps the force, the cost sees the action
+  // as given (a clamp of the action before the cost would fail this).
+  const auto hopper = run_episodes<Hopper>(20, 1, 1.5, x_of, [](const Hopper& env, double x, const auto& action) {
+    return (env.data().qpos[0] - x) / 0.008 + 1.0 - 1e-3 * ctrl_cost(action);
   });
   HOIL_CHECK_MSG(hopper.terminated == 20 && hopper.longest < 1000, "Hopper: random episodes must fall");
-  const auto walker = run_episodes<Walker2d>(20, 2, 1.0, x_of, [](const Walker2d& env, double x) {
-    return (env.data().qpos[0] - x) / 0.008 + 1.0 - 1e-3 * ctrl_cost(env.data(), 6);
+  const auto walker = run_episodes<Walker2d>(20, 2, 1.0, x_of, [](const Walker2d& env, double x, const auto& action) {
+    return (env.data().qpos[0] - x) / 0.008 + 1.0 - 1e-3 * ctrl_cost(action);
   });
   HOIL_CHECK_MSG(walker.terminated == 20 && walker.longest < 1000, "Walker2d: random episodes must fall");
-  const auto swimmer = run_episodes<Swimmer>(2, 3, 1.0, x_of, [](const Swimmer& env, double x) {
-    return (env.data().qpos[0] - x) / 0.04 - 1e-4 * ctrl_cost(env.data(), 2);
+  const auto swimmer = run_episodes<Swimmer>(2, 3, 1.0, x_of, [](const Swimmer& env, double x, const auto& action) {
+    return (env.data().qpos[0] - x) / 0.04 - 1e-4 * ctrl_cost(action);
   });
   HOIL_CHECK_MSG(swimmer.terminated == 0 && swimmer.truncated == 2 && swimmer.longest == 1000,
                  "Swimmer: episodes must run to the 1000-step limit");
@@ -141,8 +146,8 @@ void rewards_and_episode_ends() {
     }
     return std::sqrt(sum);
   };
-  const auto reacher = run_episodes<Reacher>(4, 4, 1.0, distance, [](const Reacher& env, double dist) {
-    return -dist - ctrl_cost(env.data(), 2);
+  const auto reacher = run_episodes<Reacher>(4, 4, 1.0, distance, [](const Reacher&, double dist, const auto& action) {
+    return -dist - ctrl_cost(action);
   });
   HOIL_CHECK_MSG(reacher.truncated == 4 && reacher.terminated == 0 && reacher.longest == 50,
                  "Reacher: episodes must last 50 steps");
@@ -158,8 +163,8 @@ void rewards_and_episode_ends() {
     }
     return moment / mass;
   };
-  const auto humanoid = run_episodes<Humanoid>(3, 5, 0.4, mass_centre_x, [&](const Humanoid& env, double x) {
-    return 1.25 * (mass_centre_x(env.data()) - x) / 0.015 + 5.0 - 0.1 * ctrl_cost(env.data(), 17);
+  const auto humanoid = run_episodes<Humanoid>(3, 5, 0.4, mass_centre_x, [&](const Humanoid& env, double x, const auto& action) {
+    return 1.25 * (mass_centre_x(env.data()) - x) / 0.015 + 5.0 - 0.1 * ctrl_cost(action);
   });
   HOIL_CHECK_MSG(humanoid.terminated == 3 && humanoid.longest < 1000, "Humanoid: random episodes must fall");
 }

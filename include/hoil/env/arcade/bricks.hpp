@@ -63,7 +63,8 @@ struct Bricks {
     const int cx = x + ball_size / 2, cy = y + ball_size / 2;
     if (cy >= brick_top && cy < brick_top + rows * brick_height) {
       const int row = (cy - brick_top) / brick_height, column = (cx - left_wall) / brick_width;
-      if (brick(ram, row, column)) {
+      // The walls keep the column in range in play; a RAM loaded from a crafted file need not.
+      if (column >= 0 && column < columns && brick(ram, row, column)) {
         clear_brick(ram, row, column);
         reward = row_points[std::size_t(row)];
         dy = -dy;

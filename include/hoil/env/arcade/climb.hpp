@@ -83,6 +83,12 @@ struct Climb {
     return reward;
   }
 
+  // Between frames the climber is on one of the three lower floors (reaching the top starts a new
+  // round on floor 0); move and frame index the floors' tables by that byte.
+  static const char* unreachable(const RamBytes& ram) noexcept {
+    return ram[floor] >= floors - 1 ? "its floor byte is past the lower floors" : nullptr;
+  }
+
   static void render(const RamBytes& ram, Screen& screen) {
     screen.fill(0);
     for (int f = 0; f < floors; ++f) fill_rect(screen, left_wall, floor_y[std::size_t(f)], right_wall - left_wall, 4, 110);

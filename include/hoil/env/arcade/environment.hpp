@@ -46,7 +46,9 @@ struct AtariSettings {
   int frame_skip = 4;
   int noop_max = 30;
   bool terminal_on_life_loss = true;
-  // Truncation, in agent steps (ALE's default of 108,000 frames at frame skip 4).
+  // Truncation, in agent steps of a whole game, over all its lives (ALE's default of 108,000
+  // frames at frame skip 4; ALE, like gym's TimeLimit inside baselines' EpisodicLifeEnv, counts
+  // per game).
   int max_episode_steps = 27'000;
 };
 
@@ -83,12 +85,12 @@ public:
   }
 
   void reset(std::uint64_t seed) {
-    steps_ = 0;
     running_ = true;
-    if (continue_game_) {
+    if (continue_game_) {  // after a life lost: the same game, and its truncation clock, go on
       continue_game_ = false;
       return;
     }
+    steps_ = 0;
     Rng rng(seed);
     console_.reset(rng.next());
     const int noops = settings_.noop_max > 0 ? 1 + int(rng.below(std::uint64_t(settings_.noop_max))) : 0;

@@ -70,13 +70,23 @@ public:
     return hoil::detail::concat(Game::name, " (revision ", Game::revision, ")");
   }
 
-  // The RAM is the whole state. Its bytes are checked only by the archive's checksum.
+  // The RAM is the whole state. Its bytes are checked by the archive's checksum, and by the
+  // game's unreachable(ram) where it has one: a RAM that play cannot reach and that the game's
+  // frame would index out of its tables with is refused.
   void save_state(ArchiveWriter& writer, std::string_view prefix) const {
     writer.add<std::uint8_t>(std::string(prefix) + "ram", ram_);
   }
   void load_state(const ArchiveReader& reader, std::string_view prefix) {
-    const auto ram = reader.values<std::uint8_t>(std::string(prefix) + "ram", ram_size);
-    std::ranges::copy(ram, ram_.begin());
+    const auto values = reader.values<std::uint8_t>(std::string(prefix) + "ram", ram_size);
+    RamBytes ram{};
+    std::ranges::copy(values, ram.begin());
+    if constexpr (requires { Game::unreachable(ram); }) {
+      if (const char* why = Game::unreachable(ram)) {
+        throw file_error(hoil::detail::concat("'", reader.path().string(), "': ", prefix, "ram is not a RAM ", Game::name,
+                                              " can reach (", why, ")"));
+      }
+    }
+    ram_ = ram;
   }
 
 private:

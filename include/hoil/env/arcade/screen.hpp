@@ -20,8 +20,9 @@ using RamBytes = std::array<std::uint8_t, ram_size>;
 
 // Fills the rectangle of width w and height h at column x, row y, clipped to the screen.
 inline void fill_rect(Screen& screen, int x, int y, int w, int h, std::uint8_t shade) noexcept {
-  const int x0 = std::max(x, 0), x1 = std::min(x + w, screen_width);
-  const int y0 = std::max(y, 0), y1 = std::min(y + h, screen_height);
+  // Clipped to the screen on both sides (a RAM loaded from a crafted file may place things off it).
+  const int x0 = std::clamp(x, 0, screen_width), x1 = std::clamp(x + w, 0, screen_width);
+  const int y0 = std::clamp(y, 0, screen_height), y1 = std::clamp(y + h, 0, screen_height);
   for (int row = y0; row < y1; ++row) {
     std::fill(screen.begin() + row * screen_width + x0, screen.begin() + row * screen_width + std::max(x0, x1), shade);
   }
