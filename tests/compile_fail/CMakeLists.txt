@@ -18,6 +18,7 @@ hoil_compile_fail_test(optimizer_without_state "hoil::Optimizer: the type needs 
 hoil_compile_fail_test(space_without_flat_size "hoil::ObservationSpace: the type has no `flat_size() const`")
 hoil_compile_fail_test(environment_without_views "hoil::HeterogeneousEnvironment: the type needs `expert_view(state) const`")
 hoil_compile_fail_test(query_strategy_without_select "hoil::QueryStrategy: the type needs `void select(")
+hoil_compile_fail_test(default_networks_discrete_actions "hoil::process::DefaultNetworks: continuous actions only")
 hoil_compile_fail_test(sequential_size_mismatch "hoil::nn::Sequential: a layer's output_size differs from the next layer's input_size")
 # pi_2's side cannot read O_E except through the coexistence channel (access errors are the
 # compiler's own words; the expected text names our private key).

@@ -9,6 +9,7 @@
 #include "check.hpp"
 #include "fixtures.hpp"
 #include "hoil/core/spaces/index_split.hpp"
+#include "hoil/process/hoil_data.hpp"
 
 namespace {
 
@@ -45,6 +46,12 @@ void rules() {
   hoil::data::Dataset no_view = good;
   no_view.spec.features = {};
   HOIL_CHECK_THROWS(hoil::invalid_argument, hoil::data::check(no_view), "no observation view");
+  // A dataset made in memory reaches the learner through hoil_data: checked there too (an episode
+  // with fewer actions than steps was read past its end).
+  HOIL_CHECK_THROWS(hoil::invalid_argument,
+                    (void)hoil::process::hoil_data(good, broken([](auto& e) { e.actions.conservativeResize(3, 1); })),
+                    "dataset episode 2: actions: has shape (1, 3), expected (1, 2)");
+  HOIL_CHECK(hoil::process::hoil_data(good, good).initial_learner.cols() == hoil::process::instances(good, View::expert).cols());
 }
 
 void recorder() {

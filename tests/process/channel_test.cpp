@@ -86,10 +86,29 @@ void strategies() {
   HOIL_CHECK(chosen.size() == 7);
 }
 
+// A user's strategy may choose any index; one outside the batch is refused, naming it, before
+// anything is queried (past the batch it read beyond the rollout's handles).
+struct OutOfBatchQuery {
+  std::size_t index = 0;
+  void select(const QueryScores&, std::size_t, Rng&, std::vector<std::size_t>& chosen) const { chosen = {0, index}; }
+};
+
+void strategy_outside_the_batch() {
+  Channel channel(QueryBudget::absolute(10));
+  Rng rng(1);
+  const std::vector<float> d2(5, 0.9f);
+  std::vector<std::size_t> chosen;
+  HOIL_CHECK_THROWS(invalid_argument, select_granted(OutOfBatchQuery{.index = 5}, QueryScores{d2, {}}, 5, channel, rng, chosen),
+                    "the query strategy chose sample 5 of a batch of 5");
+  select_granted(OutOfBatchQuery{.index = 4}, QueryScores{d2, {}}, 5, channel, rng, chosen);
+  HOIL_CHECK(chosen == (std::vector<std::size_t>{0, 4}));
+}
+
 }  // namespace
 
 int main() {
   return hoil::test::run("channel_test", [] {
+    strategy_outside_the_batch();
     absolute_budget();
     ratio_budget();
     foreign_and_stale_handles();

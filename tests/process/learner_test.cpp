@@ -229,6 +229,22 @@ void refuses_bad_data() {
                     "expert_pretraining minibatch_size must be positive (TPIL's encoder");
 }
 
+// The reach task whose O_E view is NaN in its first coordinate: what the channel answers for a
+// queried sample reaches D1 and g1, so a NaN there must stop the run, not become a label.
+struct NanExpertViewReach : test::TwoViewReach {
+  [[nodiscard]] expert_space::value_type expert_view(const state_type& s) const { return {std::nanf(""), s[1]}; }
+};
+
+void refuses_non_finite_views() {
+  const auto toy = test::two_view_reach_data(7, 2);
+  Learner<algo::GAIL_Rand, NanExpertViewReach, test::ToyNetworks> learner(std::vector<NanExpertViewReach>(copies), toy.data,
+                                                                          toy_settings(), 1, 4 * test::toy_iteration_steps);
+  HOIL_CHECK_THROWS(numeric_error, (void)learner.iterate(), "non-finite expert view (O_E) for queried sample");
+  // Acting on a NaN O_L observation (the deterministic policy, as evaluate acts) is refused too.
+  ToyLearner<algo::IWRE> trained(std::vector<Env>(1), toy.data, toy_settings(), 1, 1000);
+  HOIL_CHECK_THROWS(numeric_error, (void)trained.act({std::nanf(""), 0.f}), "Ppo::act: a non-finite observation (entry 0 is nan)");
+}
+
 // Regression: D1 and g1 learnt at the discriminator's rate, and expert_pretraining.learning_rate
 // was read nowhere.
 void expert_pretraining_takes_its_learning_rate() {
@@ -253,6 +269,7 @@ void expert_pretraining_takes_its_learning_rate() {
 int main() {
   return test::run("process_learner", [] {
     refuses_bad_data();
+    refuses_non_finite_views();
     expert_pretraining_takes_its_learning_rate();
     regions_on_demand_match_every_iteration<algo::IWRE>();
     regions_on_demand_match_every_iteration<algo::GAIL>();

@@ -79,6 +79,7 @@ public:
   static constexpr bool weighted = Algorithm::weighting::importance;
   static constexpr bool rejecting = Algorithm::rejection::selective;
   using Query = typename Algorithm::query;
+  static_assert(check_query_strategy<Query>());  // a user's strategy: names the select() it needs
   using Labels = typename Algorithm::labels;
   static constexpr bool querying = !std::is_same_v<Labels, NoLabels>;
   static_assert(querying != std::is_same_v<Query, NeverQuery>,

@@ -10,6 +10,7 @@
 #include "hoil/core/error.hpp"
 #include "hoil/core/matrix.hpp"
 #include "hoil/data/dataset.hpp"
+#include "hoil/data/validate.hpp"
 
 namespace hoil::process {
 
@@ -23,9 +24,12 @@ struct HoilData {
 };
 
 // The instances (observation in `view`; action) of every step of `dataset`, one column each.
-// Discrete actions become one row holding the action's index.
+// Discrete actions become one row holding the action's index. The dataset is checked first
+// (data::check: every episode's fields of the spec's shapes), since a dataset made in memory has
+// not been through the reader's checks.
 [[nodiscard]] inline Matrix<float> instances(const data::Dataset& dataset, data::View view) {
   if (dataset.episodes.empty()) throw invalid_argument("hoil::process::instances: the dataset has no episodes");
+  data::check(dataset);
   const Eigen::Index features = dataset.episodes.front().view(view).rows();
   if (features == 0) {
     throw invalid_argument(hoil::detail::concat("hoil::process::instances: the dataset has no ", data::name(view),

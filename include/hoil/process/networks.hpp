@@ -7,6 +7,7 @@
 
 #include <cstddef>
 #include <ratio>
+#include <type_traits>
 
 #include "hoil/core/environment.hpp"
 #include "hoil/core/spaces/box.hpp"
@@ -31,13 +32,18 @@ struct TpilTrunkAndHeads {
                                           nn::Dense<float, 100, 100, nn::Tanh>, nn::Dense<float, 100, 1>>;
 };
 
+namespace detail {
+template <typename Space>
+concept continuous_space = requires { typename Space::element_type; } && std::is_floating_point_v<typename Space::element_type>;
+}  // namespace detail
+
 template <typename Env>
 struct DefaultNetworks : TpilTrunkAndHeads {
+  static_assert(detail::continuous_space<typename Env::action_space>,
+                "hoil::process::DefaultNetworks: continuous actions only; give a Networks type for others");
   static constexpr std::size_t learner_size = Env::learner_space::flat_size();
   static constexpr std::size_t expert_size = Env::expert_space::flat_size();
   static constexpr std::size_t action_size = Env::action_space::flat_size();
-  static_assert(std::is_floating_point_v<typename Env::action_space::element_type>,
-                "hoil::process::DefaultNetworks: continuous actions only; give a Networks type for others");
 
   using policy = nn::Mlp<float, nn::Tanh, learner_size, 64, 64, action_size>;
   using value = nn::Mlp<float, nn::Tanh, learner_size, 64, 64, 1>;

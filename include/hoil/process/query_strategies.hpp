@@ -94,11 +94,22 @@ template <typename Strategy, typename Channel>
   requires QueryStrategy<std::remove_cvref_t<Strategy>>
 void select_granted(Strategy&& strategy, const QueryScores& scores, std::size_t samples, Channel& channel,
                     Rng& rng, std::vector<std::size_t>& chosen) {
+  // A user's strategy may choose any index: one past the batch would read past its samples.
+  const auto require_in_batch = [&] {
+    for (const std::size_t i : chosen) {
+      if (i >= samples) {
+        throw invalid_argument(hoil::detail::concat("hoil::process::select_granted: the query strategy chose sample ", i,
+                                                    " of a batch of ", samples));
+      }
+    }
+  };
   const Rng draws = rng;
   strategy.select(scores, std::size_t(std::min<std::uint64_t>(channel.remaining(), samples)), rng, chosen);
+  require_in_batch();
   if (const std::size_t granted = channel.grant(chosen.size()); granted < chosen.size()) {
     rng = draws;
     strategy.select(scores, granted, rng, chosen);
+    require_in_batch();
     // The other ranks count this rank's grant as queried. Only a strategy without the concept's
     // property gets here (the built-in ones all have it), and it fails this rank alone: under
     // MPI, a failed rank aborts the others (examples/process_group.hpp).

@@ -65,6 +65,15 @@ std::size_t query_instances(CoexistingRollouts<Env>& rollouts, std::span<const s
   instances.resize(expert_size + actions.rows(), Eigen::Index(answered));
   for (std::size_t k = 0; k < answered; ++k) {
     std::ranges::copy(answers[k], instances.col(Eigen::Index(k)).data());
+    // The environment's O_E view is checked here, where it reaches the learner (its O_L view is
+    // checked where PPO collects it): a NaN would become a label of D2 and g2.
+    const auto view = instances.col(Eigen::Index(k)).head(expert_size);
+    if (!view.allFinite()) [[unlikely]] {
+      Eigen::Index bad = 0;
+      while (std::isfinite(view(bad))) ++bad;
+      throw numeric_error(hoil::detail::concat("the environment gave a non-finite expert view (O_E) for queried sample ",
+                                               chosen[k], " of the rollout (entry ", bad, " is ", view(bad), ")"));
+    }
     instances.col(Eigen::Index(k)).tail(actions.rows()) = actions.col(Eigen::Index(chosen[k]));
   }
   return answered;

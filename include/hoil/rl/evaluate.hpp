@@ -3,12 +3,14 @@
 // truncated, or has taken `max_steps` steps; the return is the environment's own reward.
 #pragma once
 
+#include <cmath>
 #include <cstddef>
 #include <cstdint>
 #include <utility>
 #include <vector>
 
 #include "hoil/core/environment.hpp"
+#include "hoil/core/error.hpp"
 #include "hoil/core/random.hpp"
 
 namespace hoil::rl {
@@ -25,6 +27,9 @@ std::vector<double> episode_returns(Env& env, std::size_t episodes, std::uint64_
     double total = 0;
     for (std::size_t t = 0; t < max_steps; ++t) {
       const StepResult r = env.step(act(std::as_const(env)));
+      if (!std::isfinite(r.reward)) [[unlikely]] {
+        throw numeric_error(hoil::detail::concat("evaluation episode ", e, ", step ", t, ": the environment's reward is ", r.reward));
+      }
       total += r.reward;
       if (r.terminated || r.truncated) break;
     }

@@ -220,6 +220,14 @@ public:
                                              Rng& rng) {
     act_observation_.resize(static_cast<Eigen::Index>(features), 1);
     std::ranges::copy(observation, act_observation_.data());
+    if constexpr (std::is_floating_point_v<Element>) {
+      if (!act_observation_.allFinite()) [[unlikely]] {
+        Eigen::Index bad = 0;
+        while (std::isfinite(double(act_observation_(bad, 0)))) ++bad;
+        throw numeric_error(hoil::detail::concat("hoil::rl::Ppo::act: a non-finite observation (entry ", bad, " is ",
+                                                 act_observation_(bad, 0), ")"));
+      }
+    }
     const Matrix<T>& out = policy_.forward(network_input(act_observation_));
     if (deterministic) head_.mode(out, act_action_);
     else head_.sample(out, rng, act_action_);
