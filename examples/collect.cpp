@@ -37,11 +37,10 @@ struct Options {
 template <typename Task>
 int collect(const Options& o, const std::string& command_line) {
   using Env = hoil::mujoco::Environment<Task>;
-  hoil::data::require_file_name(o.out);  // before anything is made for it
-  hoil::examples::refuse_existing_output(o.out);  // before the episodes are recorded
-  hoil::data::require_writable(o.out);
-  // The episodes are kept in memory, and the file is built in memory as well: a count that could
-  // not fit (every episode at the time limit) is refused before anything is recorded.
+  // Everything that can refuse the run before anything is made for --out: its name, the memory
+  // the episodes would take (they are kept in memory, and the file is built in memory as well;
+  // every episode at the time limit), the policy file.
+  hoil::data::require_file_name(o.out);
   constexpr double floats_per_step = double(Env::expert_space::flat_size() + Env::learner_space::flat_size() +
                                             Task::observation_size + Task::action_size + 2);  // + reward, flags
   const double bytes = 2 * double(o.episodes) * double(Task::time_limit + 1) * floats_per_step * sizeof(float);
@@ -51,6 +50,8 @@ int collect(const Options& o, const std::string& command_line) {
                                                       limit / 1e9, " GB available"));
   }
   const auto agent = hoil::examples::load_expert<Task>(o.policy);
+  hoil::examples::refuse_existing_output(o.out);  // makes its folder
+  hoil::data::require_writable(o.out);
   hoil::Rng action_rng = hoil::Rng::derive(o.seed, 1);
   std::vector<double> returns;
   const hoil::data::Dataset dataset = hoil::examples::record_episodes<Task>(

@@ -165,12 +165,18 @@ def detect_driver(binary):
             fail(f"--binary {binary} does not run: {e}")
         return tuple(answer.stdout.split()) if answer.returncode == 0 else ()
 
+    def driver(name, task_option, shared_work, tasks):
+        algos = listed("--list-algos")
+        if not algos:
+            fail(f"--binary {binary} ({name}) does not list its algorithms (--list-algos): build it from this source")
+        return Driver(name, task_option, shared_work, tasks, algos)
+
     games = listed("--list-games")
     if games:
-        return Driver("hoil-atari", "--game", False, games, listed("--list-algos"))
+        return driver("hoil-atari", "--game", False, games)
     tasks = listed("--list-tasks")
     if tasks:
-        return Driver("hoil-mujoco", "--task", True, tasks, listed("--list-algos"))
+        return driver("hoil-mujoco", "--task", True, tasks)
     fail(f"--binary {binary} is neither hoil-mujoco nor hoil-atari (it answers neither --list-tasks nor --list-games)")
 
 
@@ -215,17 +221,28 @@ class Cell:
         wanted = " ".join(self.command(binary, steps, extra)[1:]).split(" ")
         if words[1:] == wanted:
             return None
-        ran = [w for w in words[1:] if w not in wanted]
-        would = [w for w in wanted if w not in words[1:]]
-        moved = {"--out", "--work"} >= {words[i - 1] for i, w in enumerate(words) if w in ran and i > 0}
-        return (f"it ran '{recorded}'; it has {' '.join(ran) or 'nothing more'} where this sweep has "
-                f"{' '.join(would) or 'nothing more'}" +
-                (": the results tree was moved or copied since" if ran and moved else ""))
+        ran, would = option_values(words[1:]), option_values(wanted)
+        differ = [k for k in dict.fromkeys(list(ran) + list(would)) if ran.get(k) != would.get(k)]
+        if not differ:  # the same options in another order
+            return f"it ran '{recorded}', its options in another order"
+        shown = "; ".join(f"{k} {ran.get(k, '(absent)')} where this sweep has {would.get(k, '(absent)')}" for k in differ)
+        moved = set(differ) <= {"--out", "--work"}
+        return f"it ran '{recorded}': {shown}" + (": the results tree was moved or copied since" if moved else "")
 
     def command(self, binary, steps, extra):
         work = ["--work", str(self.work)] if self.driver.shared_work else []
         return [str(binary), self.driver.task_option, self.task, "--algo", self.algo, "--seed", str(self.seed),
                 "--budget", f"{self.budget:g}", "--steps", str(steps), "--out", str(self.folder)] + work + extra
+
+
+def option_values(words):
+    """A command line's options as {option: value} ('' for a flag), in order."""
+    values, i = {}, 0
+    while i < len(words):
+        takes_value = words[i].startswith("--") and i + 1 < len(words) and not words[i + 1].startswith("--")
+        values[words[i]] = words[i + 1] if takes_value else ""
+        i += 2 if takes_value else 1
+    return values
 
 
 def wait_until(remaining, timeout):

@@ -47,7 +47,11 @@ void rules() {
   no_view.spec.features = {};
   HOIL_CHECK_THROWS(hoil::invalid_argument, hoil::data::check(no_view), "no observation view");
   // A dataset made in memory reaches the learner through hoil_data: checked there too (an episode
-  // with fewer actions than steps was read past its end).
+  // with fewer actions than steps was read past its end; one with another action size is refused
+  // as well).
+  HOIL_CHECK_THROWS(hoil::invalid_argument,
+                    (void)hoil::process::hoil_data(good, broken([](auto& e) { e.actions.conservativeResize(Eigen::NoChange, 3); }, 1)),
+                    "dataset episode 1: actions: has shape (3, 2), expected (7, 2)");
   HOIL_CHECK_THROWS(hoil::invalid_argument,
                     (void)hoil::process::hoil_data(good, broken([](auto& e) { e.actions.conservativeResize(3, 1); })),
                     "dataset episode 2: actions: has shape (1, 3), expected (1, 2)");

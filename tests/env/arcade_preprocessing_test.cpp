@@ -100,12 +100,12 @@ struct CountingConsole {
 };
 static_assert(Console<CountingConsole>);
 
-// The same, but frame n shows 250, 240, 30 or 40 as n % 4 is 1, 2, 3 or 0: in a step of four
-// frames from frame 0, the last two (30, 40) are darker than the first two, so the observed
-// maximum of the last two (40) differs from the maximum of any pair with an earlier frame.
+// The same, but frame n shows 250, 240, 40 or 30 as n % 4 is 1, 2, 3 or 0: in a step of four
+// frames from frame 0, the maximum of the last two (40, 30) is the third frame's, so it differs
+// from the last frame alone (30) and from any pair with an earlier frame (250 or 240).
 struct SkipPatternConsole : CountingConsole {
   void screen(Screen& out) const {
-    static constexpr std::uint8_t by_phase[4] = {40, 250, 240, 30};
+    static constexpr std::uint8_t by_phase[4] = {30, 250, 240, 40};
     out.fill(by_phase[frames % 4]);
   }
 };
@@ -118,7 +118,7 @@ void max_of_the_last_two_frames() {
     (void)env.step(0);
     const std::uint8_t newest = env.state().frames[FrameStack::index(40, 40, 3)];
     HOIL_CHECK_MSG(newest == 40, "step " + std::to_string(step) + ": the newest frame is " + std::to_string(newest) +
-                                     ", not the maximum of the skip's last two frames (30, 40) = 40");
+                                     ", not the maximum of the skip's last two frames (40, 30) = 40");
   }
 }
 

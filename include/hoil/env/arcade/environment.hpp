@@ -125,7 +125,9 @@ public:
     const bool life_lost = console_.lives() < lives_before;
     result.terminated = console_.game_over() || (settings_.terminal_on_life_loss && life_lost);
     result.truncated = !result.terminated && steps_ >= settings_.max_episode_steps;
-    continue_game_ = result.terminated && !console_.game_over();
+    // A life lost once the game's steps are up ends the game too, so the count stays within the
+    // limit (a checkpoint's is read up to it).
+    continue_game_ = result.terminated && !console_.game_over() && steps_ < settings_.max_episode_steps;
     running_ = !(result.terminated || result.truncated);
     return result;
   }
