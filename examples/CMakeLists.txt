@@ -744,7 +744,7 @@ if(HOIL_BUILD_TESTS)
   hoil_refusal_test(example_collect_folder_as_out "'.*unused_collect/' is a folder, not a file name"
                     hoil-collect --task Reacher --policy ${expert_dir}/policy --episodes 1 --out ${CMAKE_CURRENT_BINARY_DIR}/unused_collect/)
   set_tests_properties(example_collect_folder_as_out example_collect_folder_as_out_status PROPERTIES FIXTURES_REQUIRED reacher_expert)
-  hoil_refusal_test(example_collect_too_many_episodes "--episodes 1000000000000: up to .* GB in memory \\(50 steps an episode at most\\); the machine has"
+  hoil_refusal_test(example_collect_too_many_episodes "--episodes 1000000000000: episodes of up to 50 steps, kept in memory \\(.* GB\\); the machine has"
                     hoil-collect --task Reacher --policy ${expert_dir}/policy --episodes 1000000000000 --out ${CMAKE_CURRENT_BINARY_DIR}/unused_collect/demos.h5)
   set_tests_properties(example_collect_too_many_episodes example_collect_too_many_episodes_status PROPERTIES FIXTURES_REQUIRED reacher_expert)
 endif()

@@ -43,12 +43,9 @@ int collect(const Options& o, const std::string& command_line) {
   hoil::data::require_file_name(o.out);
   constexpr double floats_per_step = double(Env::expert_space::flat_size() + Env::learner_space::flat_size() +
                                             Task::observation_size + Task::action_size + 2);  // + reward, flags
-  const double bytes = 2 * double(o.episodes) * double(Task::time_limit + 1) * floats_per_step * sizeof(float);
-  if (const double limit = hoil::examples::data_memory_limit(0); !(bytes <= limit)) {
-    throw hoil::invalid_argument(hoil::detail::concat("--episodes ", o.episodes, ": up to ", bytes / 1e9, " GB in memory (",
-                                                      Task::time_limit, " steps an episode at most); the machine has ",
-                                                      limit / 1e9, " GB available"));
-  }
+  hoil::examples::require_memory(2 * double(o.episodes) * double(Task::time_limit + 1) * floats_per_step * sizeof(float),
+                                 hoil::detail::concat("--episodes ", o.episodes, ": episodes of up to ", Task::time_limit,
+                                                      " steps, kept in memory"));
   const auto agent = hoil::examples::load_expert<Task>(o.policy);
   hoil::examples::refuse_existing_output(o.out);  // makes its folder
   hoil::data::require_writable(o.out);

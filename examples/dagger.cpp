@@ -100,12 +100,9 @@ DaggerResult train_dagger(Student& student, Env env, const Options& o, Label&& l
   // The aggregate keeps every pair as floats; a run whose pairs would not fit is refused before
   // anything is written.
   const double pairs = double(o.iterations + 1) * double(o.steps_per_iteration);
-  const double bytes = pairs * double(features + action_rows) * sizeof(float), limit = hoil::examples::data_memory_limit(0);
-  if (!(bytes <= limit)) {
-    throw hoil::invalid_argument(hoil::detail::concat("--iterations ", o.iterations, " and --steps-per-iteration ",
-                                                      o.steps_per_iteration, " would keep ", pairs, " pairs (", bytes / 1e9,
-                                                      " GB); the machine has ", limit / 1e9, " GB available"));
-  }
+  hoil::examples::require_memory(pairs * double(features + action_rows) * sizeof(float),
+                                 hoil::detail::concat("--iterations ", o.iterations, " and --steps-per-iteration ",
+                                                      o.steps_per_iteration, " would keep ", pairs, " pairs"));
   hoil::process::BehaviourCloning<Student> cloning({}, hoil::Rng::derive(o.seed, 2).next());
   Aggregate<Input, typename Student::T, features, action_rows> aggregate;
   hoil::examples::ensure_folder(o.out, "--out");

@@ -16,7 +16,6 @@
 #include <string>
 #include <vector>
 
-#include <hoil/core/archive.hpp>
 #include <hoil/core/crc32.hpp>
 #include <hoil/core/single_view.hpp>
 #include <hoil/env/mujoco.hpp>
@@ -86,11 +85,6 @@ TrainingResult train_gail(const GailRun& o, const Matrix<float>& positives) {
                                  {"discriminator", discriminator_settings_json(o.discriminator)}};
   run_settings["ppo"].erase("threads");
   if (o.communicator.size() > 1) run_settings["ranks"] = o.communicator.size();  // absent: one process
-  // A checkpoint written before the demonstrations' CRC was recorded resumes as it did.
-  if (o.checkpoint.resume && std::filesystem::exists(o.out / "checkpoint")) {
-    const nlohmann::json saved = nlohmann::json::parse(ArchiveReader(o.out / "checkpoint").text("run/settings"), nullptr, false);
-    if (saved.is_object() && !saved.contains("demonstration_crc32")) run_settings.erase("demonstration_crc32");
-  }
   const TrainingLoop loop{.env_steps = [&] { return agent.env_steps(); },
                           .iterate =
                               [&] {

@@ -7,6 +7,8 @@
 #include <limits>
 #include <string>
 
+#include <hoil/core/error.hpp>
+
 namespace hoil::examples {
 
 // What recorded data may take in memory, in bytes: `gigabytes` when positive (hoil-atari's
@@ -22,6 +24,14 @@ inline double data_memory_limit(double gigabytes) {
     if (key == "MemAvailable:") return kilobytes * 1024;
   }
   return std::numeric_limits<double>::infinity();
+}
+
+// Refuses a run whose recorded data would take `bytes`, more than the machine has available:
+// "<what> (<bytes> GB); the machine has <limit> GB available".
+inline void require_memory(double bytes, const std::string& what) {
+  if (const double limit = data_memory_limit(0); !(bytes <= limit)) {
+    throw invalid_argument(hoil::detail::concat(what, " (", bytes / 1e9, " GB); the machine has ", limit / 1e9, " GB available"));
+  }
 }
 
 }  // namespace hoil::examples

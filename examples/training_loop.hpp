@@ -14,6 +14,7 @@
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <cstdint>
@@ -154,11 +155,18 @@ inline std::string settings_differences(const nlohmann::json& saved, const nlohm
   return out;
 }
 
-// A checkpoint continues only the run whose settings it records (every key alike): refused
-// otherwise, with the keys on which they differ.
-inline void refuse_other_settings(const ArchiveReader& checkpoint, const nlohmann::json& settings) {
+// Settings a run records since a later version (hoil-gail's demonstrations' CRC): a checkpoint
+// written before lacks the key and continues as it did.
+inline constexpr std::array<std::string_view, 1> settings_recorded_later = {"demonstration_crc32"};
+
+// A checkpoint continues only the run whose settings it records (every key alike, but for those
+// it predates): refused otherwise, with the keys on which they differ.
+inline void refuse_other_settings(const ArchiveReader& checkpoint, nlohmann::json settings) {
   const nlohmann::json saved = nlohmann::json::parse(checkpoint.text("run/settings"), nullptr, false);
   if (saved.is_discarded()) checkpoint.fail_field("run/settings", "is not JSON");
+  for (const std::string_view key : settings_recorded_later) {
+    if (saved.is_object() && !saved.contains(key)) settings.erase(std::string(key));
+  }
   if (saved != settings) {
     throw invalid_argument("'" + checkpoint.path().string() +
                            "' was written by a run with other settings (checkpoint vs this command line):" +

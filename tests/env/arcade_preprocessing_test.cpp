@@ -122,6 +122,17 @@ void max_of_the_last_two_frames() {
   }
 }
 
+// Steps (NOOP) until the episode ends; returns how many, with the last step's result in `last`.
+template <typename C>
+int steps_to_episode_end(Environment<C>& env, StepResult& last) {
+  int steps = 0;
+  do {
+    last = env.step(0);
+    ++steps;
+  } while (!last.terminated && !last.truncated);
+  return steps;
+}
+
 void environment_semantics() {
   Environment<CountingConsole> env(CountingConsole{}, {.frame_skip = 4, .noop_max = 3});
   env.reset(11);
@@ -163,11 +174,7 @@ void environment_semantics() {
   // max_episode_steps.
   Environment<CountingConsole> whole(CountingConsole{}, {.noop_max = 0, .terminal_on_life_loss = false});
   whole.reset(1);
-  int length = 0;
-  do {
-    result = whole.step(0);
-    ++length;
-  } while (!result.terminated && !result.truncated);
+  const int length = steps_to_episode_end(whole, result);
   HOIL_CHECK(length == 15 && result.terminated && whole.console().frames == 60);
   Environment<CountingConsole> short_episodes(CountingConsole{}, {.noop_max = 0, .max_episode_steps = 3});
   short_episodes.reset(1);
@@ -179,11 +186,7 @@ void environment_semantics() {
   // the second life (not at that life's eighth step).
   Environment<CountingConsole> per_game(CountingConsole{}, {.noop_max = 0, .max_episode_steps = 8});
   per_game.reset(1);
-  int game_steps = 0;
-  do {
-    result = per_game.step(0);
-    ++game_steps;
-  } while (!result.terminated && !result.truncated);
+  const int game_steps = steps_to_episode_end(per_game, result);
   HOIL_CHECK_MSG(game_steps == 5 && result.terminated && !result.truncated, "the first life's episode: " + std::to_string(game_steps) + " steps");
   per_game.reset(2);
   (void)per_game.step(0), (void)per_game.step(0);

@@ -4,6 +4,8 @@
 
 #include <Eigen/Core>
 
+#include <cmath>
+
 namespace hoil {
 
 template <typename T>
@@ -11,5 +13,14 @@ using Matrix = Eigen::Matrix<T, Eigen::Dynamic, Eigen::Dynamic>;
 
 template <typename T>
 using MatrixRef = Eigen::Ref<const Matrix<T>>;
+
+// The index of the first entry of `values` (a vector expression) that is not finite, for the
+// message of a check that found !values.allFinite() (a matrix: its reshaped(), column-major).
+template <typename Vector>
+[[nodiscard]] Eigen::Index first_non_finite(const Vector& values) {
+  Eigen::Index i = 0;
+  while (i + 1 < values.size() && std::isfinite(double(values(i)))) ++i;
+  return i;
+}
 
 }  // namespace hoil

@@ -6,6 +6,7 @@
 #include <array>
 #include <cstddef>
 #include <functional>
+#include <utility>
 
 #include "hoil/core/error.hpp"
 #include "hoil/core/matrix.hpp"
@@ -23,13 +24,9 @@ struct HoilData {
   std::function<void(const Matrix<float>& expert_observations, Matrix<float>& actions)> auxiliary_policy;
 };
 
-// The instances (observation in `view`; action) of every step of `dataset`, one column each.
-// Discrete actions become one row holding the action's index. The dataset is checked first
-// (data::check: every episode's fields of the spec's shapes), since a dataset made in memory has
-// not been through the reader's checks.
-[[nodiscard]] inline Matrix<float> instances(const data::Dataset& dataset, data::View view) {
-  if (dataset.episodes.empty()) throw invalid_argument("hoil::process::instances: the dataset has no episodes");
-  data::check(dataset);
+namespace detail {
+// instances() of a dataset that data::check has passed.
+[[nodiscard]] inline Matrix<float> checked_instances(const data::Dataset& dataset, data::View view) {
   const Eigen::Index features = dataset.episodes.front().view(view).rows();
   if (features == 0) {
     throw invalid_argument(hoil::detail::concat("hoil::process::instances: the dataset has no ", data::name(view),
@@ -51,12 +48,27 @@ struct HoilData {
   return out;
 }
 
+}  // namespace detail
+
+// The instances (observation in `view`; action) of every step of `dataset`, one column each.
+// Discrete actions become one row holding the action's index. The dataset is checked first
+// (data::check: every episode's fields of the spec's shapes), since a dataset made in memory has
+// not been through the reader's checks.
+[[nodiscard]] inline Matrix<float> instances(const data::Dataset& dataset, data::View view) {
+  if (dataset.episodes.empty()) throw invalid_argument("hoil::process::instances: the dataset has no episodes");
+  data::check(dataset);
+  return detail::checked_instances(dataset, view);
+}
+
 // Demonstrations from `demonstrations` (needs the expert view), initial data from `initial`
-// (needs both views).
+// (needs both views); each dataset checked once.
 [[nodiscard]] inline HoilData hoil_data(const data::Dataset& demonstrations, const data::Dataset& initial) {
-  return {.demonstrations = instances(demonstrations, data::View::expert),
-          .initial_expert = instances(initial, data::View::expert),
-          .initial_learner = instances(initial, data::View::learner),
+  Matrix<float> demonstration_instances = instances(demonstrations, data::View::expert);
+  if (initial.episodes.empty()) throw invalid_argument("hoil::process::hoil_data: the initial data have no episodes");
+  data::check(initial);
+  return {.demonstrations = std::move(demonstration_instances),
+          .initial_expert = detail::checked_instances(initial, data::View::expert),
+          .initial_learner = detail::checked_instances(initial, data::View::learner),
           .auxiliary_policy = {}};
 }
 

@@ -69,8 +69,7 @@ std::size_t query_instances(CoexistingRollouts<Env>& rollouts, std::span<const s
     // checked where PPO collects it): a NaN would become a label of D2 and g2.
     const auto view = instances.col(Eigen::Index(k)).head(expert_size);
     if (!view.allFinite()) [[unlikely]] {
-      Eigen::Index bad = 0;
-      while (std::isfinite(view(bad))) ++bad;
+      const Eigen::Index bad = first_non_finite(view);
       throw numeric_error(hoil::detail::concat("the environment gave a non-finite expert view (O_E) for queried sample ",
                                                chosen[k], " of the rollout (entry ", bad, " is ", view(bad), ")"));
     }

@@ -222,8 +222,7 @@ public:
     std::ranges::copy(observation, act_observation_.data());
     if constexpr (std::is_floating_point_v<Element>) {
       if (!act_observation_.allFinite()) [[unlikely]] {
-        Eigen::Index bad = 0;
-        while (std::isfinite(double(act_observation_(bad, 0)))) ++bad;
+        const Eigen::Index bad = first_non_finite(act_observation_.col(0));
         throw numeric_error(hoil::detail::concat("hoil::rl::Ppo::act: a non-finite observation (entry ", bad, " is ",
                                                  act_observation_(bad, 0), ")"));
       }
@@ -415,8 +414,7 @@ private:
     if constexpr (std::is_floating_point_v<Element>) {
       const auto values = raw.col(column);
       if (!values.allFinite()) [[unlikely]] {
-        Eigen::Index bad = 0;
-        while (std::isfinite(double(values(bad)))) ++bad;
+        const Eigen::Index bad = first_non_finite(values);
         throw numeric_error(hoil::detail::concat("hoil::rl::Ppo: environment copy ", column % Eigen::Index(environments_.size()),
                                                  " gave a non-finite observation (entry ", bad, " is ", values(bad),
                                                  ") after ", env_steps_, " env steps"));
@@ -524,10 +522,7 @@ private:
   // it is still clear which network it was.
   void require_finite_outputs(const Matrix<T>& out, const char* network, std::size_t t) const {
     if (out.allFinite()) [[likely]] return;
-    Eigen::Index row = 0, copy = 0;
-    while (std::isfinite(double(out(row, copy)))) {
-      if (++row == out.rows()) row = 0, ++copy;
-    }
+    const Eigen::Index at = first_non_finite(out.reshaped()), row = at % out.rows(), copy = at / out.rows();
     throw numeric_error(hoil::detail::concat("hoil::rl::Ppo: the ", network, " output ", out(row, copy), " (row ", row,
                                              ") for environment copy ", copy, " at env step ",
                                              env_steps_ + t * environments_.size() + std::size_t(copy) + 1));
